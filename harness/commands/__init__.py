@@ -1,0 +1,1 @@
+"""One module per ``clt`` subcommand; each has ``register(subparsers)``."""

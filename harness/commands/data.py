@@ -1,0 +1,94 @@
+"""``clt data ...``: inspect the authors' data files."""
+
+from __future__ import annotations
+
+import argparse
+from collections import Counter
+from pathlib import Path
+
+from harness.config import Config, load_config
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("data", help="inspect the authors' data files")
+    dsub = p.add_subparsers(dest="data_command", metavar="ACTION", required=True)
+    check = dsub.add_parser("check", help="verify checksums and summarise items, locations and maze")
+    check.add_argument("dir", nargs="?", type=Path, help="data directory (default: from --config, CLT_DATA)")
+    check.add_argument("--config", type=Path, help="config file whose data.clt_dir to use")
+    check.set_defaults(func=run_check)
+
+
+def data_dir(args: argparse.Namespace) -> Path:
+    if getattr(args, "dir", None):
+        return args.dir
+    cfg = load_config(args.config) if getattr(args, "config", None) else Config()
+    return cfg.clt_dir
+
+
+def run_check(args: argparse.Namespace) -> int:
+    from harness.world import load_world
+    from harness.world.files import DataError, check_files, expected_digests
+    from harness.world.malmo_types import rejected_types
+
+    directory = data_dir(args).resolve()
+    problems: list[str] = []
+    print(f"data directory: {directory}")
+    if not directory.is_dir():
+        print(f"  PROBLEM: not a directory")
+        return 1
+    _, source = expected_digests(directory)
+    print(f"checksums (expected digests from {source}):")
+    for st in check_files(directory):
+        state = "ok" if st.ok else ("MISSING" if st.actual is None else f"MISMATCH (file is {st.actual[:16]}...)")
+        print(f"  {st.name:<16} {st.expected[:16]}...  {state}")
+        if not st.ok:
+            problems.append(f"{st.name}: {state}")
+    if problems:
+        print("PROBLEMS:\n  " + "\n  ".join(problems))
+        return 1
+
+    try:
+        world = load_world(directory)
+    except DataError as exc:
+        print(f"PROBLEM: {exc}")
+        return 1
+    items = world.items.items_in_order
+    draws = Counter(it.draw for it in items)
+    print(f"items: {len(items)} ({draws['item']} DrawItem, {draws['block']} DrawBlock), "
+          f"{len(world.items.malmo_types)} Malmo types")
+    methods = Counter(it.method for it in items)
+    print("  by method: " + ", ".join(f"{m} {n}" for m, n in methods.most_common()))
+    shared = sum(1 for t in world.items.malmo_types if len(world.items.names_of_type(t)) > 1)
+    print(f"  Malmo types shared by several display names: {shared}")
+    try:
+        rejected = rejected_types(world.items)
+        print(f"  Malmo 0.37 would reject {len(rejected)}: "
+              + ("; ".join(f"{r.name} ({r.malmo_type}): {r.reason}" for r in rejected) or "none"))
+    except DataError as exc:
+        print(f"  Malmo type check skipped: {exc}")
+
+    town = world.town
+    counts = ", ".join(f"{m} {len(town.locations(m))}" for m in ("low", "medium", "high"))
+    e = town.extent
+    print(f"locations: {counts}; extent x {e.xmin:g}..{e.xmax:g}, z {e.zmin:g}..{e.zmax:g}")
+    for m_set, m in enumerate(("low", "medium", "high")):
+        names = {loc.name for loc in town.locations(m)}
+        stray = sorted({it.survey[m_set] for it in items} - names)
+        if stray:
+            problems.append(f"survey locations not on the {m} map: {', '.join(stray)}")
+
+    maze = world.maze
+    rows, cols = maze.shape
+    dx, dz = maze.cell_size
+    n_components = int(world.paths.components.max())
+    print(f"maze: {rows} x {cols} cells of {dx:.2f} x {dz:.2f} blocks, {len(maze.free_cells)} free, "
+          f"{n_components} connected component(s)")
+    for loc in town.all_locations:
+        for label, point in loc.search_points():
+            if not maze.is_free(maze.cell_of(*point)):
+                problems.append(f"{loc.name} {label} point {point} lies in a blocked maze cell")
+    if problems:
+        print("PROBLEMS:\n  " + "\n  ".join(problems))
+        return 1
+    print("all checks passed")
+    return 0

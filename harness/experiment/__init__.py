@@ -1,0 +1,1 @@
+"""Experiments: the trial loop, the sweep over the grid, the results store."""

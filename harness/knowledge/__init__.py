@@ -1,0 +1,1 @@
+"""General knowledge: ConceptNet relations (API client with cache, assertion dumps), URI normalisation, word vectors (issue [E])."""

@@ -1,0 +1,1 @@
+"""Planning: recipe expansion, plan enumeration, scoring and ranking. Pure: no I/O."""

@@ -1,0 +1,113 @@
+"""A* on the coarse maze: 4-connected shortest paths returned as world-coordinate waypoints.
+
+Costs are world distances (a step east or west costs the cell width 4.72, north or south the
+cell height 4.2), with the Manhattan distance in blocks as the heuristic, which is admissible
+and consistent, so the paths are optimal. Unlike the authors' A* (unit steps, a squared-distance
+heuristic that is not admissible, and a silent partial path when it gives up), an unreachable
+goal is an error, raised before any search when the two cells lie in different components.
+
+The neighbour table and the connected components are computed once per maze; a query is then a
+plain heap-based A* over integer cell ids.
+"""
+
+from __future__ import annotations
+
+import heapq
+from functools import cached_property
+
+import numpy as np
+
+from harness.world.maze import Cell, Maze
+
+
+class Unreachable(ValueError):
+    """No path exists between two points of the maze."""
+
+
+class PathFinder:
+    def __init__(self, maze: Maze):
+        self.maze = maze
+        rows, cols = maze.shape
+        self._cols = cols
+        self._dx, self._dz = maze.cell_size
+        free = ~maze.blocked
+        neighbours: list[tuple[tuple[int, float], ...]] = []
+        for r in range(rows):
+            for c in range(cols):
+                if not free[r, c]:
+                    neighbours.append(())
+                    continue
+                out = []
+                for dr, dc, cost in ((-1, 0, self._dz), (1, 0, self._dz), (0, -1, self._dx), (0, 1, self._dx)):
+                    rr, cc = r + dr, c + dc
+                    if 0 <= rr < rows and 0 <= cc < cols and free[rr, cc]:
+                        out.append((rr * cols + cc, cost))
+                neighbours.append(tuple(out))
+        self._neighbours = tuple(neighbours)
+
+    @cached_property
+    def components(self) -> np.ndarray:
+        """Component label per cell (0 = blocked), so unreachable goals are known at once."""
+        from scipy import ndimage
+
+        labels, _ = ndimage.label(~self.maze.blocked)  # 4-connectivity by default
+        return labels
+
+    def cell_path(self, start: Cell, goal: Cell) -> list[Cell]:
+        """Optimal list of cells from ``start`` to ``goal`` (both free), inclusive."""
+        maze = self.maze
+        for name, cell in (("start", start), ("goal", goal)):
+            if not maze.is_free(cell):
+                raise Unreachable(f"{name} cell {cell} is blocked")
+        if self.components[start] != self.components[goal]:
+            raise Unreachable(f"no path from cell {start} to cell {goal}: they lie in different parts of the maze")
+        cols, dx, dz = self._cols, self._dx, self._dz
+        s, g = start[0] * cols + start[1], goal[0] * cols + goal[1]
+        gr, gc = goal
+
+        def h(i: int) -> float:
+            return abs(i // cols - gr) * dz + abs(i % cols - gc) * dx
+
+        best = {s: 0.0}
+        parent = {s: -1}
+        # (f, tie-breaker: lower h first, then a counter for a deterministic order, cell)
+        heap = [(h(s), h(s), 0, s)]
+        counter = 0
+        neighbours = self._neighbours
+        while heap:
+            _, _, _, i = heapq.heappop(heap)
+            if i == g:
+                break
+            gi = best[i]
+            for j, cost in neighbours[i]:
+                gj = gi + cost
+                if gj < best.get(j, float("inf")) - 1e-9:
+                    best[j] = gj
+                    parent[j] = i
+                    counter += 1
+                    hj = h(j)
+                    heapq.heappush(heap, (gj + hj, hj, counter, j))
+        else:  # pragma: no cover - excluded by the component check
+            raise Unreachable(f"no path from cell {start} to cell {goal}")
+        path = []
+        i = g
+        while i != -1:
+            path.append((i // cols, i % cols))
+            i = parent[i]
+        path.reverse()
+        return path
+
+    def path(self, start: tuple[float, float], goal: tuple[float, float]) -> list[tuple[float, float]]:
+        """Waypoints (cell centres, world x, z) from the cell of ``start`` to the cell of ``goal``.
+
+        A point in a blocked cell (or outside the town) is first moved to the nearest free cell,
+        as the agent's position or a search point near a wall may be.
+        """
+        a = self.maze.nearest_free(*start)
+        b = self.maze.nearest_free(*goal)
+        return [self.maze.centre(c) for c in self.cell_path(a, b)]
+
+    def distance(self, start: tuple[float, float], goal: tuple[float, float]) -> float:
+        """Walking distance in blocks along the optimal cell path (centre to centre)."""
+        pts = self.path(start, goal)
+        return float(sum(abs(x1 - x0) + abs(z1 - z0) for (x0, z0), (x1, z1) in zip(pts, pts[1:])))

@@ -1,0 +1,75 @@
+"""The item and block types Malmo 0.37 accepts, read from its own schema (``Types.xsd``).
+
+Malmo's convention is the environment variable ``MALMO_XSD_PATH`` pointing at its
+``Schemas`` folder. The ``ItemType`` and ``BlockType`` enumerations there are the authority
+(the ``MinecraftItems.txt``/``MinecraftBlocks.txt`` lists beside them are older and lack 1.9+
+types such as ``dark_oak_boat``).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from harness import PROJECT_ROOT
+from harness.world.files import DataError
+from harness.world.items import ItemTable
+
+_XS = "{http://www.w3.org/2001/XMLSchema}"
+
+
+def schema_dir(explicit: str | os.PathLike[str] | None = None) -> Path:
+    """Malmo's Schemas folder: ``explicit``, else ``MALMO_XSD_PATH``, else ``../shared/malmo/Schemas``."""
+    candidates = [explicit, os.environ.get("MALMO_XSD_PATH"), PROJECT_ROOT.parent / "shared" / "malmo" / "Schemas"]
+    for c in candidates:
+        if c and (Path(c) / "Mission.xsd").is_file():
+            return Path(c).resolve()
+    tried = ", ".join(str(c) for c in candidates if c)
+    raise DataError(f"Malmo's schemas (Mission.xsd) not found; set MALMO_XSD_PATH to Malmo's Schemas folder "
+                    f"(tried: {tried})")
+
+
+@lru_cache(maxsize=8)
+def _enumerations(types_xsd: Path) -> dict[str, tuple[str, ...]]:
+    from lxml import etree
+
+    tree = etree.parse(str(types_xsd))
+    out = {}
+    for st in tree.iter(f"{_XS}simpleType"):
+        values = [e.get("value") for e in st.iter(f"{_XS}enumeration")]
+        if values:
+            out[st.get("name")] = tuple(values)
+    return out
+
+
+def enumeration(name: str, directory: Path | None = None) -> tuple[str, ...]:
+    """One ``xs:simpleType`` enumeration of Types.xsd (``ItemType``, ``BlockType``, ``Colour``...)."""
+    values = _enumerations(schema_dir(directory) / "Types.xsd").get(name)
+    if values is None:
+        raise DataError(f"{schema_dir(directory) / 'Types.xsd'}: no enumeration named {name}")
+    return values
+
+
+@dataclass(frozen=True)
+class Rejected:
+    name: str
+    malmo_type: str
+    reason: str
+
+
+def rejected_types(items: ItemTable, directory: Path | None = None) -> list[Rejected]:
+    """Items whose Malmo type the schema would refuse in the draw element the table asks for.
+
+    ``DrawBlock`` takes a ``BlockType``; ``DrawItem`` takes ``BlockOrItem`` (either enumeration).
+    """
+    blocks = set(enumeration("BlockType", directory))
+    either = blocks | set(enumeration("ItemType", directory))
+    out = []
+    for it in items.items_in_order:
+        if it.draw == "block" and it.malmo_type not in blocks:
+            out.append(Rejected(it.name, it.malmo_type, "not a BlockType (DrawBlock)"))
+        elif it.draw == "item" and it.malmo_type not in either:
+            out.append(Rejected(it.name, it.malmo_type, "neither ItemType nor BlockType (DrawItem)"))
+    return out

@@ -1,0 +1,101 @@
+"""The town map: 18 labelled locations (``map.xlsx``) and the three map complexities.
+
+A map of complexity low, medium or high holds the locations of sets 0, 0-1 or 0-2 (6, 12 or
+18 locations). The last row of map.xlsx (``loc == "map"``) is the whole extent of the town.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from harness.world.files import DataError, data_file, header_rows
+
+MAP_SETS = {"low": 0, "medium": 1, "high": 2}
+_COLUMNS = ("set", "loc", "xmin", "xmax", "zmin", "zmax", "xent", "zent", "xmid", "zmid")
+
+
+@dataclass(frozen=True)
+class Rect:
+    xmin: float
+    xmax: float
+    zmin: float
+    zmax: float
+
+    def contains(self, x: float, z: float, margin: float = 0.0) -> bool:
+        return (self.xmin - margin <= x <= self.xmax + margin
+                and self.zmin - margin <= z <= self.zmax + margin)
+
+
+@dataclass(frozen=True)
+class Location:
+    """One labelled location: its rectangle, entrance and middle (world x, z)."""
+    name: str
+    set: int
+    rect: Rect
+    entrance: tuple[float, float]
+    middle: tuple[float, float]
+
+    def search_points(self, edge_offset: float = 5.0) -> tuple[tuple[str, tuple[float, float]], ...]:
+        """The authors' search pattern: entrance, middle, then near the N, E, S and W edges."""
+        r, (xm, zm) = self.rect, self.middle
+        return (("entrance", self.entrance), ("middle", self.middle),
+                ("north", (xm, r.zmin + edge_offset)), ("east", (r.xmax - edge_offset, zm)),
+                ("south", (xm, r.zmax - edge_offset)), ("west", (r.xmin + edge_offset, zm)))
+
+
+@dataclass(frozen=True)
+class Town:
+    all_locations: tuple[Location, ...]
+    extent: Rect
+
+    def locations(self, map_name: str) -> tuple[Location, ...]:
+        """The locations of one map complexity, in map.xlsx order."""
+        if map_name not in MAP_SETS:
+            raise ValueError(f"map {map_name!r} is not one of {', '.join(MAP_SETS)}")
+        top = MAP_SETS[map_name]
+        return tuple(loc for loc in self.all_locations if loc.set <= top)
+
+    def location(self, name: str) -> Location:
+        for loc in self.all_locations:
+            if loc.name == name:
+                return loc
+        raise KeyError(f"no location named {name!r}; known: {', '.join(l.name for l in self.all_locations)}")
+
+    def location_at(self, x: float, z: float, map_name: str, margin: float = 3.0) -> Location | None:
+        """The location whose rectangle, grown by ``margin``, holds (x, z); the last one in
+        map.xlsx order wins where grown rectangles overlap (as the authors' loop did)."""
+        found = None
+        for loc in self.locations(map_name):
+            if loc.rect.contains(x, z, margin):
+                found = loc
+        return found
+
+
+def _number(row: dict, key: str, where: str) -> float:
+    value = row[key]
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise DataError(f"{where}: column {key} holds {value!r}, not a number")
+    return float(value)
+
+
+def load_town(clt_dir: Path, verify: bool = True) -> Town:
+    """Read map.xlsx (formula cells are read as their cached values)."""
+    path = data_file(Path(clt_dir), "map.xlsx", verify)
+    locations, extent = [], None
+    for i, row in enumerate(header_rows(path, _COLUMNS)):
+        name = row["loc"]
+        if name is None:
+            continue
+        where = f"{path}: row {i + 2} ({name})"
+        rect = Rect(*(_number(row, k, where) for k in ("xmin", "xmax", "zmin", "zmax")))
+        if name == "map":
+            extent = rect
+            continue
+        locations.append(Location(
+            name=str(name), set=int(_number(row, "set", where)), rect=rect,
+            entrance=(_number(row, "xent", where), _number(row, "zent", where)),
+            middle=(_number(row, "xmid", where), _number(row, "zmid", where))))
+    if extent is None:
+        raise DataError(f"{path}: no 'map' row giving the town's extent")
+    return Town(tuple(locations), extent)

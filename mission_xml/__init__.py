@@ -1,0 +1,1 @@
+"""Malmo 0.37 mission XML for the town map (issue [B])."""

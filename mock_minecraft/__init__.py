@@ -1,0 +1,1 @@
+"""A drop-in MalmoEnv server that builds its world from mission XML (issue [C])."""

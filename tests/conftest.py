@@ -1,0 +1,36 @@
+"""Shared fixtures: the authors' data directory and Malmo's schemas, read from ../shared
+(or from CLT_DATA / MALMO_XSD_PATH, which `make test` and `.ci/run` set)."""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+
+from harness import PROJECT_ROOT
+
+SHARED = PROJECT_ROOT.parent / "shared"
+os.environ.setdefault("CLT_DATA", str(SHARED / "clt-planning"))
+os.environ.setdefault("MALMO_XSD_PATH", str(SHARED / "malmo" / "Schemas"))
+
+
+@pytest.fixture(scope="session")
+def clt_dir() -> Path:
+    return Path(os.environ["CLT_DATA"])
+
+
+@pytest.fixture(scope="session")
+def world(clt_dir):
+    from harness.world import load_world
+
+    return load_world(clt_dir)
+
+
+@pytest.fixture()
+def clt_copy(clt_dir, tmp_path) -> Path:
+    """A private copy of the data directory that a test may damage."""
+    dest = tmp_path / "clt"
+    shutil.copytree(clt_dir, dest)
+    return dest

@@ -1,0 +1,48 @@
+"""The command line, run as a user runs it: a subprocess of ``python -m harness``."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+
+from harness import PROJECT_ROOT
+
+
+def clt(*args, env_extra=None):
+    import os
+
+    env = dict(os.environ, **(env_extra or {}))
+    return subprocess.run([sys.executable, "-m", "harness", *args], capture_output=True, text=True,
+                          cwd=PROJECT_ROOT, env=env, timeout=120)
+
+
+def test_help_lists_commands():
+    out = clt("--help")
+    assert out.returncode == 0 and "data" in out.stdout
+
+
+def test_data_check_passes_on_the_authors_files(clt_dir):
+    out = clt("data", "check", str(clt_dir))
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "items: 746 (413 DrawItem, 333 DrawBlock)" in out.stdout
+    assert "locations: low 6, medium 12, high 18" in out.stdout
+    assert "1369 free" in out.stdout
+    assert "Malmo 0.37 would reject 1: end crystal" in out.stdout
+    assert out.stdout.count(" ok\n") == 4
+
+
+def test_data_check_fails_on_a_corrupted_copy(clt_copy):
+    with open(clt_copy / "conceptnet.xlsx", "ab") as fh:
+        fh.write(b"\0")
+    out = clt("data", "check", str(clt_copy))
+    assert out.returncode == 1
+    assert "conceptnet.xlsx" in out.stdout and "MISMATCH" in out.stdout
+
+
+def test_config_errors_are_one_line_and_exit_2(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("grid:\n  maps: [huge]\n")
+    out = clt("data", "check", "--config", str(bad))
+    assert out.returncode == 2
+    assert out.stderr.strip() == f"clt: error: {bad}: grid.maps[0]: 'huge' is not one of low, medium, high"

@@ -1,0 +1,91 @@
+"""Config files load into frozen dataclasses; every mistake names file, key path and value."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import pytest
+
+from harness import PROJECT_ROOT
+from harness.config import PAPER_TASKS, ConfigError, check_tasks, config_from_mapping, load_config
+
+
+def write(tmp_path: Path, text: str) -> Path:
+    p = tmp_path / "exp.yaml"
+    p.write_text(text)
+    return p
+
+
+def test_shipped_configs_load():
+    paper = load_config(PROJECT_ROOT / "configs" / "paper.yaml")
+    assert paper.grid.tasks == PAPER_TASKS and len(paper.grid.tasks) == 10
+    assert paper.grid.maps == ("low", "medium", "high")
+    assert paper.grid.construals == ("none", "direct", "similarity", "clustering")
+    assert paper.grid.seeds == tuple(range(10))
+    assert paper.trial.max_plans == 20
+    assert paper.construal.similarity_thresholds == (0.0, 0.8, 1.0)
+    assert paper.construal.direct_hops == (0, 1, 2)
+    demo = load_config(PROJECT_ROOT / "configs" / "demo.yaml")
+    n_demo = len(demo.grid.tasks) * len(demo.grid.maps) * len(demo.grid.construals) * len(demo.grid.seeds)
+    assert n_demo < 40
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        demo.grid.maps = ("high",)
+
+
+def test_shipped_tasks_are_items(world):
+    for name in ("paper.yaml", "demo.yaml"):
+        check_tasks(load_config(PROJECT_ROOT / "configs" / name), list(world.items))
+
+
+@pytest.mark.parametrize("text, message", [
+    ("grid:\n  maps: [low, medium, huge]\n", r"exp\.yaml: grid\.maps\[2\]: 'huge' is not one of low, medium, high"),
+    ("grid:\n  seeds: [1, two]\n", r"exp\.yaml: grid\.seeds\[1\]: 'two' should be an integer"),
+    ("trial:\n  max_plans: 0\n", r"exp\.yaml: trial\.max_plans: 0 is below the minimum 1"),
+    ("trial:\n  max_plan: 3\n", r"exp\.yaml: trial\.max_plan: unknown key \(did you mean 'max_plans'\?\)"),
+    ("colour: red\n", r"exp\.yaml: colour: unknown key"),
+    ("trial: 5\n", r"exp\.yaml: trial: 5 should be a mapping"),
+    ("construal:\n  similarity_thresholds: 0.8\n", r"construal\.similarity_thresholds: 0\.8 should be a list"),
+    ("agent:\n  motion: fly\n", r"agent\.motion: 'fly' is not one of continuous, teleport"),
+    ("grid:\n  seeds: []\n", r"grid\.seeds: must not be empty"),
+    ("mission:\n  ms_per_tick: true\n", r"mission\.ms_per_tick: True should be an integer"),
+    ("backend:\n  kind: mock\n  read_timeout_s: -1\n", r"backend\.read_timeout_s: -1\.0 must be greater than 0"),
+    ("grid: [1, 2\n", r"exp\.yaml: not valid YAML \(line 2"),
+])
+def test_errors_name_file_key_and_value(tmp_path, text, message):
+    with pytest.raises(ConfigError, match=message):
+        load_config(write(tmp_path, text))
+
+
+def test_missing_file():
+    with pytest.raises(ConfigError, match="nope.yaml: no such config file"):
+        load_config("nope.yaml")
+
+
+def test_unknown_task_suggests_the_nearest(world):
+    cfg = config_from_mapping({"grid": {"tasks": ["cake", "jungle fence gat"]}}, source="x.yaml")
+    with pytest.raises(ConfigError, match=r"x\.yaml: grid\.tasks\[1\]: 'jungle fence gat' .*'jungle fence gate'"):
+        check_tasks(cfg, list(world.items))
+
+
+def test_relative_paths_resolve_against_the_config_file(tmp_path, monkeypatch):
+    monkeypatch.delenv("CLT_DATA", raising=False)
+    sub = tmp_path / "configs"
+    sub.mkdir()
+    p = sub / "c.yaml"
+    p.write_text("data:\n  clt_dir: ../data\nexperiment:\n  out: ../out\n")
+    cfg = load_config(p)
+    assert cfg.clt_dir == (tmp_path / "data").resolve()
+    assert cfg.experiment.out == (tmp_path / "out").resolve()
+
+
+def test_clt_data_environment_overrides(tmp_path, monkeypatch):
+    monkeypatch.setenv("CLT_DATA", str(tmp_path))
+    cfg = config_from_mapping({"data": {"clt_dir": "/elsewhere"}})
+    assert cfg.clt_dir == tmp_path.resolve()
+
+
+def test_defaults_are_the_papers():
+    cfg = config_from_mapping({})
+    assert cfg.trial.max_plans == 20 and cfg.agent.search_seconds == 60.0
+    assert cfg.mission.time_limit_ms == 600_000
