@@ -1,0 +1,108 @@
+"""One plan run: one Malmo mission in which the agent visits a plan's locations and searches them.
+
+As the authors did, every plan run is its own mission, with the agent placed where the previous
+run's search ended. The locations are visited in the configured route order; the run fails at the
+first location where an item is not found. Afterwards the agent walks to the nearest exit marker,
+which ends the mission (``AgentQuitFromReachingPosition``). Everything seen on the way counts.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+from harness.agent.body import Body, MissionOver
+from harness.agent.navigation import Navigator, Point
+from harness.agent.route import listed_route, shortest_route
+from harness.agent.search import SearchResult, search_location
+from harness.agent.sightings import SightingLog
+from harness.malmo.client import MalmoEnvClient
+from harness.world import World
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class PlanVisit:
+    """Go to ``location`` and look for ``items`` there."""
+    location: str
+    items: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class PlanRunResult:
+    success: bool
+    route: tuple[str, ...]
+    searches: tuple[SearchResult, ...]
+    sightings: tuple[tuple[str, str], ...]         # every (item, location) seen in this run
+    failed_searches: tuple[tuple[str, str], ...]   # (item, location) looked for and not seen
+    start: Point
+    end: Point                                     # where the search ended: the next run starts here
+    end_reason: str                                # exited | time_up | quit
+    ticks: int                                     # game ticks of the mission
+    distance_cm: int                               # Minecraft's DistanceTravelled over the mission
+    path_blocks: float                             # length of the observed path (counts teleports)
+    steps: int
+    wall_s: float
+    server_s: float                                # of wall_s, waiting on the MalmoEnv server
+
+    def found(self) -> dict[str, bool]:
+        return {item: item in s.found for s in self.searches for item in s.found + s.not_found}
+
+
+def order_route(plan: Sequence[PlanVisit], here: Point, world: World, nav: Navigator, mode: str) -> list[str]:
+    names = [v.location for v in plan if v.items]
+    entrances = {loc.name: loc.entrance for loc in world.town.all_locations}
+    if mode == "listed":
+        return listed_route(names, entrances, here)
+    if mode == "shortest":
+        return shortest_route(names, here, entrances, nav.route_distance)
+    raise ValueError(f"route {mode!r} is not one of listed, shortest")
+
+
+def run_plan(client: MalmoEnvClient, world: World, nav: Navigator, *, map_name: str,
+             plan: Sequence[PlanVisit], start: Point, mission_for: Callable[[Point], str],
+             route_mode: str = "listed", search_ticks: int = 1200) -> PlanRunResult:
+    """Run ``plan`` in a new mission built by ``mission_for(agent_position)``."""
+    t0 = time.perf_counter()
+    wait0 = client.wait_seconds
+    start = nav.safe_point(*start)
+    sightings = SightingLog(world.items, world.town, map_name)
+    body = Body(client, client.start_mission(mission_for(start)), sightings)
+    visits = {v.location: v.items for v in plan}
+    searches: list[SearchResult] = []
+    order: list[str] = []
+    end_reason = "quit"
+    end = start
+    phase = "search"
+    try:
+        body.wait_for_position()
+        order = order_route(plan, body.position, world, nav, route_mode)
+        for name in order:
+            result = search_location(nav, body, sightings, world.town.location(name), visits[name], search_ticks)
+            searches.append(result)
+            log.debug("searched %s: found %s, not found %s (%s)", name, result.found, result.not_found,
+                      result.reason)
+            if not result.success:
+                break
+        end = body.position
+        phase = "exit"
+        ex, ez, _tol = nav.nearest_exit(*end)
+        nav.walk_to(body, (ex, ez), avoid_exits=False)
+    except MissionOver:
+        # Reaching the exit ends the mission on purpose; during the search only the time limit does.
+        end_reason = "exited" if phase == "exit" else "time_up"
+        if phase == "search" and body.obs.has_position:
+            end = body.position
+    finally:
+        if not client.done:
+            client.quit_mission()
+    complete = len(searches) == len(order) and all(s.success for s in searches)
+    failed = tuple((item, s.location) for s in searches for item in s.not_found)
+    return PlanRunResult(
+        success=complete, route=tuple(order), searches=tuple(searches), sightings=sightings.pairs(),
+        failed_searches=failed, start=start, end=end, end_reason=end_reason, ticks=body.stats.ticks,
+        distance_cm=body.stats.distance_cm, path_blocks=round(body.stats.path_blocks, 3),
+        steps=body.stats.steps, wall_s=time.perf_counter() - t0, server_s=client.wait_seconds - wait0)

@@ -1,0 +1,53 @@
+"""Wiring the agent's parts from a config: navigator settings, missions, the MalmoEnv client.
+
+Kept apart from the parts themselves so each of them stays a plain object with plain inputs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from harness.agent.controller import ControlGains
+from harness.agent.navigation import NavigationSettings, Navigator, Point
+from harness.config import Config
+from harness.malmo.backends import Address
+from harness.malmo.client import MalmoEnvClient
+from harness.world import World
+
+
+def navigation_settings(cfg: Config) -> NavigationSettings:
+    import mission_xml
+
+    return NavigationSettings(
+        motion=cfg.agent.motion, waypoint_tolerance=cfg.agent.waypoint_tolerance,
+        leg_ticks=search_ticks(cfg), ground_y=float(mission_xml.GROUND_Y),
+        gains=ControlGains(turn_speed_degs=480.0))
+
+
+def search_ticks(cfg: Config) -> int:
+    """The per-location (and per-leg) search budget in game ticks."""
+    return int(round(cfg.agent.search_seconds * 20))
+
+
+def navigator(world: World, cfg: Config) -> Navigator:
+    import mission_xml
+
+    exits = [(x, z, tol) for x, _y, z, tol in mission_xml.exit_markers()]
+    return Navigator(world, exits, navigation_settings(cfg))
+
+
+def mission_factory(world: World, cfg: Config, *, map_name: str, seed: int,
+                    summary: str = "") -> Callable[[Point], str]:
+    """``agent_at -> mission XML`` for one trial's world (same map, same seed: same items)."""
+    import mission_xml
+
+    def build(agent_at: Point) -> str:
+        return mission_xml.build_mission(world, cfg.mission, map_name=map_name, seed=seed,
+                                         agent_at=agent_at, summary=summary)
+
+    return build
+
+
+def client_for(address: Address, cfg: Config) -> MalmoEnvClient:
+    return MalmoEnvClient(address.host, address.port, connect_timeout=cfg.backend.connect_timeout_s,
+                          read_timeout=cfg.backend.read_timeout_s)

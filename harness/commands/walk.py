@@ -1,0 +1,84 @@
+"""``clt walk``: walk to one location in a real mission and print the controller's trace."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("walk", help="walk to a location's entrance and print the trace (controller at work)")
+    p.add_argument("--config", type=Path, required=True)
+    p.add_argument("--map", required=True, choices=("low", "medium", "high"))
+    p.add_argument("--to", required=True, metavar="LOCATION", help="location name, e.g. 'gas station'")
+    p.add_argument("--from", dest="start", metavar="X,Z", help="start position (default: the seed's start)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--backend", choices=("mock", "malmo"), help="override backend.kind")
+    p.add_argument("--motion", choices=("continuous", "teleport"), help="override agent.motion")
+    p.add_argument("--png", type=Path, help="write a top-down picture of the path over the maze")
+    p.add_argument("--every", type=int, default=1, metavar="N", help="print every Nth step of the trace")
+    p.set_defaults(func=run)
+
+
+def parse_point(text: str, flag: str) -> tuple[float, float]:
+    try:
+        x, z = (float(v) for v in text.split(","))
+    except ValueError:
+        raise SystemExit(f"clt walk: error: {flag} {text!r} is not X,Z") from None
+    return (x, z)
+
+
+def run(args: argparse.Namespace) -> int:
+    import mission_xml
+    from harness.agent.body import Body, MissionOver
+    from harness.agent.session import client_for, mission_factory, navigator
+    from harness.config import load_config, with_overrides
+    from harness.malmo.backends import services
+    from harness.world import load_world
+
+    cfg = load_config(args.config)
+    if args.backend:
+        cfg = with_overrides(cfg, backend={"kind": args.backend})
+    if args.motion:
+        cfg = with_overrides(cfg, agent={"motion": args.motion})
+    world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
+    try:
+        location = world.town.location(args.to)
+    except KeyError as exc:
+        raise SystemExit(f"clt walk: error: --to: {exc.args[0]}") from None
+    nav = navigator(world, cfg)
+    start = parse_point(args.start, "--from") if args.start else mission_xml.agent_start(world, args.seed)
+    start = nav.safe_point(*start)
+    build = mission_factory(world, cfg, map_name=args.map, seed=args.seed, summary=f"clt walk to {location.name}")
+
+    with services(cfg.backend, 1) as (address,):
+        client = client_for(address, cfg)
+        with client:
+            body = Body(client, client.start_mission(build(start)), keep_trace=True)
+            try:
+                body.wait_for_position()
+                leg = nav.walk_to(body, location.entrance)
+                outcome = leg.outcome
+            except MissionOver:
+                outcome = "mission over"
+    trace = body.trace or []
+    print(f"walk from ({start[0]:.2f}, {start[1]:.2f}) to {location.name} entrance {location.entrance} "
+          f"on {address} ({cfg.backend.kind}, {cfg.agent.motion})")
+    print(f"{'tick':>6} {'x':>8} {'z':>8} {'yaw':>8}  commands")
+    for i, (tick, x, z, yaw, cmds) in enumerate(trace):
+        if i % max(1, args.every) == 0 and x is not None:
+            print(f"{tick:6d} {x:8.2f} {z:8.2f} {yaw:8.1f}  {'; '.join(cmds)}")
+    final = body.obs
+    dist = ((final.x - location.entrance[0]) ** 2 + (final.z - location.entrance[1]) ** 2) ** 0.5
+    print(f"outcome: {outcome}; {body.stats.ticks} ticks ({body.stats.ticks / 20:.1f} s game time), "
+          f"{body.stats.steps} steps, DistanceTravelled {body.stats.distance_cm} cm, "
+          f"path {body.stats.path_blocks:.1f} blocks, {dist:.2f} blocks from the entrance, "
+          f"{body.stats.wall_s:.2f} s wall")
+    if args.png:
+        from harness.report.path_plot import plot_path
+
+        waypoints = nav.waypoints(start, location.entrance)
+        plot_path(world, [(x, z) for _, x, z, _, _ in trace if x is not None], waypoints, args.png,
+                  title=f"walk to {location.name} ({cfg.agent.motion})", map_name=args.map)
+        print(f"wrote {args.png}")
+    return 0 if outcome == "reached" else 1

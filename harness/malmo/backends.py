@@ -1,0 +1,148 @@
+"""Where the MalmoEnv services come from: running Malmo clients, or mock servers we start.
+
+Both backends give a list of ``host:port`` addresses inside a ``with`` block. The mock backend
+starts ``python -m mock_minecraft --port 0`` as a subprocess per address, reads the port it
+announces (``listening on HOST:PORT``), waits until it answers, and stops it when the block ends —
+or, if the harness dies first, when the interpreter exits (an ``atexit`` hook), so no mock outlives
+the harness.
+"""
+
+from __future__ import annotations
+
+import atexit
+import logging
+import os
+import re
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
+
+from harness.config import BackendConfig
+
+log = logging.getLogger(__name__)
+_LISTENING = re.compile(r"listening on ([\w.\-]+|\[[0-9a-fA-F:]+\]):(\d+)")
+_LIVE: set[subprocess.Popen] = set()
+
+
+@dataclass(frozen=True)
+class Address:
+    host: str
+    port: int
+
+    def __str__(self) -> str:
+        return f"{self.host}:{self.port}"
+
+
+def parse_address(text: str) -> Address:
+    host, sep, port = text.rpartition(":")
+    if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
+        raise ValueError(f"{text!r} is not host:port")
+    return Address(host, int(port))
+
+
+def wait_until_answering(address: Address, timeout: float = 10.0) -> None:
+    """Block until a MalmoEnv service at ``address`` answers a ``<Status/>``."""
+    from harness.malmo.protocol import Connection, ProtocolError
+
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            conn = Connection(address.host, address.port, 2.0, 5.0)
+            try:
+                conn.status()
+                return
+            finally:
+                conn.close()
+        except ProtocolError:
+            if time.monotonic() > deadline:
+                raise
+            time.sleep(0.1)
+
+
+class MockServer:
+    """One ``mock_minecraft`` process on 127.0.0.1."""
+
+    def __init__(self, ticks_per_step: int = 1, lag_ticks: int = 0, startup_timeout: float = 30.0,
+                 extra_args: Sequence[str] = ()):
+        cmd = [sys.executable, "-m", "mock_minecraft", "--host", "127.0.0.1", "--port", "0",
+               "--ticks-per-step", str(ticks_per_step), "--lag", str(lag_ticks), *extra_args]
+        self.process = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                        stderr=subprocess.PIPE, text=True, bufsize=1,
+                                        env=dict(os.environ, PYTHONUNBUFFERED="1"))
+        _LIVE.add(self.process)
+        self.address = self._wait_for_address(startup_timeout)
+        wait_until_answering(self.address, startup_timeout)
+        log.info("mock_minecraft pid %d listening on %s", self.process.pid, self.address)
+
+    def _wait_for_address(self, timeout: float) -> Address:
+        found: list[Address] = []
+        ready = threading.Event()
+        stderr = self.process.stderr
+        assert stderr is not None
+
+        def pump() -> None:  # keep draining stderr so the mock never blocks on a full pipe
+            for line in stderr:
+                line = line.rstrip()
+                m = _LISTENING.search(line)
+                if m and not found:
+                    found.append(Address(m.group(1).strip("[]"), int(m.group(2))))
+                    ready.set()
+                log.debug("mock[%d] %s", self.process.pid, line)
+            ready.set()
+
+        threading.Thread(target=pump, name=f"mock-{self.process.pid}-stderr", daemon=True).start()
+        if not ready.wait(timeout) or not found:
+            code = self.process.poll()
+            self.stop()
+            raise RuntimeError(f"mock_minecraft did not announce its port within {timeout:g} s"
+                               + (f" (it exited with code {code})" if code is not None else ""))
+        return found[0]
+
+    def stop(self, timeout: float = 5.0) -> None:
+        proc = self.process
+        if proc.poll() is None:
+            proc.terminate()
+            try:
+                proc.wait(timeout)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait(timeout)
+        _LIVE.discard(proc)
+
+
+@atexit.register
+def _stop_leftovers() -> None:
+    for proc in list(_LIVE):
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait(5)
+
+
+@contextmanager
+def mock_servers(n: int, ticks_per_step: int = 1, lag_ticks: int = 0) -> Iterator[list[Address]]:
+    """Start ``n`` mock servers; stop them all when the block ends, whatever happens."""
+    servers: list[MockServer] = []
+    try:
+        for _ in range(n):
+            servers.append(MockServer(ticks_per_step, lag_ticks))
+        yield [s.address for s in servers]
+    finally:
+        for s in servers:
+            s.stop()
+
+
+@contextmanager
+def services(cfg: BackendConfig, n: int = 1) -> Iterator[list[Address]]:
+    """The MalmoEnv addresses for ``n`` parallel workers under the configured backend."""
+    if cfg.kind == "mock":
+        with mock_servers(n, cfg.ticks_per_step, cfg.lag_ticks) as addresses:
+            yield addresses
+        return
+    addresses = [parse_address(a) for a in cfg.malmo]
+    if n > len(addresses):
+        raise ValueError(f"{n} workers need {n} Malmo clients; backend.malmo lists {len(addresses)}")
+    yield addresses[:n]

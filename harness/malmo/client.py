@@ -1,0 +1,207 @@
+"""The harness's MalmoEnv client: missions on one MalmoEnv service (a real Malmo 0.37 client or
+``mock_minecraft``), with the same lifecycle as Malmo's own ``malmoenv`` package.
+
+- ``connect`` retries with exponential backoff (tenacity) and ends in one clear error when
+  nothing answers.
+- ``start_mission`` wraps the mission in a ``MissionInit``, sends it with a fresh token
+  (``expUid:0:reset:1``, ``reset`` counting missions, as the server refuses a token twice), waits
+  until the first frame arrives and returns the first observation.
+- ``step`` sends commands (one message, ``\\n``-separated) and returns the observation JSON that
+  came back, re-sending while the server says the command was not accepted (``sent`` 0), as
+  Malmo's client does.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+import uuid
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from lxml import etree
+from tenacity import RetryError, Retrying, retry_if_exception_type, stop_after_delay, wait_exponential
+
+from harness.malmo.observation import Observation, parse_observation
+from harness.malmo.protocol import MALMO_VERSION, Connection, ProtocolError
+
+log = logging.getLogger(__name__)
+NS = "http://ProjectMalmo.microsoft.com"
+_CONNECTION_FIELDS = ("ClientIPAddress", "ClientMissionControlPort", "ClientCommandsPort", "AgentIPAddress",
+                      "AgentMissionControlPort", "AgentVideoPort", "AgentDepthPort", "AgentLuminancePort",
+                      "AgentObservationsPort", "AgentRewardsPort", "AgentColourMapPort")
+
+
+class MalmoUnavailable(ConnectionError):
+    """No MalmoEnv service answers at the address."""
+
+
+class MissionError(RuntimeError):
+    """A mission could not be started or broke while running."""
+
+
+@dataclass(frozen=True)
+class StepResult:
+    observation: Observation   # the newest observation (the previous one again when none arrived)
+    fresh: bool                # False when the server had no new observation JSON for this step
+    done: bool
+    reward: float
+
+
+def mission_init_document(mission_xml: str, experiment_uid: str, role: int = 0) -> bytes:
+    """The ``MissionInit`` message Malmo's clients send: the mission, then its experiment fields."""
+    start = mission_xml.find("<Mission")
+    if start < 0:
+        raise MissionError("the mission XML has no <Mission> element")
+    mission = etree.fromstring(mission_xml[start:].encode("utf-8"))
+    root = etree.Element(f"{{{NS}}}MissionInit", nsmap={None: NS, "xsi": "http://www.w3.org/2001/XMLSchema-instance"},
+                         SchemaVersion="", PlatformVersion=MALMO_VERSION)
+    root.append(mission)
+    etree.SubElement(root, f"{{{NS}}}ExperimentUID").text = experiment_uid
+    etree.SubElement(root, f"{{{NS}}}ClientRole").text = str(role)
+    conn = etree.SubElement(root, f"{{{NS}}}ClientAgentConnection")
+    for name in _CONNECTION_FIELDS:
+        etree.SubElement(conn, f"{{{NS}}}{name}").text = "127.0.0.1" if name.endswith("IPAddress") else "0"
+    return etree.tostring(root)
+
+
+def _producer_names(mission_xml: str) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """(grid names, NearbyEntities range names) of a mission, to parse its observations by name."""
+    start = mission_xml.find("<Mission")
+    tree = etree.fromstring(mission_xml[start:].encode("utf-8"))
+    grids = tuple(g.get("name") for g in tree.iter(f"{{{NS}}}Grid"))
+    ranges = tuple(r.get("name") for r in tree.iter(f"{{{NS}}}Range"))
+    return grids, ranges
+
+
+class MalmoEnvClient:
+    """Missions, one after another, on one MalmoEnv service."""
+
+    def __init__(self, host: str, port: int, *, connect_timeout: float = 30.0, read_timeout: float = 60.0,
+                 start_timeout: float = 180.0):
+        self.host, self.port = host, port
+        self.connect_timeout, self.read_timeout, self.start_timeout = connect_timeout, read_timeout, start_timeout
+        self.experiment_uid = str(uuid.uuid4())
+        self.resets = 0
+        self.done = True
+        self.steps = 0
+        self.wait_seconds = 0.0   # wall time spent waiting on the server (for profiling)
+        self._conn: Connection | None = None
+        self._last = Observation()
+        self._names: tuple[tuple[str, ...], tuple[str, ...]] = ((), ())
+
+    @property
+    def address(self) -> str:
+        return f"{self.host}:{self.port}"
+
+    def connect(self) -> None:
+        if self._conn is not None:
+            return
+        try:
+            for attempt in Retrying(stop=stop_after_delay(self.connect_timeout),
+                                    wait=wait_exponential(multiplier=0.1, max=3.0),
+                                    retry=retry_if_exception_type(ProtocolError), reraise=False):
+                with attempt:
+                    self._conn = Connection(self.host, self.port, min(self.connect_timeout, 10.0), self.read_timeout)
+        except RetryError as exc:
+            last = exc.last_attempt.exception()
+            raise MalmoUnavailable(
+                f"no Malmo at {self.address} — start Minecraft with launchClient.sh -port {self.port} -env, "
+                f"or use --backend mock ({last})") from None
+        log.debug("connected to MalmoEnv at %s", self.address)
+
+    def _connection(self) -> Connection:
+        self.connect()
+        assert self._conn is not None
+        return self._conn
+
+    def start_mission(self, mission_xml: str) -> Observation:
+        """Start a mission and return its first observation (after the first frame arrived)."""
+        conn = self._connection()
+        if not self.done:
+            self.quit_mission()
+        self.resets += 1
+        token = f"{self.experiment_uid}:0:{self.resets}"
+        document = mission_init_document(mission_xml, self.experiment_uid)
+        self._names = _producer_names(mission_xml)
+        deadline = time.monotonic() + self.start_timeout
+        while True:
+            started, _turn_key = conn.mission_init(document, f"{token}:1")
+            if started:
+                break
+            if time.monotonic() > deadline:
+                raise MissionError(f"{self.address} refused to start the mission for {self.start_timeout:g} s "
+                                   "(started flag 0); the server log says why")
+            time.sleep(1.0)
+        self.done = False
+        while True:  # the world loads before the first frame (seconds on a real client)
+            frame, done = conn.peek()
+            if frame or done:
+                break
+            if time.monotonic() > deadline:
+                raise MissionError(f"{self.address}: no first frame within {self.start_timeout:g} s")
+            time.sleep(0.1)
+        self._last = Observation()
+        result = self.step(())
+        log.debug("mission %d started on %s", self.resets, self.address)
+        return result.observation
+
+    def step(self, commands: Sequence[str]) -> StepResult:
+        """Send commands for this step and return the observation that came back."""
+        if self.done:
+            return StepResult(self._last, False, True, 0.0)
+        conn = self._connection()
+        text = "\n".join(commands)
+        deadline = time.monotonic() + self.read_timeout
+        while True:
+            t0 = time.perf_counter()
+            reply = conn.step(text, option=2)
+            self.wait_seconds += time.perf_counter() - t0
+            self.steps += 1
+            if reply.sent or reply.done:
+                break
+            if time.monotonic() > deadline:
+                raise MissionError(f"{self.address}: the server accepted no command for {self.read_timeout:g} s")
+            time.sleep(0.05)
+        self.done = reply.done
+        fresh = bool(reply.info)
+        if fresh:
+            grids, ranges = self._names
+            self._last = parse_observation(reply.info, grids, ranges)
+        return StepResult(self._last, fresh, reply.done, reply.reward)
+
+    def quit_mission(self, timeout: float = 30.0) -> None:
+        """End the running mission (Malmo's ``<Quit/>`` until it reports done)."""
+        if self.done or self._conn is None:
+            self.done = True
+            return
+        deadline = time.monotonic() + timeout
+        while not self._conn.quit():
+            if time.monotonic() > deadline:
+                raise MissionError(f"{self.address}: the mission did not end within {timeout:g} s of <Quit/>")
+            # A real client ends the mission on its next tick; a stepped server needs a step for it.
+            if self._conn.step("", option=2).done:
+                break
+        self.done = True
+
+    def close(self) -> None:
+        """Quit any running mission, release the token and close the connection."""
+        if self._conn is None:
+            return
+        try:
+            if not self.done:
+                self.quit_mission()
+            self._conn.close_token(f"{self.experiment_uid}:0:{self.resets}")
+        except (ProtocolError, MissionError) as exc:
+            log.warning("closing %s: %s", self.address, exc)
+        finally:
+            self._conn.close()
+            self._conn = None
+            self.done = True
+
+    def __enter__(self) -> "MalmoEnvClient":
+        self.connect()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

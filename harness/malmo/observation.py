@@ -1,0 +1,109 @@
+"""Observation JSON (what Malmo's producers write each tick) as typed, immutable objects.
+
+Keys follow Malmo 0.37 exactly (``XPos``, ``DistanceTravelled``, a NearbyEntities list per range
+name, a Grid list per grid name, ``InventorySlot_<i>_item``...). Real Malmo's FullStats keys lag
+a tick or more and are absent until the server's first reply, so every field is optional and the
+agent checks :attr:`Observation.has_position` before trusting a position.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass, field
+from typing import Any
+
+_SLOT = re.compile(r"^InventorySlot_(\d+)_(item|size|colour|variant)$")
+
+
+@dataclass(frozen=True)
+class Entity:
+    name: str
+    x: float
+    y: float
+    z: float
+    quantity: int = 1
+    colour: str | None = None
+    variation: str | None = None
+    id: str = ""
+
+
+@dataclass(frozen=True)
+class Slot:
+    index: int
+    item: str
+    size: int
+    colour: str | None = None
+    variant: str | None = None
+
+
+@dataclass(frozen=True)
+class Observation:
+    x: float | None = None
+    y: float | None = None
+    z: float | None = None
+    yaw: float | None = None
+    pitch: float | None = None
+    name: str | None = None
+    distance_travelled: int | None = None   # cm walked (FullStats DistanceTravelled)
+    time_alive: int | None = None           # ticks
+    total_time: int | None = None           # world ticks (TotalTime)
+    entities: dict[str, tuple[Entity, ...]] = field(default_factory=dict)  # per NearbyEntities range
+    grids: dict[str, tuple[str, ...]] = field(default_factory=dict)        # per Grid name
+    inventory: tuple[Slot, ...] = ()
+    raw: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
+
+    @property
+    def has_position(self) -> bool:
+        return self.x is not None and self.z is not None and self.yaw is not None
+
+    def items_in(self, range_name: str) -> tuple[Entity, ...]:
+        """Entities of one NearbyEntities range other than the agent itself (Malmo lists it too)."""
+        return tuple(e for e in self.entities.get(range_name, ()) if e.name != self.name)
+
+    def held(self) -> tuple[Slot, ...]:
+        """Non-empty inventory slots."""
+        return tuple(s for s in self.inventory if s.item != "air" and s.size > 0)
+
+
+def _num(v: Any) -> float | None:
+    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
+
+
+def _int(v: Any) -> int | None:
+    return int(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
+
+
+def parse_observation(text: str, grid_names: tuple[str, ...] = (), range_names: tuple[str, ...] = ()) -> Observation:
+    """Parse one observation JSON string. Unknown lists are classified by shape: a list of objects
+    is a NearbyEntities range, a list of strings a Grid (names may also be given explicitly)."""
+    data = json.loads(text) if text else {}
+    if not isinstance(data, dict):
+        raise ValueError(f"observation JSON is a {type(data).__name__}, not an object")
+    entities: dict[str, tuple[Entity, ...]] = {}
+    grids: dict[str, tuple[str, ...]] = {}
+    slots: dict[int, dict[str, Any]] = {}
+    for key, value in data.items():
+        m = _SLOT.match(key)
+        if m:
+            slots.setdefault(int(m.group(1)), {})[m.group(2)] = value
+        elif isinstance(value, list) and key not in ("inventoriesAvailable", "inventory"):
+            if key in grid_names or (key not in range_names and all(isinstance(v, str) for v in value) and value):
+                grids[key] = tuple(str(v) for v in value)
+            elif key in range_names or all(isinstance(v, dict) for v in value):
+                entities[key] = tuple(
+                    Entity(name=str(e.get("name", "")), x=float(e.get("x", 0.0)), y=float(e.get("y", 0.0)),
+                           z=float(e.get("z", 0.0)), quantity=int(e.get("quantity", 1)),
+                           colour=e.get("colour"), variation=e.get("variation"), id=str(e.get("id", "")))
+                    for e in value if isinstance(e, dict))
+    inventory = tuple(
+        Slot(index=i, item=str(s.get("item", "air")), size=int(s.get("size", 0)),
+             colour=s.get("colour"), variant=s.get("variant"))
+        for i, s in sorted(slots.items()))
+    return Observation(
+        x=_num(data.get("XPos")), y=_num(data.get("YPos")), z=_num(data.get("ZPos")),
+        yaw=_num(data.get("Yaw")), pitch=_num(data.get("Pitch")),
+        name=data.get("Name") if isinstance(data.get("Name"), str) else None,
+        distance_travelled=_int(data.get("DistanceTravelled")), time_alive=_int(data.get("TimeAlive")),
+        total_time=_int(data.get("TotalTime")),
+        entities=entities, grids=grids, inventory=inventory, raw=data)

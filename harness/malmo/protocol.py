@@ -1,0 +1,139 @@
+"""The MalmoEnv wire protocol (Malmo 0.37), request by request, over one TCP connection.
+
+Every message is a 4-byte big-endian length and that many bytes. A connection opens with the
+hello ``<MalmoEnv0.37.0/>`` (no reply). Requests and their replies, as Malmo's
+``MalmoEnvServer.java`` writes them:
+
+- MissionInit XML, then the token ``expUid:role:reset:agentCount`` -> int started, turn key;
+- ``<Peek/>`` -> frame, 1-byte done;
+- ``<StepN>cmds</StepN >`` (+ turn key when N < 2) -> frame, ``!dbb`` reward/done/sent,
+  info JSON when N in {0, 2}, next turn key when N < 2;
+- ``<Quit/>``, ``<Close>tok</Close>``, ``<Init>tok</Init>``, ``<Exit>tok</Exit>``, ``<Find>tok</Find>``
+  -> int; ``<Status/>`` -> string.
+
+Each request is sent with a single ``sendall`` (length and body together) on a socket with
+``TCP_NODELAY``, so no message waits on Nagle's algorithm; every read has a timeout.
+"""
+
+from __future__ import annotations
+
+import socket
+import struct
+from dataclasses import dataclass
+
+MALMO_VERSION = "0.37.0"
+MAX_MESSAGE = 256 * 1024 * 1024  # a frame of a large VideoProducer fits; anything bigger is a broken peer
+
+
+class ProtocolError(ConnectionError):
+    """The peer broke the protocol, closed the connection or did not answer in time."""
+
+
+@dataclass(frozen=True)
+class StepReply:
+    frame: bytes
+    reward: float
+    done: bool
+    sent: bool
+    info: str        # the observation JSON ("" when none arrived since the last step)
+    turn_key: str
+
+
+class Connection:
+    """One MalmoEnv connection: framing and the request/reply pairs, nothing more."""
+
+    def __init__(self, host: str, port: int, connect_timeout: float, read_timeout: float):
+        self.address = f"{host}:{port}"
+        self.read_timeout = read_timeout
+        try:
+            self._sock = socket.create_connection((host, port), timeout=connect_timeout)
+        except OSError as exc:
+            raise ProtocolError(f"cannot connect to {self.address}: {exc.strerror or exc}") from exc
+        self._sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        self._sock.settimeout(read_timeout)
+        self._send(f"<MalmoEnv{MALMO_VERSION}/>".encode())
+
+    # -- framing -------------------------------------------------------------------------
+    def _send(self, *bodies: bytes) -> None:
+        payload = b"".join(struct.pack("!I", len(b)) + b for b in bodies)
+        try:
+            self._sock.sendall(payload)
+        except OSError as exc:
+            raise ProtocolError(f"{self.address}: send failed: {exc}") from exc
+
+    def _recv_exact(self, n: int) -> bytes:
+        buf = bytearray()
+        while len(buf) < n:
+            try:
+                chunk = self._sock.recv(n - len(buf))
+            except socket.timeout:
+                raise ProtocolError(f"{self.address}: no reply within {self.read_timeout:g} s") from None
+            except OSError as exc:
+                raise ProtocolError(f"{self.address}: receive failed: {exc}") from exc
+            if not chunk:
+                raise ProtocolError(f"{self.address}: connection closed by the server")
+            buf += chunk
+        return bytes(buf)
+
+    def _recv(self) -> bytes:
+        (length,) = struct.unpack("!I", self._recv_exact(4))
+        if length > MAX_MESSAGE:
+            raise ProtocolError(f"{self.address}: message of {length} bytes exceeds the {MAX_MESSAGE} limit")
+        return self._recv_exact(length) if length else b""
+
+    def _recv_int(self) -> int:
+        body = self._recv()
+        if len(body) != 4:
+            raise ProtocolError(f"{self.address}: expected a 4-byte int, got {len(body)} bytes")
+        return struct.unpack("!i", body)[0]
+
+    # -- requests ------------------------------------------------------------------------
+    def mission_init(self, mission_init_xml: bytes, token: str) -> tuple[bool, str]:
+        self._send(mission_init_xml, token.encode())
+        started = self._recv_int()
+        return started == 1, self._recv().decode("utf-8", "replace")
+
+    def peek(self) -> tuple[bytes, bool]:
+        self._send(b"<Peek/>")
+        frame = self._recv()
+        done = self._recv()
+        if len(done) != 1:
+            raise ProtocolError(f"{self.address}: Peek done flag has {len(done)} bytes, expected 1")
+        return frame, done != b"\x00"
+
+    def step(self, commands: str, option: int = 0, turn_key: str = "") -> StepReply:
+        if option not in (0, 1, 2, 3):
+            raise ValueError(f"step option {option} is not 0..3")
+        message = f"<Step{option}>{commands}</Step{option} >".encode()
+        with_turn_key, with_info = option < 2, option in (0, 2)
+        if with_turn_key:
+            self._send(message, turn_key.encode())
+        else:
+            self._send(message)
+        frame = self._recv()
+        status = self._recv()
+        if len(status) != 10:
+            raise ProtocolError(f"{self.address}: Step status has {len(status)} bytes, expected 10")
+        reward, done, sent = struct.unpack("!dbb", status)
+        info = self._recv().decode("utf-8", "replace") if with_info else ""
+        key = self._recv().decode("utf-8", "replace") if with_turn_key else ""
+        return StepReply(frame, reward, done == 1, sent == 1, info, key)
+
+    def quit(self) -> bool:
+        """Ask the mission to end; True when it already has (done)."""
+        self._send(b"<Quit/>")
+        return self._recv_int() == 1
+
+    def close_token(self, token: str) -> bool:
+        self._send(f"<Close>{token}</Close>".encode())
+        return self._recv_int() == 1
+
+    def status(self) -> str:
+        self._send(b"<Status/>")
+        return self._recv().decode("utf-8", "replace")
+
+    def close(self) -> None:
+        try:
+            self._sock.close()
+        except OSError:
+            pass
