@@ -1,0 +1,143 @@
+"""Where each item of truth.xlsx lies in a mission: a pure function of (map, seed, mode).
+
+``every_item`` (the default): every item a mission can draw (see :mod:`mission_xml.skips`) is
+drawn once, at its survey location for the map, in a block column inside the location's
+rectangle 3 blocks in from its edges. The columns come from a shuffle of the location's interior
+with ``random.Random`` keyed by (map, seed), so every plan run of a trial sees the same world:
+- blocks get columns of their own, standing on the ground (y = 4); a location with more blocks
+  than room (the low map's house gets 154 blocks and 273 items for 108 interior columns) stacks
+  the rest one high (y = 5: still inside the agent's ``block_obs``), so that items keep ground;
+- items lie on the ground (y = 4, where ``item_obs`` sees them from the ground) in columns
+  without a block, one per column while there is room, then several to a column;
+- the columns of the location's search points (middle, north, east, south, west) are the last a
+  block takes, so the agent can stand where its search leads it;
+- colour and variant come from the display name (``orange stained glass`` is drawn orange).
+
+``one_per_type``: the authors' scheme (:mod:`mission_xml.authors_placement`): one draw per
+distinct Malmo type, at the first row's survey location, at exactly their (x, z). Their y was 4
+for the very first item and block and 5 for all others (an artefact of how they built the
+string): here every draw stands on the ground instead, y = 4, and where their positions put two
+blocks in one column (their later block overwrote the earlier) the later one is stacked on top
+and items in that column lie on top of its blocks, so nothing drawn is lost.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Literal
+
+from harness.world import MAP_SETS, DataError, Item, Location, World
+from mission_xml.authors_placement import ColumnDraw, authors_draws
+from mission_xml.datafiles import whole_number
+from mission_xml.geometry import GROUND_Y, INTERIOR_MARGIN, TOP_VISIBLE_Y
+from mission_xml.skips import skipped_items
+
+PlacementMode = Literal["every_item", "one_per_type"]
+PLACEMENT_MODES: tuple[str, ...] = ("every_item", "one_per_type")
+
+Column = tuple[int, int]
+
+
+@dataclass(frozen=True)
+class Placed:
+    """One item as the mission draws it (``DrawItem`` for draw == "item", else ``DrawBlock``)."""
+    name: str                        # truth.xlsx display name
+    malmo_type: str
+    draw: Literal["item", "block"]
+    x: int
+    y: int
+    z: int
+    location: str                    # the survey location it was placed in
+    colour: str | None = None
+    variant: str | None = None
+
+
+@lru_cache(maxsize=64)
+def item_placements(world: World, map_name: str, seed: int,
+                    mode: PlacementMode = "every_item") -> tuple[Placed, ...]:
+    """Every drawn item's position: ``every_item`` in truth.xlsx order, ``one_per_type`` in the
+    authors' draw order."""
+    if map_name not in MAP_SETS:
+        raise ValueError(f"map {map_name!r} is not one of {', '.join(MAP_SETS)}")
+    if mode == "every_item":
+        draws = _every_item(world, map_name, seed)
+    elif mode == "one_per_type":
+        draws = authors_draws(world, map_name, seed)
+    else:
+        raise ValueError(f"placement {mode!r} is not one of {', '.join(PLACEMENT_MODES)}")
+    return settle(draws)
+
+
+def settle(draws: Sequence[ColumnDraw]) -> tuple[Placed, ...]:
+    """Give each draw its y: blocks stack from the ground in draw order; items lie on top of
+    the blocks of their column (on the ground where it has none)."""
+    blocks_in: dict[Column, int] = {}
+    block_y: list[int] = []
+    for item, _, x, z in draws:
+        if item.draw == "block":
+            block_y.append(GROUND_Y + blocks_in.get((x, z), 0))
+            blocks_in[(x, z)] = blocks_in.get((x, z), 0) + 1
+    next_block = iter(block_y)
+    out = []
+    for item, location, x, z in draws:
+        y = next(next_block) if item.draw == "block" else GROUND_Y + blocks_in.get((x, z), 0)
+        out.append(Placed(item.name, item.malmo_type, item.draw, x, y, z, location, item.colour, item.variant))
+    return tuple(out)
+
+
+def interior_columns(location: Location) -> list[Column]:
+    """The block columns 3 in from the rectangle's edges (bounds inclusive), row by row."""
+    r = location.rect
+    where = f"map.xlsx ({location.name})"
+    x0, x1 = whole_number(r.xmin, where) + INTERIOR_MARGIN, whole_number(r.xmax, where) - INTERIOR_MARGIN
+    z0, z1 = whole_number(r.zmin, where) + INTERIOR_MARGIN, whole_number(r.zmax, where) - INTERIOR_MARGIN
+    return [(x, z) for z in range(z0, z1 + 1) for x in range(x0, x1 + 1)]
+
+
+def _every_item(world: World, map_name: str, seed: int) -> list[ColumnDraw]:
+    rng = random.Random(f"every_item:{map_name}:{seed}")
+    map_set = MAP_SETS[map_name]
+    skipped = {s.name for s in skipped_items(world.items)}
+    at: dict[str, list[Item]] = {}
+    for it in world.items.items_in_order:
+        if it.name not in skipped:
+            at.setdefault(it.survey_location(map_set), []).append(it)
+    draws: list[ColumnDraw] = []
+    for location in world.town.locations(map_name):  # map.xlsx order: one stream for the map
+        draws += _spread(rng, location, at.get(location.name, []))
+    return sorted(draws, key=lambda d: d[0].index)
+
+
+def _spread(rng: random.Random, location: Location, items: list[Item]) -> list[ColumnDraw]:
+    """Columns for one location's items: blocks first take ground columns of their own."""
+    columns = interior_columns(location)
+    stand = {(math.floor(x), math.floor(z)) for _, (x, z) in location.search_points()}
+    open_ground = [c for c in columns if c not in stand]
+    search_points = [c for c in columns if c in stand]
+    rng.shuffle(open_ground)
+    rng.shuffle(search_points)
+    order = open_ground + search_points
+    blocks = [it for it in items if it.draw == "block"]
+    loose = [it for it in items if it.draw == "item"]
+    n_ground = _block_columns(len(blocks), len(loose), len(order), location.name)
+    draws = [(it, location.name, *order[i % n_ground]) for i, it in enumerate(blocks)]
+    item_columns = order[n_ground:]
+    draws += [(it, location.name, *item_columns[j % len(item_columns)]) for j, it in enumerate(loose)]
+    return draws
+
+
+def _block_columns(n_blocks: int, n_items: int, n_columns: int, where: str) -> int:
+    """How many ground columns the blocks take: all they need while the items still get one
+    each, else as few as stacking up to the highest visible y allows, leaving items at least one."""
+    layers = TOP_VISIBLE_Y - GROUND_Y + 1
+    n = min(n_blocks, max(math.ceil(n_blocks / layers), n_columns - n_items))
+    if n_items:
+        n = min(n, n_columns - 1)
+    if n * layers < n_blocks or (n_items and n_columns - n < 1):
+        raise DataError(f"{where}: {n_blocks} blocks and {n_items} items do not fit in its "
+                        f"{n_columns} interior columns")
+    return n

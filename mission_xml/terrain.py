@@ -1,0 +1,36 @@
+"""The authors' terrain edits on their saved town (``data/authors_terrain.yaml``), drawn in
+``mission.world: file`` missions on top of the user's copy of that map."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+from harness.world import DataError, World
+from mission_xml.datafiles import load_data
+from mission_xml.drawing import Cuboid
+
+TERRAIN_FILE = "authors_terrain.yaml"
+
+
+@lru_cache(maxsize=1)
+def _edits() -> tuple[tuple[Cuboid, str | None], ...]:
+    """(cuboid, location it needs on the map or None), in the authors' order."""
+    data, path = load_data(TERRAIN_FILE, ("edits",))
+    out = []
+    for i, entry in enumerate(data["edits"] or ()):
+        ok = isinstance(entry, list) and len(entry) in (7, 8) and all(
+            isinstance(v, int) and not isinstance(v, bool) for v in entry[1:7])
+        if not ok:
+            raise DataError(f"{path}: edits[{i}]: {entry!r} should be [block, xmin, xmax, ymin, ymax, zmin, zmax"
+                            f"(, location)]")
+        block, xmin, xmax, ymin, ymax, zmin, zmax = entry[:7]
+        if xmin > xmax or ymin > ymax or zmin > zmax:
+            raise DataError(f"{path}: edits[{i}]: a lower bound exceeds its upper bound")
+        out.append((Cuboid(str(block), xmin, ymin, zmin, xmax, ymax, zmax), entry[7] if len(entry) == 8 else None))
+    return tuple(out)
+
+
+def authors_terrain(world: World, map_name: str) -> tuple[Cuboid, ...]:
+    """The edits for one map: the location-bound ones only when the location is on it."""
+    on_map = {loc.name for loc in world.town.locations(map_name)}
+    return tuple(c for c, needs in _edits() if needs is None or needs in on_map)
