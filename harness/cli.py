@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from harness import __version__
 
 #: Subcommand modules, in the order ``clt --help`` lists them.
-COMMANDS = ("data",)
+COMMANDS = ("data", "mission")
 
 log = logging.getLogger("harness")
 
@@ -36,6 +36,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     from harness.config import ConfigError
     from harness.world import DataError
+    from mission_xml.validate import MissionInvalid
 
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -43,7 +44,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                         format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     try:
         return int(args.func(args) or 0)
-    except (ConfigError, DataError) as exc:
+    except (ConfigError, DataError, MissionInvalid) as exc:
         print(f"clt: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

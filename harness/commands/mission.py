@@ -1,0 +1,102 @@
+"""``clt mission ...``: write one plan run's Malmo mission XML, or validate any mission file."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import sys
+from pathlib import Path
+
+from harness.config import Config, ConfigError, check_tasks, load_config, with_overrides
+from harness.world import MAP_SETS
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("mission", help="write one Malmo mission XML (or validate one)",
+                       description="Write the mission XML of one plan run: the town, the items placed with the "
+                                   "trial's seed, the agent. With --validate, check any file against Mission.xsd.")
+    p.add_argument("--config", type=Path, help="experiment config (default: the built-in defaults)")
+    p.add_argument("--map", help="map complexity: low, medium or high")
+    p.add_argument("--task", help="the trial's task item (a truth.xlsx id_item), recorded in About/Summary")
+    p.add_argument("--seed", help="the trial seed (integer)")
+    p.add_argument("--plan", help="the plan run within the trial (integer, recorded in About/Summary)")
+    p.add_argument("--at", metavar="X,Z", help="agent start, snapped to a free maze cell (default: the trial's "
+                                                "first start for --seed; write --at=-5,700 for a negative x)")
+    p.add_argument("-o", "--output", type=Path, help="write here instead of stdout")
+    p.add_argument("--validate", type=Path, metavar="FILE", help="validate FILE against Mission.xsd and exit")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.validate:
+        return _validate(args.validate)
+    from harness.world import load_world
+    from mission_xml import build_mission, mission_summary
+
+    cfg = load_config(args.config) if args.config else Config()
+    map_name = _required(args.map, "--map")
+    if map_name not in MAP_SETS:
+        raise ConfigError(f"--map: {map_name!r} is not one of {', '.join(MAP_SETS)}")
+    seed = _integer(_required(args.seed, "--seed"), "--seed")
+    plan = None if args.plan is None else _integer(args.plan, "--plan")
+    task = _required(args.task, "--task")
+    agent_at = _point(args.at)
+    world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
+    check_tasks(dataclasses.replace(with_overrides(cfg, grid={"tasks": [task]}), source="--task"), list(world.items))
+    try:
+        xml = build_mission(world, cfg.mission, map_name=map_name, seed=seed, agent_at=agent_at,
+                            summary=mission_summary(task, map_name, seed, plan))
+    except ConfigError as exc:  # a mission.* value of the config
+        raise ConfigError(f"{cfg.source}: {exc}") from None
+    if args.output is None:
+        sys.stdout.write(xml)
+        return 0
+    try:
+        args.output.write_text(xml, encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError(f"-o: cannot write {str(args.output)!r}: {exc.strerror}") from None
+    print(f"wrote {args.output} ({len(xml.encode('utf-8'))} bytes)", file=sys.stderr)
+    return 0
+
+
+def _validate(path: Path) -> int:
+    from mission_xml import MissionInvalid, validate_mission
+
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise ConfigError(f"--validate: cannot read {str(path)!r}: {exc.strerror}") from None
+    try:
+        validate_mission(data)
+    except MissionInvalid as exc:
+        print(f"{path}: INVALID: {exc}")
+        return 1
+    print(f"{path}: valid Malmo mission (Mission.xsd)")
+    return 0
+
+
+def _required(value: str | None, flag: str) -> str:
+    if value is None:
+        raise ConfigError(f"{flag} is required to write a mission (or use --validate FILE)")
+    return value
+
+
+def _integer(text: str, flag: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise ConfigError(f"{flag}: {text!r} is not an integer") from None
+
+
+def _point(text: str | None) -> tuple[float, float] | None:
+    if text is None:
+        return None
+    parts = text.split(",")
+    try:
+        x, z = (float(p) for p in parts)
+    except ValueError:
+        raise ConfigError(f"--at: {text!r} should be X,Z (two numbers, e.g. 42.5,700)") from None
+    if not (math.isfinite(x) and math.isfinite(z)):
+        raise ConfigError(f"--at: {text!r} should be two finite numbers")
+    return (x, z)
