@@ -38,6 +38,7 @@ report: $(VENV)
 
 bench: $(VENV)
 	$(PY) benchmarks/astar.py
+	$(PY) benchmarks/mission_xml.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .hypothesis build *.egg-info
