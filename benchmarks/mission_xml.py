@@ -54,8 +54,9 @@ def main() -> None:
     for mode, cfg in MODES.items():
         for map_name in ("low", "medium", "high"):
             xml = build_mission(world, cfg, map_name=map_name, seed=0)
-            counts = Counter(etree.QName(el).localname
-                             for el in etree.fromstring(xml.encode()).iter("{*}DrawCuboid", "{*}DrawBlock", "{*}DrawItem"))
+            root = etree.fromstring(xml.encode())
+            draws = root.iter("{*}DrawCuboid", "{*}DrawBlock", "{*}DrawItem")
+            counts = Counter(etree.QName(el).localname for el in draws)
             build = lambda seed: build_mission(world, cfg, map_name=map_name, seed=seed)  # noqa: E731
             cold = median_ms(build, [(1000 + i,) for i in range(args.runs)])
             warm = median_ms(build, [(0,)] * args.runs)

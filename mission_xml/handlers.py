@@ -4,7 +4,8 @@ The agent's handlers follow issue [B]: Creative mode; FullStats, NearbyEntities 
 Grid (``block_obs``) and FullInventory observations (Malmo writes them into the JSON in this
 order); continuous, absolute (teleport), inventory and quit commands; a small VideoProducer
 (MalmoEnv's client reads its size, and ``want_depth`` with no default, so it is always written);
-and a quit at the exit markers.
+and a quit at the exit markers. The agent is placed on the ground (y = 4; the authors dropped it
+from y = 5.5).
 """
 
 from __future__ import annotations

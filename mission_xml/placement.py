@@ -18,7 +18,8 @@ distinct Malmo type, at the first row's survey location, at exactly their (x, z)
 for the very first item and block and 5 for all others (an artefact of how they built the
 string): here every draw stands on the ground instead, y = 4, and where their positions put two
 blocks in one column (their later block overwrote the earlier) the later one is stacked on top
-and items in that column lie on top of its blocks, so nothing drawn is lost.
+and items in that column lie on top of its blocks, so nothing drawn is lost. Each draw carries
+the display name, colour and variant of the type's first row (the authors drew the default).
 """
 
 from __future__ import annotations

@@ -40,7 +40,8 @@ def test_every_generated_mission_validates(missions):
     assert len(missions) == len(MAPS) * (2 * len(SEEDS) + 1)
     for key, xml in missions.items():
         validate_mission(xml)
-        assert xml.startswith('<?xml version="1.0" encoding="UTF-8"?>\n<Mission xmlns="http://ProjectMalmo.microsoft.com">')
+        assert xml.startswith('<?xml version="1.0" encoding="UTF-8"?>\n'
+                              '<Mission xmlns="http://ProjectMalmo.microsoft.com">')
         assert "\n    <ServerSection>" not in xml and "\n  <ServerSection>" in xml, f"{key}: not pretty-printed"
 
 
@@ -79,7 +80,8 @@ def test_element_order_and_required_parts_are_checked(missions):
     assert about + mods in xml
     with pytest.raises(MissionInvalid, match=r"line \d+: .*ModSettings.*This element is not expected"):
         validate_mission(xml.replace(about + mods, mods + about))
-    with pytest.raises(MissionInvalid, match=r"line \d+: .*DrawBlock', attribute 'q': The attribute 'q' is not allowed\. \(and 1 more\)"):
+    unknown_attribute = r"line \d+: .*DrawBlock', attribute 'q': The attribute 'q' is not allowed\. \(and 1 more\)"
+    with pytest.raises(MissionInvalid, match=unknown_attribute):
         validate_mission(xml.replace('<DrawBlock x="', '<DrawBlock q="', 1))
 
 
@@ -139,7 +141,8 @@ def test_the_agent_and_server_sections_hold_what_the_issue_lists(world):
     assert find(root, ".//m:ServerInitialConditions/m:Weather").text == "clear"
     assert find(root, ".//m:ServerInitialConditions/m:AllowSpawning").text == "false"
     server = [el.tag.split("}")[1] for el in find(root, ".//m:ServerHandlers")]
-    assert server == ["FlatWorldGenerator", "DrawingDecorator", "ServerQuitFromTimeUp", "ServerQuitWhenAnyAgentFinishes"]
+    assert server == ["FlatWorldGenerator", "DrawingDecorator", "ServerQuitFromTimeUp",
+                      "ServerQuitWhenAnyAgentFinishes"]
     assert find(root, ".//m:ServerQuitFromTimeUp").get("timeLimitMs") == "123000"
     section = find(root, "m:AgentSection")
     assert section.get("mode") == "Creative" and find(section, "m:Name").text == "Agent"

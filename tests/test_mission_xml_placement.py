@@ -140,7 +140,8 @@ def test_one_per_type_draws_each_type_once_and_loses_nothing(world):
     assert len(kinds) == len(set(kinds)) == 370  # 374 types they drew, less end_crystal, ice, tnt, black box
     blocks = [(p.x, p.y, p.z) for p in placed if p.draw == "block"]
     assert len(set(blocks)) == len(blocks)
-    assert [p.malmo_type for p in placed if p.draw == "item"] == sorted(p.malmo_type for p in placed if p.draw == "item")
+    item_types = [p.malmo_type for p in placed if p.draw == "item"]
+    assert item_types == sorted(item_types)  # their order: sorted names
     for p in placed:
         below = sum(1 for b in placed if b.draw == "block" and (b.x, b.z) == (p.x, p.z) and b.y < p.y)
         assert p.y == GROUND_Y + below
