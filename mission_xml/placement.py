@@ -3,23 +3,29 @@
 ``every_item`` (the default): every item a mission can draw (see :mod:`mission_xml.skips`) is
 drawn once, at its survey location for the map, in a block column inside the location's
 rectangle 3 blocks in from its edges. The columns come from a shuffle of the location's interior
-with ``random.Random`` keyed by (map, seed), so every plan run of a trial sees the same world:
-- blocks get columns of their own, standing on the ground (y = 4); a location with more blocks
-  than room (the low map's house gets 154 blocks and 273 items for 108 interior columns) stacks
-  the rest one high (y = 5: still inside the agent's ``block_obs``), so that items keep ground;
+with ``random.Random`` keyed by (map, seed), so every plan run of a trial sees the same world.
+Locations are crowded (the low map's house gets 154 blocks and 273 items for 108 interior
+columns), so the blocks are laid out to keep the location walkable and everything visible:
+- a block that is a full solid cube (:mod:`mission_xml.block_shapes`) is set into the floor
+  (y = 3, one per column): ``block_obs`` reaches one block below the agent's feet, so it is seen,
+  and the agent walks over it;
+- the other blocks (flowers, fences, slabs, chests...) and full cubes beyond one per column stand
+  on the ground (y = 4) in columns of their own, stacked one high (y = 5: still inside
+  ``block_obs``) only when the location has no room left, so that items keep ground;
 - items lie on the ground (y = 4, where ``item_obs`` sees them from the ground) in columns
-  without a block, one per column while there is room, then several to a column;
+  without a standing block, one per column while there is room, then several to a column;
 - the columns of the location's search points (middle, north, east, south, west) are the last a
-  block takes, so the agent can stand where its search leads it;
+  standing block takes, so the agent can stand where its search leads it;
 - colour and variant come from the display name (``orange stained glass`` is drawn orange).
 
 ``one_per_type``: the authors' scheme (:mod:`mission_xml.authors_placement`): one draw per
 distinct Malmo type, at the first row's survey location, at exactly their (x, z). Their y was 4
 for the very first item and block and 5 for all others (an artefact of how they built the
-string): here every draw stands on the ground instead, y = 4, and where their positions put two
-blocks in one column (their later block overwrote the earlier) the later one is stacked on top
-and items in that column lie on top of its blocks, so nothing drawn is lost. Each draw carries
-the display name, colour and variant of the type's first row (the authors drew the default).
+string): here heights follow the same rule as above (a full cube in the floor, other blocks on
+the ground, a later block in the same column stacked on top where their later block overwrote
+the earlier one, items on top of a column's standing blocks), so nothing drawn is lost. Each
+draw carries the display name, colour and variant of the type's first row (the authors drew the
+default).
 """
 
 from __future__ import annotations
@@ -34,7 +40,8 @@ from typing import Literal
 from harness.world import MAP_SETS, DataError, Item, Location, World
 from mission_xml.authors_placement import ColumnDraw, authors_draws
 from mission_xml.datafiles import whole_number
-from mission_xml.geometry import GROUND_Y, INTERIOR_MARGIN, TOP_VISIBLE_Y
+from mission_xml.block_shapes import collision_top, is_full_cube
+from mission_xml.geometry import FLOOR_Y, GROUND_Y, INTERIOR_MARGIN, TOP_VISIBLE_Y
 from mission_xml.skips import skipped_items
 
 PlacementMode = Literal["every_item", "one_per_type"]
@@ -74,18 +81,24 @@ def item_placements(world: World, map_name: str, seed: int,
 
 
 def settle(draws: Sequence[ColumnDraw]) -> tuple[Placed, ...]:
-    """Give each draw its y: blocks stack from the ground in draw order; items lie on top of
-    the blocks of their column (on the ground where it has none)."""
-    blocks_in: dict[Column, int] = {}
+    """Give each draw its y: the first full cube of a column is set into the floor; other blocks
+    stack from the ground in draw order; items lie on top of their column's standing blocks."""
+    floor_taken: set[Column] = set()
+    standing: dict[Column, int] = {}
     block_y: list[int] = []
     for item, _, x, z in draws:
-        if item.draw == "block":
-            block_y.append(GROUND_Y + blocks_in.get((x, z), 0))
-            blocks_in[(x, z)] = blocks_in.get((x, z), 0) + 1
+        if item.draw != "block":
+            continue
+        if is_full_cube(item.malmo_type) and (x, z) not in floor_taken:
+            floor_taken.add((x, z))
+            block_y.append(FLOOR_Y)
+        else:
+            block_y.append(GROUND_Y + standing.get((x, z), 0))
+            standing[(x, z)] = standing.get((x, z), 0) + 1
     next_block = iter(block_y)
     out = []
     for item, location, x, z in draws:
-        y = next(next_block) if item.draw == "block" else GROUND_Y + blocks_in.get((x, z), 0)
+        y = next(next_block) if item.draw == "block" else GROUND_Y + standing.get((x, z), 0)
         out.append(Placed(item.name, item.malmo_type, item.draw, x, y, z, location, item.colour, item.variant))
     return tuple(out)
 
@@ -114,7 +127,8 @@ def _every_item(world: World, map_name: str, seed: int) -> list[ColumnDraw]:
 
 
 def _spread(rng: random.Random, location: Location, items: list[Item]) -> list[ColumnDraw]:
-    """Columns for one location's items: blocks first take ground columns of their own."""
+    """Columns for one location's items: full cubes in the floor, then the other blocks standing
+    in columns of their own, then items: in empty columns first, then on low blocks."""
     columns = interior_columns(location)
     stand = {(math.floor(x), math.floor(z)) for _, (x, z) in location.search_points()}
     open_ground = [c for c in columns if c not in stand]
@@ -122,23 +136,22 @@ def _spread(rng: random.Random, location: Location, items: list[Item]) -> list[C
     rng.shuffle(open_ground)
     rng.shuffle(search_points)
     order = open_ground + search_points
+    floor_spots = list(columns)
+    rng.shuffle(floor_spots)
     blocks = [it for it in items if it.draw == "block"]
+    in_floor = [it for it in blocks if is_full_cube(it.malmo_type)][:len(floor_spots)]
+    standing = [it for it in blocks if it not in in_floor]
     loose = [it for it in items if it.draw == "item"]
-    n_ground = _block_columns(len(blocks), len(loose), len(order), location.name)
-    draws = [(it, location.name, *order[i % n_ground]) for i, it in enumerate(blocks)]
-    item_columns = order[n_ground:]
+    layers = TOP_VISIBLE_Y - GROUND_Y + 1
+    if len(standing) > layers * len(order):
+        raise DataError(f"{location.name}: {len(standing)} standing blocks do not fit in its "
+                        f"{len(order)} interior columns")
+    draws = [(it, location.name, *floor_spots[i]) for i, it in enumerate(in_floor)]
+    on_column: dict[Column, list[Item]] = {}
+    for i, it in enumerate(standing):
+        on_column.setdefault(order[i % len(order)], []).append(it)
+        draws.append((it, location.name, *order[i % len(order)]))
+    low = [c for c in order if len(on_column.get(c, ())) == 1 and collision_top(on_column[c][0].malmo_type) < 1]
+    item_columns = [c for c in order if c not in on_column] + low or order
     draws += [(it, location.name, *item_columns[j % len(item_columns)]) for j, it in enumerate(loose)]
     return draws
-
-
-def _block_columns(n_blocks: int, n_items: int, n_columns: int, where: str) -> int:
-    """How many ground columns the blocks take: all they need while the items still get one
-    each, else as few as stacking up to the highest visible y allows, leaving items at least one."""
-    layers = TOP_VISIBLE_Y - GROUND_Y + 1
-    n = min(n_blocks, max(math.ceil(n_blocks / layers), n_columns - n_items))
-    if n_items:
-        n = min(n, n_columns - 1)
-    if n * layers < n_blocks or (n_items and n_columns - n < 1):
-        raise DataError(f"{where}: {n_blocks} blocks and {n_items} items do not fit in its "
-                        f"{n_columns} interior columns")
-    return n

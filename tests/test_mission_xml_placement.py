@@ -13,8 +13,9 @@ from harness.config import MissionConfig
 from harness.world import DataError
 from harness.world.malmo_types import enumeration, rejected_types
 from mission_xml import build_mission, item_placements, skipped_items
-from mission_xml.geometry import GROUND_Y, INTERIOR_MARGIN
-from mission_xml.placement import _block_columns
+from mission_xml.placement import interior_columns
+from mission_xml.block_shapes import collision_top, is_full_cube
+from mission_xml.geometry import FLOOR_Y, GROUND_Y, INTERIOR_MARGIN
 from mission_xml.skips import hazards
 
 MAPS = ("low", "medium", "high")
@@ -52,26 +53,43 @@ def test_every_drawable_item_appears_once_inside_its_survey_location(world, draw
         assert len(elements) == 746 - len(skipped) == 724
 
 
-def test_blocks_never_share_a_position_and_items_lie_on_the_ground(drawn):
+def test_blocks_never_share_a_position_and_items_stay_visible(drawn):
     for key, elements in drawn.items():
-        blocks = [(d.x, d.y, d.z) for d in elements if d.tag == "DrawBlock"]
-        assert len(set(blocks)) == len(blocks), key
-        block_columns = {(x, z) for x, _, z in blocks}
-        for x, y, z in blocks:
-            assert y in (GROUND_Y, GROUND_Y + 1), key  # within block_obs from the ground
-            assert y == GROUND_Y or (x, GROUND_Y, z) in blocks, key  # stacked blocks stand on one
+        blocks = {(d.x, d.y, d.z): d.type for d in elements if d.tag == "DrawBlock"}
+        assert len(blocks) == sum(1 for d in elements if d.tag == "DrawBlock"), key
+        standing: dict[tuple[int, int], list[str]] = {}
+        for (x, y, z), kind in blocks.items():
+            assert y in (FLOOR_Y, GROUND_Y, GROUND_Y + 1), key  # within block_obs from the ground
+            if y == FLOOR_Y:
+                assert is_full_cube(kind), (key, kind)           # set into the floor: walked over
+            else:
+                standing.setdefault((x, z), []).append(kind)
+            if y == GROUND_Y + 1:
+                assert (x, GROUND_Y, z) in blocks, key           # stacked blocks stand on one
         for d in elements:
             if d.tag == "DrawItem":
-                assert d.y == GROUND_Y and (d.x, d.z) not in block_columns, key
+                under = standing.get((d.x, d.z), [])
+                assert d.y == GROUND_Y + len(under), key         # drawn on top of the column
+                # it comes to rest low enough for item_obs (less than one block up) to see it
+                assert len(under) <= 1 and all(collision_top(k) < 1 for k in under), (key, under)
 
 
-def test_blocks_stay_off_the_search_points(world, drawn):
+def test_crowded_locations_stand_each_block_on_its_own_column(world):
+    placed = item_placements(world, "low", 0)
+    house = [p for p in placed if p.location == "house" and p.draw == "block" and p.y > FLOOR_Y]
+    assert len(house) > 100                                      # the low map's house is crowded
+    assert all(p.y == GROUND_Y for p in house)                   # yet no block stands on another
+    assert any(p.y == FLOOR_Y for p in placed if p.location == "house")
+
+
+def test_standing_blocks_take_the_search_points_last(world, drawn):
     for (m, _), elements in drawn.items():
-        blocks = {(d.x, d.z) for d in elements if d.tag == "DrawBlock"}
+        blocks = {(d.x, d.z) for d in elements if d.tag == "DrawBlock" and d.y >= GROUND_Y}
         for loc in world.town.locations(m):
-            for label, (x, z) in loc.search_points():
-                if label != "entrance":
-                    assert (int(x), int(z)) not in blocks, (m, loc.name, label)
+            interior = set(interior_columns(loc))
+            points = {(int(x), int(z)) for label, (x, z) in loc.search_points() if label != "entrance"}
+            if points & blocks:   # only once every other interior column holds a standing block
+                assert interior - points <= blocks, (m, loc.name)
 
 
 def test_colour_and_variant_come_from_the_display_name(drawn):
@@ -143,15 +161,8 @@ def test_one_per_type_draws_each_type_once_and_loses_nothing(world):
     item_types = [p.malmo_type for p in placed if p.draw == "item"]
     assert item_types == sorted(item_types)  # their order: sorted names
     for p in placed:
-        below = sum(1 for b in placed if b.draw == "block" and (b.x, b.z) == (p.x, p.z) and b.y < p.y)
-        assert p.y == GROUND_Y + below
-
-
-def test_block_columns_leave_items_room_or_refuse():
-    assert _block_columns(10, 0, 20, "here") == 10      # all on the ground
-    assert _block_columns(10, 5, 20, "here") == 10      # and the items still get a column each
-    assert _block_columns(30, 5, 20, "here") == 15      # stacked two high so the items keep 5
-    assert _block_columns(10, 50, 20, "here") == 5      # as few block columns as stacking allows
-    assert _block_columns(0, 50, 20, "here") == 0
-    with pytest.raises(DataError, match="here: 41 blocks and 1 items do not fit in its 20 interior columns"):
-        _block_columns(41, 1, 20, "here")
+        below = sum(1 for b in placed if b.draw == "block" and (b.x, b.z) == (p.x, p.z) and GROUND_Y <= b.y < p.y)
+        if p.draw == "block" and p.y == FLOOR_Y:
+            assert is_full_cube(p.malmo_type)
+        else:
+            assert p.y == GROUND_Y + below

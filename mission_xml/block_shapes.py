@@ -1,0 +1,43 @@
+"""Which Malmo block types are full solid cubes, from Minecraft 1.11.2's own collision data.
+
+A full cube set into the floor (y = 3) is still seen in ``block_obs`` (which reaches one block
+below the agent's feet) but is walked over, so a crowded location stays walkable. The collision
+boxes come from the PyPI package ``minecraft-data`` (``blockCollisionShapes.json`` for 1.11):
+a type counts as a full cube only if every one of its states is the unit box.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+_UNIT = [[0, 0, 0, 1, 1, 1]]
+
+
+@lru_cache(maxsize=1)
+def _shapes() -> tuple[dict, dict]:
+    import minecraft_data
+
+    data = minecraft_data("1.11.2").blockCollisionShapes
+    return data["blocks"], data["shapes"]
+
+
+@lru_cache(maxsize=None)
+def is_full_cube(malmo_type: str) -> bool:
+    blocks, shapes = _shapes()
+    ids = blocks.get(malmo_type)
+    if ids is None:
+        return False
+    return all(shapes[str(i)] == _UNIT for i in (ids if isinstance(ids, list) else [ids]))
+
+
+@lru_cache(maxsize=None)
+def collision_top(malmo_type: str) -> float:
+    """Height of a block's collision box in its default state (0 for flowers, torches, rails...).
+    A dropped item comes to rest on it, so one on a block lower than 1 is still seen from the
+    ground (``item_obs`` spans less than one block up and down)."""
+    blocks, shapes = _shapes()
+    ids = blocks.get(malmo_type)
+    if ids is None:
+        return 0.0
+    boxes = shapes[str(ids[0] if isinstance(ids, list) else ids)]
+    return float(max((b[4] for b in boxes), default=0.0))
