@@ -33,10 +33,18 @@ construal:
   similarity_thresholds: [0.0, 0.8, 1.0] # cosine distance per level (authors' code)
   clustering_thresholds: [0.0, 0.8, 1.0]
   direct_hops: [0, 1, 2]
-  direct_uses_facts: false               # authors' quirk: direct retrieval ignores facts
+  direct_uses_facts: false               # authors' quirk: direct retrieval ignores sightings
+  direct_cumulative: false               # authors: level h = locations first reached at hop h
+  similarity_upper_triangle: true        # authors: item i inherits only from items after it
+  similarity_decimals: 3                 # authors: distances rounded to 3 decimals
+  clustering_strict_join: true           # authors: join a centroid at d < t, predict at d <= t
+  clustering_keeps_beliefs: false        # authors: only centroid predictions
 
 knowledge:
   levels: authors                        # conceptnet.xlsx set*_lev0/1/2
+  concepts: authors                      # conceptnet.xlsx id_uri
+  related_to: outgoing                   # authors queried RelatedTo with start= only
+  uri_fallback: characters               # authors' get_uri trimmed characters
   vectors: glove                         # set to numberbatch (+ vectors_path) for the paper's vectors
 
 mission:

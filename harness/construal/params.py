@@ -1,0 +1,58 @@
+"""The construal methods' parameters: per-level thresholds and hops, and the authors' quirks."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+from harness.config import ConstrualConfig
+
+#: Slack for "within the threshold": the cosine distance of two equal vectors computed in
+#: floating point may come out a few ulps above 0, and must still count as within 0.
+WITHIN_TOLERANCE = 1e-9
+
+
+@dataclass(frozen=True)
+class ConstrualParams:
+    """Everything a construal method needs besides beliefs, facts and knowledge.
+
+    Field meanings are documented on :class:`harness.config.ConstrualConfig`, which has the
+    same fields; build one with :meth:`from_config`.
+    """
+
+    similarity_thresholds: tuple[float, ...] = (0.0, 0.8, 1.0)
+    clustering_thresholds: tuple[float, ...] = (0.0, 0.8, 1.0)
+    direct_hops: tuple[int, ...] = (0, 1, 2)
+    direct_uses_facts: bool = True
+    direct_cumulative: bool = True
+    similarity_upper_triangle: bool = False
+    similarity_decimals: int | None = None
+    clustering_strict_join: bool = False
+    clustering_keeps_beliefs: bool = True
+
+    @classmethod
+    def from_config(cls, config: ConstrualConfig) -> ConstrualParams:
+        return cls(**{f.name: getattr(config, f.name) for f in fields(cls)})
+
+    @classmethod
+    def authors(cls) -> ConstrualParams:
+        """Every quirk of the authors' published code switched on."""
+        return cls(direct_uses_facts=False, direct_cumulative=False, similarity_upper_triangle=True,
+                   similarity_decimals=3, clustering_strict_join=True, clustering_keeps_beliefs=False)
+
+    def levels(self, method: str) -> int:
+        """How many construal levels ``method`` has."""
+        if method == "direct":
+            return len(self.direct_hops)
+        if method == "similarity":
+            return len(self.similarity_thresholds)
+        if method == "clustering":
+            return len(self.clustering_thresholds)
+        return max(len(self.direct_hops), len(self.similarity_thresholds), len(self.clustering_thresholds))
+
+
+def level_value(values: tuple, level: int, what: str):
+    """``values[level]`` with an error that names the method's levels."""
+    if not 0 <= level < len(values):
+        raise ValueError(f"{what}: level {level} is out of range; this configuration has levels "
+                         f"0..{len(values) - 1} ({', '.join(map(str, values))})")
+    return values[level]

@@ -1,0 +1,38 @@
+"""Similarity: an item inherits the believed locations of every item within a cosine distance.
+
+Level ``l`` uses ``params.similarity_thresholds[l]``. An item always keeps its own beliefs;
+an item without a vector inherits from nobody and gives to nobody (its distances are NaN).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from harness.construal.beliefs import Beliefs, Facts, apply_facts
+from harness.construal.knowledge import Knowledge, check_axes
+from harness.construal.params import WITHIN_TOLERANCE, ConstrualParams, level_value
+
+
+def inheritance(distances: np.ndarray, threshold: float, params: ConstrualParams) -> np.ndarray:
+    """``W[i, j]``: item i inherits item j's locations (always true on the diagonal).
+
+    With ``similarity_decimals`` the distances are rounded first and compared exactly, and with
+    ``similarity_upper_triangle`` only j > i counts: both as the authors' filter matrix did.
+    """
+    if params.similarity_decimals is not None:
+        within = np.round(distances, params.similarity_decimals) <= threshold
+    else:
+        within = distances <= threshold + WITHIN_TOLERANCE
+    if params.similarity_upper_triangle:
+        within = np.triu(within, k=1)
+    np.fill_diagonal(within, True)
+    return within
+
+
+def construe(beliefs: Beliefs, facts: Facts, level: int, knowledge: Knowledge,
+             params: ConstrualParams) -> Beliefs:
+    check_axes(beliefs, knowledge)
+    threshold = level_value(params.similarity_thresholds, level, "similarity thresholds")
+    weights = inheritance(knowledge.distances, threshold, params).astype(np.float32)
+    predicted = weights @ beliefs.matrix.astype(np.float32) > 0
+    return apply_facts(beliefs.with_matrix(predicted), facts)
