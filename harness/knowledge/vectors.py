@@ -209,13 +209,20 @@ def load_mini_h5(path: Path, wanted: Collection[str] | None = None) -> WordVecto
         frame = pd.read_hdf(path, "mat")
     except (OSError, KeyError, ValueError) as exc:
         raise VectorSourceError(f"{path}: not a Numberbatch HDF5 frame with key 'mat' ({exc})") from None
+    return frame_vectors(frame, MINI_H5_LABEL, sha256_file(path), wanted)
+
+
+def frame_vectors(frame, label: str, checksum: str, wanted: Collection[str] | None = None) -> WordVectors:
+    """Vectors from a frame indexed by full URIs: English rows only; int8 values (mini.h5) cast to
+    float and divided by 64 (in int8, dot products would overflow)."""
     english = frame.index.str.startswith(PREFIX, na=False)
     frame = frame.loc[english]
     terms = [uri[len(PREFIX):] for uri in frame.index]
     keep = np.array([wanted is None or t in wanted for t in terms], dtype=bool)
-    matrix = frame.to_numpy()[keep].astype(np.float32) / MINI_H5_SCALE
+    values = frame.to_numpy()[keep]
+    matrix = values.astype(np.float32) / (MINI_H5_SCALE if values.dtype.kind in "iu" else 1.0)
     keys = {t: i for i, t in enumerate(t for t, k in zip(terms, keep) if k)}
-    return WordVectors(MINI_H5_LABEL, sha256_file(path), "numberbatch", keys, matrix, frozenset(terms))
+    return WordVectors(label, checksum, "numberbatch", keys, matrix, frozenset(terms))
 
 
 # --------------------------------------------------------------------------- GloVe
