@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from collections import Counter
 from pathlib import Path
 
@@ -16,6 +17,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     check.add_argument("dir", nargs="?", type=Path, help="data directory (default: from --config, CLT_DATA)")
     check.add_argument("--config", type=Path, help="config file whose data.clt_dir to use")
     check.set_defaults(func=run_check)
+    fetch = dsub.add_parser("fetch", help="download and verify a large data file (needs internet)")
+    fetch.add_argument("what", choices=("numberbatch",), help="numberbatch: ConceptNet Numberbatch 19.08 English")
+    fetch.add_argument("--url", help="where to download from (default: ConceptNet's published file)")
+    fetch.add_argument("--dest", type=Path, help="where to save it (default: .cache/numberbatch-en-19.08.txt.gz)")
+    fetch.set_defaults(func=run_fetch)
 
 
 def data_dir(args: argparse.Namespace) -> Path:
@@ -91,4 +97,19 @@ def run_check(args: argparse.Namespace) -> int:
         print("PROBLEMS:\n  " + "\n  ".join(problems))
         return 1
     print("all checks passed")
+    return 0
+
+
+def run_fetch(args: argparse.Namespace) -> int:
+    from harness.knowledge.download import NUMBERBATCH_URL, DownloadError, fetch
+
+    url = args.url or NUMBERBATCH_URL
+    dest = args.dest or Path(".cache") / "numberbatch-en-19.08.txt.gz"
+    print(f"downloading {url}\n  to {dest}")
+    try:
+        path = fetch(url, dest)
+    except DownloadError as exc:
+        print(f"clt: error: {exc}", file=sys.stderr)
+        return 1
+    print(f"saved and verified {path}\n  use it with knowledge: {{vectors: numberbatch, vectors_path: {path.resolve()}}}")
     return 0
