@@ -38,6 +38,8 @@ report: $(VENV)
 
 bench: $(VENV)
 	$(PY) benchmarks/astar.py
+	$(PY) benchmarks/construal.py
+	$(PY) benchmarks/paper_distances.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .hypothesis build *.egg-info

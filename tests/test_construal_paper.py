@@ -41,7 +41,7 @@ def test_the_vectors_give_the_quoted_distances(knowledge):
     index = {n: i for i, n in enumerate(ITEMS)}
     for (a, b), d in PAPER.items():
         assert knowledge.distances[index[a], index[b]] == pytest.approx(d, abs=1e-6)
-    assert knowledge.vector_source == "numberbatch-en-19.08"
+    assert knowledge.vector_source == "word2vec:numberbatch-test.txt.gz"
 
 
 # --------------------------------------------------------------------------- door, gate, stairs

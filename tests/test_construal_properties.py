@@ -31,7 +31,10 @@ def worlds(draw):
     locations = tuple(f"loc{k}" for k in range(m))
     coords = st.floats(-1, 1, allow_nan=False).filter(lambda x: abs(x) > 1e-3)
     vectors = np.array(draw(st.lists(st.lists(coords, min_size=3, max_size=3), min_size=n, max_size=n)))
-    for i in draw(st.sets(st.integers(0, n - 1), max_size=2)):
+    index = st.integers(0, n - 1)
+    for i, j in draw(st.lists(st.tuples(index, index), max_size=3)):   # items sharing a concept
+        vectors[i] = vectors[j]
+    for i in draw(st.sets(index, max_size=2)):
         vectors[i] = np.nan
     bools = st.lists(st.lists(st.booleans(), min_size=m, max_size=m), min_size=n, max_size=n)
     beliefs = Beliefs(items, locations, np.array(draw(bools)))
@@ -223,3 +226,36 @@ def test_params_from_config_carry_every_field():
         == ConstrualParams.authors()
     from harness.config import ConstrualConfig
     assert ConstrualParams.from_config(ConstrualConfig()) == ConstrualParams()
+
+
+def reference_clustering(knowledge, beliefs, threshold, strict, keeps):
+    """The paper's clustering written plainly with vectors, to check the fast one against."""
+    def dist(a, b):
+        return 1 - a @ b / np.linalg.norm(a) / np.linalg.norm(b)
+
+    out = np.zeros(beliefs.matrix.shape, dtype=bool)
+    for k in range(len(beliefs.locations)):
+        sums, counts = [], []
+        for i in np.flatnonzero(beliefs.matrix[:, k] & knowledge.has_vector):
+            v = knowledge.vectors[i]
+            d = [dist(v, s / c) for s, c in zip(sums, counts)]
+            ok = [j for j, x in enumerate(d) if (x < threshold if strict else x <= threshold + 1e-9)]
+            if ok:
+                j = min(ok, key=lambda j: d[j])
+                sums[j], counts[j] = sums[j] + v, counts[j] + 1
+            else:
+                sums.append(v.copy())
+                counts.append(1)
+        for i in np.flatnonzero(knowledge.has_vector):
+            out[i, k] = any(dist(knowledge.vectors[i], s / c) <= threshold + 1e-9 for s, c in zip(sums, counts))
+    return out | beliefs.matrix if keeps else out
+
+
+@settings(max_examples=150, deadline=None)
+@given(worlds(), thresholds, st.booleans(), st.booleans())
+def test_clustering_matches_a_plain_reference(world, threshold, strict, keeps):
+    knowledge, beliefs, _ = world
+    params = ConstrualParams(clustering_thresholds=(threshold,), clustering_strict_join=strict,
+                             clustering_keeps_beliefs=keeps)
+    fast = construe("clustering", beliefs, Facts(), 0, knowledge, params)
+    np.testing.assert_array_equal(fast.matrix, reference_clustering(knowledge, beliefs, threshold, strict, keeps))

@@ -30,7 +30,10 @@ def test_numberbatch_text_phrases_words_digits_and_missing(tmp_path):
                                  "glass": [1, 1, 0], "pane": [0, 1, 1], "music_disc_##": [3, 0, 0],
                                  "void": [0, 0, 0]})
     nb = load_numberbatch_text(path)
-    assert nb.label == "numberbatch-en-19.08" and nb.dim == 3 and len(nb.checksum) == 64
+    assert nb.label == "word2vec:nb.txt.gz" and nb.dim == 3 and len(nb.checksum) == 64
+    published = tmp_path / "numberbatch-en-19.08.txt.gz"
+    published.write_bytes(path.read_bytes())
+    assert load_numberbatch_text(published).label == "numberbatch-en-19.08"
     np.testing.assert_array_equal(nb.concept_vector("/c/en/fishing_rod"), [1, 0, 0])   # phrase vector
     np.testing.assert_array_equal(nb.concept_vector("/c/en/glass_pane"), [0.5, 1, 0.5])  # mean of words
     np.testing.assert_array_equal(nb.concept_vector("/c/en/music_disc_13"), [3, 0, 0])  # digits -> #

@@ -35,6 +35,17 @@ def _frozen(array: np.ndarray, dtype: type) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
+class VectorGroups:
+    """``group[i]``: row of item i's vector in ``vectors`` (-1: no vector); ``gram``: their dot
+    products; ``norms``: their lengths."""
+
+    group: np.ndarray
+    vectors: np.ndarray
+    gram: np.ndarray
+    norms: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
 class Knowledge:
     """General knowledge over one map's items and locations.
 
@@ -89,6 +100,17 @@ class Knowledge:
             a = self.vectors / norms
         a.setflags(write=False)
         return a
+
+    @cached_property
+    def vector_groups(self) -> VectorGroups:
+        """Items grouped by identical vectors (many items share a concept), with the groups' Gram
+        matrix, so clustering works on a few hundred distinct vectors with dot products only."""
+        has = self.has_vector
+        unique, inverse = np.unique(self.vectors[has], axis=0, return_inverse=True)
+        group = np.full(len(self.items), -1, dtype=int)
+        group[has] = inverse.ravel()
+        gram = unique @ unique.T
+        return VectorGroups(group, unique, gram, np.sqrt(np.diag(gram)))
 
     @cached_property
     def _index(self) -> dict[str, int]:

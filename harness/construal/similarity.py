@@ -33,6 +33,11 @@ def construe(beliefs: Beliefs, facts: Facts, level: int, knowledge: Knowledge,
              params: ConstrualParams) -> Beliefs:
     check_axes(beliefs, knowledge)
     threshold = level_value(params.similarity_thresholds, level, "similarity thresholds")
-    weights = inheritance(knowledge.distances, threshold, params).astype(np.float32)
-    predicted = weights @ beliefs.matrix.astype(np.float32) > 0
+    inherits = inheritance(knowledge.distances, threshold, params)
+    # per location, any of the items believed there (boolean, no BLAS: a few ms at most)
+    predicted = np.zeros(beliefs.matrix.shape, dtype=bool)
+    for k in range(len(beliefs.locations)):
+        there = np.flatnonzero(beliefs.matrix[:, k])
+        if len(there):
+            predicted[:, k] = inherits[:, there].any(axis=1)
     return apply_facts(beliefs.with_matrix(predicted), facts)

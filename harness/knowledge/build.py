@@ -22,8 +22,8 @@ from harness.knowledge import authors, distances
 from harness.knowledge.distances import ConceptVectors
 from harness.knowledge.uri import known_concept
 from harness.knowledge.vectors import (
-    GLOVE_LABEL, NUMBERBATCH_LABEL, VectorSourceError, WordVectors, combined_checksum, glove_files,
-    load_glove, load_mini_h5, load_numberbatch_text, needed_terms, sha256_file)
+    GLOVE_LABEL, MINI_H5_LABEL, VectorSourceError, WordVectors, combined_checksum, glove_files, load_glove,
+    load_mini_h5, load_numberbatch_text, needed_terms, sha256_file, text_label)
 from harness.world import World
 
 log = logging.getLogger(__name__)
@@ -50,8 +50,7 @@ def source_identity(cfg: KnowledgeConfig) -> tuple[str, str]:
     if cfg.vectors == "glove":
         return GLOVE_LABEL, combined_checksum(glove_files())
     path = _numberbatch_path(cfg)
-    label = "numberbatch-mini.h5" if path.suffix == ".h5" else NUMBERBATCH_LABEL
-    return label, sha256_file(path)
+    return (MINI_H5_LABEL if path.suffix == ".h5" else text_label(path)), sha256_file(path)
 
 
 def _numberbatch_path(cfg: KnowledgeConfig) -> Path:

@@ -141,8 +141,15 @@ def _term_from_key(key: str) -> str | None:
     return key
 
 
+def text_label(path: Path) -> str:
+    """``numberbatch-en-19.08`` for the published file, else the file's name: a result never
+    claims Numberbatch for some other word2vec file."""
+    name = Path(path).name
+    return NUMBERBATCH_LABEL if name.startswith(NUMBERBATCH_LABEL) else f"word2vec:{name}"
+
+
 def load_numberbatch_text(path: Path, wanted: Collection[str] | None = None,
-                          label: str = NUMBERBATCH_LABEL) -> WordVectors:
+                          label: str | None = None) -> WordVectors:
     """Stream a word2vec text file (``.txt.gz`` or plain); keep the vectors of ``wanted`` terms
     (all when None). Checks the ``count dim`` header and every row's width."""
     path = Path(path)
@@ -171,7 +178,8 @@ def load_numberbatch_text(path: Path, wanted: Collection[str] | None = None,
         raise VectorSourceError(f"{path}: not a readable word2vec text file ({exc})") from None
     log.info("%s: %d terms of %d read (%d dimensions)", path, len(rows), count, dim)
     matrix = np.vstack(rows) if rows else np.zeros((0, dim), dtype=np.float32)
-    return WordVectors(label, sha256_file(path), "numberbatch", keys, matrix, frozenset(vocabulary))
+    return WordVectors(label or text_label(path), sha256_file(path), "numberbatch", keys, matrix,
+                       frozenset(vocabulary))
 
 
 def _word2vec_header(path: Path, line: str) -> tuple[int, int]:
