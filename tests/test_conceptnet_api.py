@@ -204,3 +204,46 @@ def test_client_from_config(tmp_path):
                                               "offline": True, "requests_per_minute": 5}).knowledge
     c = ConceptNetClient.from_config(cfg)
     assert c.offline and c.base_url == "http://127.0.0.1:1" and c.limiter.limits == ((5, 60.0), (3600, 3600.0))
+
+
+def conceptnet_like(edges):
+    """A handler answering /query from a list of edges, 'limit' edges a page, with nextPage links."""
+    from urllib.parse import parse_qsl, urlencode, urlsplit
+
+    def handle(request) -> Reply:
+        parts = urlsplit(request.path)
+        q = dict(parse_qsl(parts.query))
+        found = [e for e in edges if e.rel == q.get("rel")
+                 and (("start" in q and e.start == q["start"])
+                      or ("node" in q and q["node"] in (e.start, e.end)))]
+        limit, offset = int(q.get("limit", 50)), int(q.get("offset", 0))
+        page = found[offset:offset + limit]
+        view = {"@id": request.path}
+        if offset + limit < len(found):
+            view["nextPage"] = "/query?" + urlencode({**q, "offset": offset + limit}, safe="/")
+        return Reply.json({"@id": request.path, "view": view, "edges": [
+            edge(e.rel.split("/")[-1], e.start, e.end, e.end_label) for e in page]})
+    return handle
+
+
+def test_levels_through_the_api_equal_the_store_and_are_cached(world, tmp_path):
+    from hand_made_store import HAND_MADE
+    from harness.knowledge.levels import levels_from_source
+
+    items, concepts = ("a boat", "a door"), ["/c/en/boat", "/c/en/door"]
+    locations = tuple(loc.name for loc in world.town.locations("high"))
+    with RelationStore(tmp_path / "hand.sqlite") as hand:
+        hand.add(HAND_MADE)
+        expected = levels_from_source(hand, items, concepts, locations, 2)
+    with Loopback(handler=conceptnet_like(HAND_MADE)) as server:
+        first = client(server, tmp_path)
+        mirror = RelationStore(tmp_path / "cache.sqlite")
+        assert levels_from_source(ApiRelations(first, mirror), items, concepts, locations, 2) == expected
+        assert first.requests_made == len(server.requests) > 10        # pages of 2 edges followed
+        assert any("offset=" in p for p in server.paths)
+        again = client(server, tmp_path, offline=True)
+        assert levels_from_source(ApiRelations(again), items, concepts, locations, 2) == expected
+        assert again.requests_made == 0
+    # the API's edges were copied into the relation store: it answers alone now
+    assert levels_from_source(mirror, items, concepts, locations, 2) == expected
+    assert expected[1].locations_of("a boat") and expected[2].locations_of("a door")
