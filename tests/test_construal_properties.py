@@ -93,6 +93,8 @@ def test_an_item_without_a_vector_raises_an_error_naming_it():
     np.testing.assert_array_equal(knowledge.vector("door"), [1.0, 0.0])
     with pytest.raises(MissingVectorError, match="'minecart' has no vector in test vectors"):
         knowledge.vector("minecart")
+    with pytest.raises(KeyError, match="'boat' is not an item"):
+        knowledge.vector("boat")
     # and it takes no part in clustering: no centroid from it, no prediction for it
     beliefs = Beliefs.from_dict(items, locations, {"door": ["X"], "minecart": ["X"]})
     assert len(location_centroids(beliefs, knowledge, 2.0)["X"]) == 1
@@ -226,6 +228,8 @@ def test_params_from_config_carry_every_field():
         == ConstrualParams.authors()
     from harness.config import ConstrualConfig
     assert ConstrualParams.from_config(ConstrualConfig()) == ConstrualParams()
+    params = ConstrualParams(similarity_thresholds=(0.5, 0.8), direct_hops=(0, 1, 2, 3))
+    assert params.levels("similarity") == 2 and params.levels("direct") == 4 and params.levels("none") == 4
 
 
 def reference_clustering(knowledge, beliefs, threshold, strict, keeps):

@@ -118,7 +118,9 @@ class Knowledge:
 
     def vector(self, item: str) -> np.ndarray:
         """The item's vector; :class:`MissingVectorError` naming the item if it has none."""
-        i = self._index[item]
+        i = self._index.get(item)
+        if i is None:
+            raise KeyError(f"{item!r} is not an item of this knowledge")
         if not self.has_vector[i]:
             raise MissingVectorError(item, self.vector_source)
         return self.vectors[i]
