@@ -1,0 +1,72 @@
+"""``python -m mock_minecraft --port P``: serve the MalmoEnv protocol until SIGTERM or SIGINT."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import signal
+import sys
+from collections.abc import Sequence
+
+from mock_minecraft.server import MockServer
+from mock_minecraft.simulation import RunOptions
+
+log = logging.getLogger("mock_minecraft")
+
+
+class _Stop(Exception):
+    """Raised from a signal handler to leave the accept loop."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="python -m mock_minecraft",
+        description="A MalmoEnv (Malmo 0.37) server that runs missions in a simulated, stepped world.")
+    add_arguments(parser)
+    return parser
+
+
+def add_arguments(parser: argparse.ArgumentParser, log_level_default: str | None = "INFO") -> None:
+    """The options, shared with ``clt mock``."""
+    parser.add_argument("--port", type=int, required=True, help="TCP port; 0 picks a free one")
+    parser.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")
+    parser.add_argument("--ticks-per-step", type=int, default=1, metavar="N",
+                        help="game ticks each Step advances (default 1)")
+    parser.add_argument("--lag", type=int, default=0, metavar="N",
+                        help="answer with observations N ticks old (default 0)")
+    parser.add_argument("--realtime", action="store_true",
+                        help="pace ticks at the mission's MsPerTick instead of running flat out")
+    parser.add_argument("--log-level", default=log_level_default if log_level_default else argparse.SUPPRESS,
+                        choices=("DEBUG", "INFO", "WARNING", "ERROR"), help="logging threshold (default INFO)")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    if args.ticks_per_step < 1 or args.lag < 0:
+        print("mock_minecraft: --ticks-per-step must be >= 1 and --lag >= 0", file=sys.stderr)
+        return 2
+    logging.basicConfig(level=args.log_level, stream=sys.stderr,
+                        format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+    options = RunOptions(ticks_per_step=args.ticks_per_step, lag=args.lag, realtime=args.realtime)
+    try:
+        server = MockServer(args.host, args.port, options)
+    except OSError as exc:
+        log.error("cannot listen on %s:%d: %s", args.host, args.port, exc)
+        return 1
+
+    def stop(signum: int, _frame: object) -> None:
+        raise _Stop(signal.Signals(signum).name)
+
+    signal.signal(signal.SIGTERM, stop)
+    signal.signal(signal.SIGINT, stop)
+    try:
+        server.serve_forever()
+    except _Stop as exc:
+        log.info("%s received: shutting down", exc)
+    finally:
+        server.stop()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,190 @@
+"""Dropped item entities: falling, resting, being picked up and despawning (PHYSICS.md section 5).
+
+Items sit in a spatial hash of 8 x 8 block columns so that "what is near the agent" costs a few
+dict probes however many items the world holds. An item that has come to rest (on the ground,
+no motion) is asleep: it costs nothing per tick until it is picked up or despawns, and its
+observation fragment is cached.
+"""
+
+from __future__ import annotations
+
+import heapq
+import random
+import uuid
+from math import floor
+
+from mock_minecraft.inventory import Stack
+from mock_minecraft.jsonfmt import java_double, java_float, json_string, to_float32
+from mock_minecraft.physics import move
+from mock_minecraft.world import VoxelWorld
+
+ITEM_HALF_WIDTH = 0.125
+ITEM_HEIGHT = 0.25
+ITEM_GRAVITY = 0.03999999910593033
+DESPAWN_AGE = 6000
+DRAW_ITEM_PICKUP_DELAY = 10
+DROPPED_PICKUP_DELAY = 40
+CELL = 8
+
+
+class ItemEntity:
+    """One ``EntityItem``: a stack lying (or falling) in the world."""
+    __slots__ = ("seq", "uuid", "stack", "box", "motion", "on_ground", "yaw", "pickable_at",
+                 "despawn_at", "cell", "_json", "removed")
+
+    def __init__(self, seq: int, ident: str, stack: Stack, x: float, y: float, z: float,
+                 yaw: float, spawned_at: int, pickup_delay: int):
+        self.seq = seq
+        self.uuid = ident
+        self.stack = stack
+        self.box = [x - ITEM_HALF_WIDTH, y, z - ITEM_HALF_WIDTH,
+                    x + ITEM_HALF_WIDTH, y + ITEM_HEIGHT, z + ITEM_HALF_WIDTH]
+        self.motion = [0.0, 0.0, 0.0]
+        self.on_ground = False
+        self.yaw = yaw
+        self.pickable_at = spawned_at + pickup_delay
+        self.despawn_at = spawned_at + DESPAWN_AGE
+        self.cell = (0, 0)
+        self._json: str | None = None
+        self.removed = False
+
+    @property
+    def x(self) -> float:
+        return (self.box[0] + self.box[3]) / 2.0
+
+    @property
+    def y(self) -> float:
+        return self.box[1]
+
+    @property
+    def z(self) -> float:
+        return (self.box[2] + self.box[5]) / 2.0
+
+    @property
+    def asleep(self) -> bool:
+        return self.on_ground and self.motion == [0.0, 0.0, 0.0]
+
+    def json(self) -> str:
+        """The NearbyEntities object for this item (cached while it does not move)."""
+        if self._json is None:
+            s = self.stack
+            m = self.motion
+            extra = ""
+            if s.colour:
+                extra += f'"colour":{json_string(s.colour)},'
+            if s.variant:
+                extra += f'"variation":{json_string(s.variant)},'
+            self._json = (
+                f'{{"yaw":{java_float(self.yaw)},"x":{java_double(self.x)},"y":{java_double(self.y)},'
+                f'"z":{java_double(self.z)},"pitch":0.0,"id":"{self.uuid}","motionX":{java_double(m[0])},'
+                f'"motionY":{java_double(m[1])},"motionZ":{java_double(m[2])},{extra}'
+                f'"quantity":{s.count},"name":{json_string(s.name)}}}')
+        return self._json
+
+    def json_changed(self) -> None:
+        self._json = None
+
+    def tick(self, world: VoxelWorld) -> None:
+        """``EntityItem.onUpdate``: gravity, collision move, friction, a small bounce."""
+        m = self.motion
+        m[1] -= ITEM_GRAVITY
+        result = move(world, self.box, m[0], m[1], m[2])
+        if result.hit_x:
+            m[0] = 0.0
+        if result.hit_z:
+            m[2] = 0.0
+        if result.hit_y:
+            m[1] = 0.0
+        self.on_ground = result.on_ground
+        friction = 0.98
+        if self.on_ground:
+            below = world.states[world.get(floor(self.x), floor(self.box[1]) - 1, floor(self.z))]
+            friction = below.slipperiness * 0.98
+        m[0] *= friction
+        m[1] *= 0.98
+        m[2] *= friction
+        if self.on_ground:
+            m[1] *= -0.5
+        for axis in (0, 2):
+            if -1e-4 < m[axis] < 1e-4:
+                m[axis] = 0.0        # settle: vanilla's decay would take forever to reach 0
+        if self.on_ground and -1e-9 < m[1] < 1e-9:
+            m[1] = 0.0
+        self.json_changed()
+
+
+class ItemStore:
+    """All item entities of one world, hashed by 8 x 8 columns, in spawn order."""
+
+    def __init__(self, seed: str = "") -> None:
+        self.cells: dict[tuple[int, int], dict[int, ItemEntity]] = {}
+        self.awake: dict[int, ItemEntity] = {}
+        self._despawn: list[tuple[int, int, ItemEntity]] = []
+        self._rng = random.Random(seed)
+        self._seq = 0
+        self.count = 0
+
+    def spawn(self, stack: Stack, x: float, y: float, z: float, tick: int,
+              pickup_delay: int = DRAW_ITEM_PICKUP_DELAY,
+              motion: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> ItemEntity:
+        self._seq += 1
+        ident = str(uuid.UUID(int=self._rng.getrandbits(128), version=4))
+        yaw = to_float32(self._rng.random() * 360.0)
+        item = ItemEntity(self._seq, ident, stack, x, y, z, yaw, tick, pickup_delay)
+        item.motion[:] = motion
+        self._place(item)
+        self.awake[item.seq] = item
+        heapq.heappush(self._despawn, (item.despawn_at, item.seq, item))
+        self.count += 1
+        return item
+
+    def _place(self, item: ItemEntity) -> None:
+        item.cell = (floor(item.x) // CELL, floor(item.z) // CELL)
+        self.cells.setdefault(item.cell, {})[item.seq] = item
+
+    def remove(self, item: ItemEntity) -> None:
+        if item.removed:
+            return
+        item.removed = True
+        cell = self.cells.get(item.cell)
+        if cell is not None:
+            cell.pop(item.seq, None)
+            if not cell:
+                del self.cells[item.cell]
+        self.awake.pop(item.seq, None)
+        self.count -= 1
+
+    def near(self, minx: float, maxx: float, minz: float, maxz: float) -> list[ItemEntity]:
+        """Items whose column cell overlaps the x/z rectangle (callers filter exactly), unsorted."""
+        found: list[ItemEntity] = []
+        cells = self.cells
+        for cx in range(floor(minx) // CELL, floor(maxx) // CELL + 1):
+            for cz in range(floor(minz) // CELL, floor(maxz) // CELL + 1):
+                cell = cells.get((cx, cz))
+                if cell:
+                    found.extend(cell.values())
+        return found
+
+    def tick(self, world: VoxelWorld, tick: int) -> None:
+        """Advance falling items one tick, then despawn those that reached their age."""
+        if self.awake:
+            for item in list(self.awake.values()):
+                old_cell = item.cell
+                item.tick(world)
+                new_cell = (floor(item.x) // CELL, floor(item.z) // CELL)
+                if new_cell != old_cell:
+                    self.cells[old_cell].pop(item.seq, None)
+                    if not self.cells[old_cell]:
+                        del self.cells[old_cell]
+                    self._place(item)
+                if item.asleep:
+                    del self.awake[item.seq]
+        despawn = self._despawn
+        while despawn and despawn[0][0] <= tick:
+            _, _, item = heapq.heappop(despawn)
+            self.remove(item)
+
+    def all_items(self) -> list[ItemEntity]:
+        items = [item for cell in self.cells.values() for item in cell.values()]
+        items.sort(key=lambda item: item.seq)
+        return items

@@ -1,0 +1,227 @@
+"""MissionInit XML -> a MissionSpec: the parts of a Malmo mission the mock acts on.
+
+Two kinds of failure, as the MalmoEnv server distinguishes them:
+- ``NotAMission``: the bytes are not XML, or the root is not Malmo's ``<MissionInit>``. That is
+  not the protocol, so the session closes the connection.
+- ``MissionRefused``: a well-formed MissionInit that Malmo would not run (schema-invalid, missing
+  sections) or that the mock cannot (a FileWorldGenerator, turn scheduling, no VideoProducer).
+  The session answers "not started" (0) and keeps the connection, as Malmo does.
+When ``MALMO_XSD_PATH`` names Malmo's schema folder, the document is also validated against
+``MissionInit.xsd``, as Malmo validates it before it starts anything.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+
+from lxml import etree
+
+NS = "http://ProjectMalmo.microsoft.com"
+_Q = "{" + NS + "}"
+log = logging.getLogger("mock_minecraft.mission")
+
+
+class NotAMission(ValueError):
+    """Not a MissionInit document at all: the connection is closed."""
+
+
+class MissionRefused(ValueError):
+    """A MissionInit the mock will not start: the started flag is 0."""
+
+
+@dataclass(frozen=True)
+class Handler:
+    """One XML element of a handler section, namespace stripped: tag, attributes, children."""
+    tag: str
+    attrs: dict[str, str]
+    children: tuple["Handler", ...] = ()
+    text: str = ""
+
+    def child(self, tag: str) -> "Handler | None":
+        return next((c for c in self.children if c.tag == tag), None)
+
+    def all(self, tag: str) -> list["Handler"]:
+        return [c for c in self.children if c.tag == tag]
+
+    def number(self, name: str, default: float | None = None) -> float:
+        value = self.attrs.get(name)
+        if value is None:
+            if default is None:
+                raise MissionRefused(f"<{self.tag}> needs attribute {name}")
+            return default
+        try:
+            return float(value)
+        except ValueError:
+            raise MissionRefused(f"<{self.tag} {name}={value!r}> is not a number") from None
+
+    def integer(self, name: str, default: int | None = None) -> int:
+        return int(self.number(name, None if default is None else float(default)))
+
+    def flag(self, name: str, default: bool) -> bool:
+        value = self.attrs.get(name)
+        return default if value is None else value.strip() in ("true", "1")
+
+
+@dataclass(frozen=True)
+class Placement:
+    x: float
+    y: float
+    z: float
+    yaw: float = 0.0
+    pitch: float = 0.0
+
+
+@dataclass(frozen=True)
+class AgentSpec:
+    name: str
+    mode: str
+    placement: Placement | None
+    inventory: tuple[Handler, ...]
+    #: AgentHandlers children in document order (producers run in this order).
+    handlers: tuple[Handler, ...]
+    video: tuple[int, int, int]          # width, height, depth (3, or 4 with want_depth)
+
+    def handler(self, tag: str) -> Handler | None:
+        return next((h for h in self.handlers if h.tag == tag), None)
+
+
+@dataclass(frozen=True)
+class MissionSpec:
+    summary: str
+    experiment_uid: str
+    role: int
+    ms_per_tick: int
+    start_time: int | None
+    time_passes: bool
+    generator: Handler
+    #: The draw objects of every DrawingDecorator, in document order.
+    drawing: tuple[Handler, ...]
+    server_quits: tuple[Handler, ...]
+    agent: AgentSpec
+    agent_count: int
+    other_decorators: tuple[str, ...] = field(default=())
+
+
+def _strip(tag: object) -> str:
+    return tag[len(_Q):] if isinstance(tag, str) and tag.startswith(_Q) else str(tag)
+
+
+def _tree(element: etree._Element) -> Handler:
+    children = tuple(_tree(c) for c in element if isinstance(c.tag, str))
+    return Handler(_strip(element.tag), dict(element.attrib), children, (element.text or "").strip())
+
+
+@lru_cache(maxsize=4)
+def _schema(directory: str) -> etree.XMLSchema | None:
+    path = Path(directory) / "MissionInit.xsd"
+    if not path.is_file():
+        log.warning("MALMO_XSD_PATH=%s has no MissionInit.xsd; schema validation is off", directory)
+        return None
+    return etree.XMLSchema(etree.parse(str(path)))
+
+
+def _validate_schema(root: etree._Element) -> None:
+    directory = os.environ.get("MALMO_XSD_PATH")
+    if not directory:
+        return
+    schema = _schema(directory)
+    if schema is not None and not schema.validate(root):
+        error = schema.error_log.last_error
+        raise MissionRefused(f"the mission does not validate against Malmo's schema: line {error.line}: {error.message}")
+
+
+def _need(parent: Handler, tag: str) -> Handler:
+    found = parent.child(tag)
+    if found is None:
+        raise MissionRefused(f"<{parent.tag}> has no <{tag}>")
+    return found
+
+
+def parse_mission_init(xml: bytes, role: int) -> MissionSpec:
+    """Parse and check a MissionInit document for agent ``role``."""
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=True)
+    try:
+        root = etree.fromstring(xml, parser)
+    except etree.XMLSyntaxError as exc:
+        raise NotAMission(f"the MissionInit is not well-formed XML: {exc}") from None
+    if root.tag != _Q + "MissionInit":
+        raise NotAMission(f"the document's root is {root.tag!r}, not {{{NS}}}MissionInit")
+    _validate_schema(root)
+    init = _tree(root)
+    mission = _need(init, "Mission")
+    for tag in ("ExperimentUID", "ClientRole", "ClientAgentConnection"):
+        _need(init, tag)
+    server = _need(_need(mission, "ServerSection"), "ServerHandlers")
+    agents = mission.all("AgentSection")
+    if not agents:
+        raise MissionRefused("the mission has no <AgentSection>")
+    if not 0 <= role < len(agents):
+        raise MissionRefused(f"role {role} but the mission has {len(agents)} agent section(s)")
+
+    generators = [h for h in server.children if h.tag.endswith("Generator")]
+    if not generators:
+        raise MissionRefused("<ServerHandlers> has no world generator")
+    generator = generators[0]
+    if generator.tag == "FileWorldGenerator":
+        raise MissionRefused(f"FileWorldGenerator (src={generator.attrs.get('src', '')!r}): the mock cannot load saved worlds")
+
+    drawing = tuple(obj for deco in server.all("DrawingDecorator") for obj in deco.children)
+    others = tuple(h.tag for h in server.children if h.tag.endswith("Decorator") and h.tag != "DrawingDecorator")
+    quits = tuple(h for h in server.children if h.tag.startswith("ServerQuit"))
+
+    mod = mission.child("ModSettings")
+    ms_per_tick = 50
+    if mod is not None and mod.child("MsPerTick") is not None:
+        ms_per_tick = _int_text(mod.child("MsPerTick"))
+    start_time, time_passes = None, True
+    conditions = _need(mission, "ServerSection").child("ServerInitialConditions")
+    time = conditions.child("Time") if conditions is not None else None
+    if time is not None:
+        if time.child("StartTime") is not None:
+            start_time = _int_text(time.child("StartTime"))
+        if time.child("AllowPassageOfTime") is not None:
+            time_passes = time.child("AllowPassageOfTime").text in ("true", "1")
+
+    about = mission.child("About")
+    summary = about.child("Summary").text if about is not None and about.child("Summary") is not None else ""
+    uid = init.child("ExperimentUID").text
+    return MissionSpec(summary=summary, experiment_uid=uid, role=role, ms_per_tick=ms_per_tick,
+                       start_time=start_time, time_passes=time_passes, generator=generator,
+                       drawing=drawing, server_quits=quits, agent=_agent(agents[role]),
+                       agent_count=len(agents), other_decorators=others)
+
+
+def _int_text(element: Handler) -> int:
+    try:
+        return int(element.text)
+    except ValueError:
+        raise MissionRefused(f"<{element.tag}>{element.text}</{element.tag}> is not an integer") from None
+
+
+def _agent(section: Handler) -> AgentSpec:
+    name = _need(section, "Name").text
+    start = _need(section, "AgentStart")
+    handlers = _need(section, "AgentHandlers")
+    if handlers.child("TurnBasedCommands") is not None:
+        raise MissionRefused("TurnBasedCommands: the mock has no turn scheduler")
+    video = handlers.child("VideoProducer")
+    if video is None:
+        raise MissionRefused("no <VideoProducer>: MalmoEnv steps on video frames, so it needs one")
+    try:
+        size = (int(_need(video, "Width").text), int(_need(video, "Height").text))
+    except ValueError:
+        raise MissionRefused("<VideoProducer> Width/Height are not integers") from None
+    depth = 4 if video.flag("want_depth", False) else 3
+    placement = None
+    spot = start.child("Placement")
+    if spot is not None:
+        placement = Placement(spot.number("x"), spot.number("y"), spot.number("z"),
+                              spot.number("yaw", 0.0), spot.number("pitch", 0.0))
+    inventory = start.child("Inventory")
+    return AgentSpec(name=name, mode=section.attrs.get("mode", "Survival"), placement=placement,
+                     inventory=inventory.children if inventory is not None else (),
+                     handlers=handlers.children, video=(size[0], size[1], depth))

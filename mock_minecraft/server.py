@@ -1,0 +1,63 @@
+"""The listening socket: one thread per connection, each a Session with its own world."""
+
+from __future__ import annotations
+
+import itertools
+import logging
+import socket
+import threading
+
+from mock_minecraft.blocks import BlockRegistry
+from mock_minecraft.framing import tune
+from mock_minecraft.session import ServerContext, Session
+from mock_minecraft.simulation import RunOptions
+from mock_minecraft.tokens import TokenRegistry
+
+log = logging.getLogger("mock_minecraft.server")
+
+
+class MockServer:
+    def __init__(self, host: str, port: int, options: RunOptions):
+        self.host = host
+        self.listener = socket.create_server((host, port), backlog=64)
+        self.port = self.listener.getsockname()[1]
+        self.context = ServerContext(BlockRegistry(), TokenRegistry(self.port), options)
+        self._sessions: set[Session] = set()
+        self._lock = threading.Lock()
+        self._numbers = itertools.count(1)
+        self._stopping = False
+
+    def serve_forever(self) -> None:
+        """Accept until ``stop``; every connection gets its own daemon thread."""
+        log.log(max(logging.INFO, log.getEffectiveLevel()), "listening on %s:%d", self.host, self.port)
+        while not self._stopping:
+            try:
+                conn, address = self.listener.accept()
+            except OSError:
+                if self._stopping:
+                    break
+                raise
+            tune(conn)
+            session = Session(conn, f"{address[0]}:{address[1]}", next(self._numbers), self.context)
+            with self._lock:
+                self._sessions.add(session)
+            threading.Thread(target=self._run, args=(session,), name=session.name, daemon=True).start()
+
+    def _run(self, session: Session) -> None:
+        try:
+            session.run()
+        finally:
+            with self._lock:
+                self._sessions.discard(session)
+
+    def stop(self) -> None:
+        """Stop accepting and drop every connection."""
+        self._stopping = True
+        try:
+            self.listener.close()
+        except OSError:
+            pass
+        with self._lock:
+            sessions = list(self._sessions)
+        for session in sessions:
+            session.abort()

@@ -1,0 +1,200 @@
+"""One running mission: its world, agent, items, handlers, and the game-tick loop.
+
+The world stands still between Steps. A Step runs its commands, then advances
+``ticks_per_step`` game ticks (20 per game second; real time passes only with ``realtime``),
+then the observation describes the world after those ticks, or the one ``lag`` ticks older.
+Per tick: the player moves, items fall, the player picks items up, expired items despawn, time
+advances, rewards accrue, then the quit producers are checked; the first that fires ends the
+mission and the rest of the Step's ticks are not run.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections import deque
+from dataclasses import dataclass
+
+from mock_minecraft.blocks import BlockRegistry
+from mock_minecraft.commands import CommandSet
+from mock_minecraft.frames import BlackFrames
+from mock_minecraft.inventory import Stack
+from mock_minecraft.items import DROPPED_PICKUP_DELAY, ItemStore
+from mock_minecraft.jsonfmt import json_string
+from mock_minecraft.mission import MissionRefused, MissionSpec
+from mock_minecraft.observations import build_producers
+from mock_minecraft.player import EYE_HEIGHT, Player
+from mock_minecraft.quits import build_quits
+from mock_minecraft.rewards import build_rewards
+from mock_minecraft.worldgen import WorldBuilder
+
+log = logging.getLogger("mock_minecraft.simulation")
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    ticks_per_step: int = 1
+    lag: int = 0
+    realtime: bool = False
+
+
+class Mission:
+    def __init__(self, spec: MissionSpec, registry: BlockRegistry, options: RunOptions, seed: str = ""):
+        self.spec = spec
+        self.options = options
+        self.items = ItemStore(seed)
+        self.world = WorldBuilder(registry).build(spec.generator, spec.drawing, self.items)
+        agent = spec.agent
+        self.player = self._place_player()
+        self.player_name_json = json_string(agent.name)
+        self._fill_inventory()
+        self.commands = CommandSet(agent)
+        self.producers = build_producers(agent)
+        self.quits = build_quits(spec)
+        self.rewards = build_rewards(agent)
+        self.frames = BlackFrames(*agent.video)
+        self.tick = 0
+        self.world_time = spec.start_time or 0
+        self.total_time = 0
+        self.reward = 0.0
+        self.ended: str | None = None
+        self._quit_request: str | None = None
+        self._touching: list | None = None
+        self._history: deque[str] = deque(maxlen=options.lag + 1)
+        self._next_tick_at = 0.0
+        if options.lag:
+            self._history.append(self._observe())
+
+    # -- setup ------------------------------------------------------------------------------------
+    def _place_player(self) -> Player:
+        agent = self.spec.agent
+        turn_speed = 180.0
+        continuous = agent.handler("ContinuousMovementCommands")
+        if continuous is not None:
+            turn_speed = continuous.number("turnSpeedDegs", 180.0)
+        spot = agent.placement
+        if spot is None:
+            x, y, z, yaw, pitch = 0.5, self.world.top_solid_y(0, 0) + 1.0, 0.5, 0.0, 0.0
+        else:
+            x, y, z, yaw, pitch = spot.x, spot.y, spot.z, spot.yaw, spot.pitch
+        player = Player(agent.name, x, y, z, yaw, pitch, turn_speed, creative=agent.mode == "Creative")
+        player.settle(self.world)
+        return player
+
+    def _fill_inventory(self) -> None:
+        for obj in self.spec.agent.inventory:
+            stack = Stack(obj.attrs.get("type", ""), obj.integer("quantity", 1),
+                          obj.attrs.get("colour"), obj.attrs.get("variant"))
+            try:
+                self.player.inventory.put(obj.integer("slot"), stack)
+            except MissionRefused:
+                self.player.inventory.add(stack)
+
+    # -- what handlers call -------------------------------------------------------------------------
+    def request_quit(self, description: str) -> None:
+        self._quit_request = description
+
+    def touching(self) -> list:
+        """The blocks the player touches this tick (computed once per tick, on demand)."""
+        if self._touching is None:
+            self._touching = self.world.touching(*self.player.box)
+        return self._touching
+
+    def drop_held_item(self) -> None:
+        """discardCurrentItem: the held stack flies out in front of the player (pickup delay 40)."""
+        stack = self.player.inventory.take_current()
+        if stack is None:
+            return
+        p = self.player
+        yaw, pitch = math.radians(p.yaw), math.radians(p.pitch)
+        motion = (-math.sin(yaw) * math.cos(pitch) * 0.3, -math.sin(pitch) * 0.3 + 0.1,
+                  math.cos(yaw) * math.cos(pitch) * 0.3)
+        self.items.spawn(stack, p.x, p.y + EYE_HEIGHT - 0.3, p.z, self.tick, DROPPED_PICKUP_DELAY, motion)
+
+    # -- running ----------------------------------------------------------------------------------
+    def step(self, actions: str) -> str:
+        """Run one Step's commands and ticks; returns the observation JSON ("" if none)."""
+        for line in actions.split("\n"):
+            if line and self.commands.execute(line, self):
+                for producer in self.rewards:
+                    self.reward += producer.per_command()
+        for _ in range(self.options.ticks_per_step):
+            if self.ended is not None:
+                break
+            self._pace()
+            self._tick()
+        return self.observation()
+
+    def _pace(self) -> None:
+        if not self.options.realtime:
+            return
+        now = time.monotonic()
+        self._next_tick_at = max(self._next_tick_at, now) + self.spec.ms_per_tick / 1000.0
+        delay = self._next_tick_at - now
+        if delay > 0:
+            time.sleep(delay)
+
+    def _tick(self) -> None:
+        self.tick += 1
+        self._touching = None
+        world = self.world
+        player = self.player
+        player.tick(world)
+        self.items.tick(world, self.tick)
+        self._pick_up()
+        self.total_time += 1
+        if self.spec.time_passes:
+            self.world_time += 1
+        for producer in self.rewards:
+            self.reward += producer.per_tick(self)
+        if self.options.lag:
+            self._history.append(self._observe())
+        if self._quit_request is not None:
+            self.end(self._quit_request)
+            return
+        for quit_producer in self.quits:
+            description = quit_producer.check(self)
+            if description is not None:
+                self.end(description)
+                return
+
+    def _pick_up(self) -> None:
+        """Items whose box meets the player's box grown by (1.0, 0.5, 1.0), once their delay is over."""
+        b = self.player.box
+        x0, y0, z0, x1, y1, z1 = b[0] - 1.0, b[1] - 0.5, b[2] - 1.0, b[3] + 1.0, b[4] + 0.5, b[5] + 1.0
+        touched = [item for item in self.items.near(x0, x1, z0, z1)
+                   if item.box[3] > x0 and item.box[0] < x1 and item.box[4] > y0 and item.box[1] < y1
+                   and item.box[5] > z0 and item.box[2] < z1 and self.tick >= item.pickable_at]
+        touched.sort(key=lambda item: item.seq)
+        inventory = self.player.inventory
+        for item in touched:
+            taken = inventory.add(item.stack)
+            if taken == item.stack.count or self.player.creative:
+                self.items.remove(item)
+            elif taken:
+                item.stack.count -= taken
+                item.json_changed()
+
+    def end(self, description: str) -> None:
+        if self.ended is None:
+            self.ended = description
+            for producer in self.rewards:
+                self.reward += producer.at_end(description)
+
+    def take_reward(self) -> float:
+        reward, self.reward = self.reward, 0.0
+        return reward
+
+    # -- observations -------------------------------------------------------------------------------
+    def _observe(self) -> str:
+        parts: list[str] = []
+        for producer in self.producers:
+            producer.write(parts, self)
+        return "{" + ",".join(parts) + "}" if parts else ""
+
+    def observation(self) -> str:
+        """The JSON the next reply carries: the current world's, or ``lag`` ticks older."""
+        if self.options.lag:
+            return self._history[0]
+        return self._observe()

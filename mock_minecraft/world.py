@@ -1,0 +1,113 @@
+"""The voxel world: a flat column profile from the world generator plus the blocks drawn on it.
+
+Blocks live in a dict keyed by one packed integer per position, so a lookup is one hash probe;
+positions that still hold the generator's block are not stored at all, which keeps clearing air
+above flat ground free.
+"""
+
+from __future__ import annotations
+
+from math import ceil, floor
+
+from mock_minecraft.blocks import SIDES, Box, BlockRegistry, BlockState
+
+WORLD_HEIGHT = 256
+_OFFSET = 1 << 25          # x and z are stored as x + _OFFSET in 26 bits (Minecraft's border is +-3e7)
+
+
+def pack(x: int, y: int, z: int) -> int:
+    """One dict key for a block position (y in 0..255)."""
+    return ((x + _OFFSET) << 34) | ((z + _OFFSET) << 8) | y
+
+
+class VoxelWorld:
+    """Block states by integer position; everything outside y 0..255 is air."""
+
+    def __init__(self, registry: BlockRegistry, layers: list[int]):
+        self.registry = registry
+        self.states: list[BlockState] = registry.states
+        self.air = registry.air
+        self.layers = (list(layers) + [self.air] * WORLD_HEIGHT)[:WORLD_HEIGHT]
+        self.edits: dict[int, int] = {}
+        #: Bumped on every block change, so observation caches know when to rebuild.
+        self.version = 0
+
+    def get(self, x: int, y: int, z: int) -> int:
+        if not 0 <= y < WORLD_HEIGHT:
+            return self.air
+        return self.edits.get(((x + _OFFSET) << 34) | ((z + _OFFSET) << 8) | y, self.layers[y])
+
+    def name_at(self, x: int, y: int, z: int) -> str:
+        return self.states[self.get(x, y, z)].name
+
+    def set(self, x: int, y: int, z: int, state: int) -> None:
+        if not 0 <= y < WORLD_HEIGHT:
+            return
+        key = pack(x, y, z)
+        if state == self.layers[y]:
+            self.edits.pop(key, None)
+        else:
+            self.edits[key] = state
+        self.version += 1
+
+    def top_solid_y(self, x: int, z: int) -> int:
+        """The y of the highest block with a collision box in column (x, z), or -1."""
+        for y in range(WORLD_HEIGHT - 1, -1, -1):
+            if self.states[self.get(x, y, z)].boxes:
+                return y
+        return -1
+
+    def _connected_boxes(self, x: int, y: int, z: int, state: BlockState) -> tuple[Box, ...]:
+        rule = state.connect
+        boxes = [rule.post]
+        for side, (dx, dz) in SIDES.items():
+            if self.registry.connects(rule, self.states[self.get(x + dx, y, z + dz)]):
+                boxes.append(rule.arms[side])
+        return tuple(boxes)
+
+    def collision_boxes(self, minx: float, miny: float, minz: float,
+                        maxx: float, maxy: float, maxz: float) -> list[Box]:
+        """World-space collision boxes that overlap the given box (strictly, as vanilla tests).
+
+        Blocks one below the box are looked at too: a fence or wall there reaches 0.5 higher.
+        """
+        found: list[Box] = []
+        states = self.states
+        edits = self.edits
+        layers = self.layers
+        y_lo = max(floor(miny) - 1, 0)
+        y_hi = min(ceil(maxy), WORLD_HEIGHT)
+        if y_lo >= y_hi:
+            return found
+        for x in range(floor(minx), ceil(maxx)):
+            kx = (x + _OFFSET) << 34
+            for z in range(floor(minz), ceil(maxz)):
+                kxz = kx | ((z + _OFFSET) << 8)
+                for y in range(y_lo, y_hi):
+                    state = states[edits.get(kxz | y, layers[y])]
+                    boxes = state.boxes
+                    if not boxes:
+                        continue
+                    if state.connect is not None:
+                        boxes = self._connected_boxes(x, y, z, state)
+                    for bx0, by0, bz0, bx1, by1, bz1 in boxes:
+                        x0 = bx0 + x
+                        x1 = bx1 + x
+                        y0 = by0 + y
+                        y1 = by1 + y
+                        z0 = bz0 + z
+                        z1 = bz1 + z
+                        if x1 > minx and x0 < maxx and y1 > miny and y0 < maxy and z1 > minz and z0 < maxz:
+                            found.append((x0, y0, z0, x1, y1, z1))
+        return found
+
+    def touching(self, minx: float, miny: float, minz: float,
+                 maxx: float, maxy: float, maxz: float) -> list[tuple[int, int, int, BlockState]]:
+        """The blocks Malmo counts as touched by a box: every cell the box grown by 0.001 reaches
+        (``PositionHelper.getTouchingBlocks``), so the block underfoot counts."""
+        cells = []
+        for x in range(floor(minx - 0.001), floor(maxx + 0.001) + 1):
+            for y in range(floor(miny - 0.001), floor(maxy + 0.001) + 1):
+                for z in range(floor(minz - 0.001), floor(maxz + 0.001) + 1):
+                    cells.append((x, y, z, self.states[self.get(x, y, z)]))
+        return cells

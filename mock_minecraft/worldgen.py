@@ -1,0 +1,139 @@
+"""Builds a mission's world: the generator's layers, then the DrawingDecorator in document order.
+
+FlatWorldGenerator reads Minecraft 1.11's flat preset ``version;layers;biome;options``: layers
+bottom-up from y=0, each ``[count*]block[:meta]`` (``countx`` before version 3), with numeric ids
+or (``minecraft:``) names. An unreadable string falls back to the game's default preset, as the
+game does. DefaultWorldGenerator and BiomeGenerator have no terrain model in the mock: they give
+flat ground, bedrock at y=0, stone to y=59, dirt to y=62 and grass at y=63 (stand at y=64).
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+from mock_minecraft.blocks import BlockRegistry, UnknownBlock
+from mock_minecraft.inventory import Stack
+from mock_minecraft.items import ItemStore
+from mock_minecraft.mission import Handler, MissionRefused
+from mock_minecraft.world import WORLD_HEIGHT, VoxelWorld
+
+log = logging.getLogger("mock_minecraft.worldgen")
+
+FLAT_DEFAULT = "3;minecraft:bedrock,2*minecraft:dirt,minecraft:grass;1;village"
+DEFAULT_GROUND = "3;minecraft:bedrock,59*minecraft:stone,3*minecraft:dirt,minecraft:grass;1;"
+
+
+def _layer(registry: BlockRegistry, text: str, version: int) -> tuple[int, int]:
+    """One layer -> (count, block state); raises ValueError/UnknownBlock if unreadable."""
+    count_text, _, block_text = text.rpartition("*" if version >= 3 else "x")
+    count = int(count_text) if count_text else 1
+    parts = block_text.split(":")
+    if parts[0].isdigit():
+        name, meta = registry.name_of_id(int(parts[0])), int(parts[1]) if len(parts) > 1 else 0
+    elif parts[0] == "minecraft" and len(parts) > 1:
+        name, meta = parts[1], int(parts[2]) if len(parts) > 2 else 0
+    else:
+        name, meta = parts[0], int(parts[1]) if len(parts) > 1 else 0
+    return max(count, 0), registry.state(name, meta)
+
+
+def flat_layers(registry: BlockRegistry, generator_string: str) -> list[int]:
+    """Block state per y (from 0) of a flat preset string."""
+    try:
+        fields = generator_string.split(";")
+        version = int(fields[0]) if len(fields) > 1 else 0
+        layer_field = fields[1] if len(fields) > 1 else fields[0]
+        layers: list[int] = []
+        for text in layer_field.split(","):
+            count, state = _layer(registry, text.strip(), version)
+            layers += [state] * min(count, WORLD_HEIGHT - len(layers))
+        return layers
+    except (ValueError, IndexError, UnknownBlock) as exc:
+        if generator_string == FLAT_DEFAULT:
+            raise
+        log.warning("flat generator string %r is unreadable (%s); using the default flat preset",
+                    generator_string, exc)
+        return flat_layers(registry, FLAT_DEFAULT)
+
+
+@dataclass(frozen=True)
+class DrawnItem:
+    stack: Stack
+    x: int
+    y: int
+    z: int
+
+
+class WorldBuilder:
+    """Applies a mission's generator and drawing objects to a new VoxelWorld."""
+
+    def __init__(self, registry: BlockRegistry):
+        self.registry = registry
+
+    def build(self, generator: Handler, drawing: tuple[Handler, ...], items: ItemStore) -> VoxelWorld:
+        if generator.tag == "FlatWorldGenerator":
+            layers = flat_layers(self.registry, generator.attrs.get("generatorString", "3;7,2*3,2;1;village"))
+        else:
+            log.debug("%s: flat default ground (grass top at y=63)", generator.tag)
+            layers = flat_layers(self.registry, DEFAULT_GROUND)
+        world = VoxelWorld(self.registry, layers)
+        for obj in drawing:
+            draw = getattr(self, f"_draw_{obj.tag}", None)
+            if draw is None:
+                log.debug("%s is not drawn by the mock", obj.tag)
+                continue
+            draw(world, obj, items)
+        return world
+
+    def _block(self, obj: Handler, attr: str = "type") -> int:
+        name = obj.attrs.get(attr, "")
+        try:
+            return self.registry.state(name, self.registry.meta_for_face(name, obj.attrs.get("face")))
+        except UnknownBlock as exc:
+            raise MissionRefused(f"<{obj.tag}>: {exc}") from None
+
+    def _draw_DrawBlock(self, world: VoxelWorld, obj: Handler, items: ItemStore) -> None:
+        world.set(obj.integer("x"), obj.integer("y"), obj.integer("z"), self._block(obj))
+
+    _draw_DrawSign = _draw_DrawBlock
+    _draw_DrawContainer = _draw_DrawBlock   # the block only; its contents are not modelled
+
+    def _draw_DrawCuboid(self, world: VoxelWorld, obj: Handler, items: ItemStore) -> None:
+        state = self._block(obj)
+        x1, x2 = sorted((obj.integer("x1"), obj.integer("x2")))
+        y1, y2 = sorted((obj.integer("y1"), obj.integer("y2")))
+        z1, z2 = sorted((obj.integer("z1"), obj.integer("z2")))
+        for x in range(x1, x2 + 1):
+            for z in range(z1, z2 + 1):
+                for y in range(max(y1, 0), min(y2, WORLD_HEIGHT - 1) + 1):
+                    world.set(x, y, z, state)
+
+    def _draw_DrawSphere(self, world: VoxelWorld, obj: Handler, items: ItemStore) -> None:
+        state = self._block(obj)
+        cx, cy, cz, r = (obj.integer(a) for a in ("x", "y", "z", "radius"))
+        for x in range(cx - r, cx + r + 1):
+            for y in range(cy - r, cy + r + 1):
+                for z in range(cz - r, cz + r + 1):
+                    if (x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2 <= r * r:
+                        world.set(x, y, z, state)
+
+    def _draw_DrawLine(self, world: VoxelWorld, obj: Handler, items: ItemStore) -> None:
+        """A straight run of blocks: one per step along the longest axis (``steptype`` ignored)."""
+        state = self._block(obj)
+        a = [obj.integer(k) for k in ("x1", "y1", "z1")]
+        b = [obj.integer(k) for k in ("x2", "y2", "z2")]
+        steps = max(abs(b[i] - a[i]) for i in range(3))
+        for s in range(steps + 1):
+            t = s / steps if steps else 0.0
+            world.set(*(round(a[i] + (b[i] - a[i]) * t) for i in range(3)), state)
+
+    def _draw_DrawItem(self, world: VoxelWorld, obj: Handler, items: ItemStore) -> None:
+        """Malmo's ``placeItem``: an item at the block's centre, motion 0, pickup delay 10 ticks."""
+        name = obj.attrs.get("type", "")
+        stack = Stack(name, 1, obj.attrs.get("colour"), obj.attrs.get("variant"))
+        x, y, z = obj.integer("x"), obj.integer("y"), obj.integer("z")
+        items.spawn(stack, x + 0.5, y + 0.5, z + 0.5, tick=0)
+
+    def _draw_DrawEntity(self, world: VoxelWorld, obj: Handler, items: ItemStore) -> None:
+        log.debug("DrawEntity %s ignored: the mock has no mobs", obj.attrs.get("type"))
