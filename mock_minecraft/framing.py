@@ -26,7 +26,7 @@ class PeerClosed(ProtocolError):
     """The peer went away (``mid_message`` if it left part of a message behind)."""
 
     def __init__(self, mid_message: bool):
-        super().__init__("peer vanished in the middle of a message" if mid_message else "peer closed the connection")
+        super().__init__("the client vanished in the middle of a message" if mid_message else "closed by the client")
         self.mid_message = mid_message
 
 
@@ -57,7 +57,7 @@ class MessageReader:
     def _fill(self) -> None:
         if _QUICKACK is not None:
             self.sock.setsockopt(socket.IPPROTO_TCP, _QUICKACK, 1)
-        chunk = self.sock.recv(262144)
+        chunk = self.sock.recv(65536)       # below malloc's mmap threshold: no page faults per read
         if not chunk:
             raise PeerClosed(mid_message=len(self._buf) > self._pos)
         if self._pos == len(self._buf):

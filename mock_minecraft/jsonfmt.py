@@ -52,7 +52,9 @@ def java_double(value: float) -> str:
 
 
 def _shortest_float32(value: float) -> str:
-    for precision in range(1, 10):
+    # %g drops trailing zeros, so the first precision from 6 up that reads back is (all but
+    # always) the shortest; 6 digits suffice for most values, so this is usually one try.
+    for precision in (6, 7, 8, 9):
         text = "%.*g" % (precision, value)
         if to_float32(float(text)) == value:
             return text

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 
 from mock_minecraft.jsonfmt import java_double, java_float, json_string, to_float32
 from mock_minecraft.mission import AgentSpec, Handler
+from mock_minecraft.world import WORLD_HEIGHT, x_key, z_key
 
 if TYPE_CHECKING:
     from mock_minecraft.simulation import Mission
@@ -109,9 +110,16 @@ class Grid:
         states = world.states
         while len(quoted) < len(states):
             quoted.append(json_string(states[len(quoted)].name))
-        get = world.get
-        return ",".join(quoted[get(ox + x, oy + y, oz + z)]
-                        for y in range(y0, y1 + 1) for z in range(z0, z1 + 1) for x in range(x0, x1 + 1))
+        row_keys = [z_key(z) | x_key(x) for z in range(oz + z0, oz + z1 + 1) for x in range(ox + x0, ox + x1 + 1)]
+        edits = world.edits
+        names = []
+        for y in range(oy + y0, oy + y1 + 1):
+            if not 0 <= y < WORLD_HEIGHT:
+                names.extend([quoted[world.air]] * len(row_keys))
+                continue
+            layer = world.layers[y]
+            names.extend([quoted[edits.get(key | y, layer)] for key in row_keys])
+        return ",".join(names)
 
 
 class FullInventory:

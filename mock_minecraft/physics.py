@@ -90,9 +90,8 @@ def _clip_xyz(boxes: list[Box], box: list[float], dx: float, dy: float, dz: floa
     return dx, dy, dz, offset(box, 0.0, 0.0, dz)
 
 
-def _try_step(world: VoxelWorld, start: list[float], dx: float, dz: float, step_height: float):
+def _try_step(boxes: list[Box], start: list[float], dx: float, dz: float, step_height: float):
     """Vanilla's two step-up variants; returns (dx, dz, net dy, drop, box) of the better one."""
-    boxes = world.collision_boxes(*swept(start, dx, step_height, dz))
     wide = list(swept(start, dx, 0.0, dz))
     variants = []
     for ceiling_box in (wide, start):       # rise limited over the swept area, or the footprint
@@ -132,12 +131,17 @@ def move(world: VoxelWorld, box: list[float], dx: float, dy: float, dz: float,
     if sneaking and on_ground:
         dx, dz = _sneak_limit(world, box, dx, dz, step_height)
     want_x, want_y, want_z = dx, dy, dz
-    boxes = world.collision_boxes(*swept(box, dx, dy, dz))
+    reach = swept(box, dx, dy, dz)
+    if step_height > 0.0 and (on_ground or dy < 0.0):
+        # One query serves the move and a step-up attempt too: clipping looks only at boxes in
+        # the way, so extra candidates change nothing.
+        reach = (*reach[:4], max(reach[4], box[4] + step_height), reach[5])
+    boxes = world.collision_boxes(*reach)
     dx, dy, dz, moved = _clip_xyz(boxes, box, dx, dy, dz)
     fall_dy = dy
     grounded = on_ground or (want_y != dy and want_y < 0.0)
     if step_height > 0.0 and grounded and (want_x != dx or want_z != dz):
-        sx, sz, sy, drop, stepped = _try_step(world, box, want_x, want_z, step_height)
+        sx, sz, sy, drop, stepped = _try_step(boxes, box, want_x, want_z, step_height)
         if dx * dx + dz * dz < sx * sx + sz * sz:
             dx, dy, dz, moved, fall_dy = sx, sy, sz, stepped, drop
     box[:] = moved

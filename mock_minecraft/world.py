@@ -20,6 +20,15 @@ def pack(x: int, y: int, z: int) -> int:
     return ((x + _OFFSET) << 34) | ((z + _OFFSET) << 8) | y
 
 
+def x_key(x: int) -> int:
+    """The x part of ``pack`` (keys are ``x_key(x) | z_key(z) | y``)."""
+    return (x + _OFFSET) << 34
+
+
+def z_key(z: int) -> int:
+    return (z + _OFFSET) << 8
+
+
 class VoxelWorld:
     """Block states by integer position; everything outside y 0..255 is air."""
 
@@ -80,13 +89,13 @@ class VoxelWorld:
         if y_lo >= y_hi:
             return found
         for x in range(floor(minx), ceil(maxx)):
-            kx = (x + _OFFSET) << 34
+            kx = x_key(x)
             for z in range(floor(minz), ceil(maxz)):
-                kxz = kx | ((z + _OFFSET) << 8)
+                kxz = kx | z_key(z)
                 for y in range(y_lo, y_hi):
                     state = states[edits.get(kxz | y, layers[y])]
                     boxes = state.boxes
-                    if not boxes:
+                    if not boxes or y + state.top <= miny or y + state.bottom >= maxy:
                         continue
                     if state.connect is not None:
                         boxes = self._connected_boxes(x, y, z, state)

@@ -166,3 +166,12 @@ class Client:
     def quit(self) -> int:
         self.send("<Quit/>")
         return self.recv_int()
+
+
+def start_mock(*options: str):
+    """Generator for a pytest fixture: a mock process that is stopped (and reaped) afterwards."""
+    process = MockProcess(*options)
+    try:
+        yield process
+    finally:
+        assert process.stop() is not None

@@ -34,6 +34,7 @@ class MissionParts:
     ranges: tuple[float, float, float] = (3, 1, 3)
     grid: tuple[int, int, int, int, int, int] = (-3, -1, -3, 3, 1, 3)
     turn_speed: float = 480
+    movement: str = ""          # replaces ContinuousMovementCommands when set
     video: tuple[int, int] = (32, 24)
     generator: str = "3;7,2*3,2;1;village"
     mode: str = "Survival"
@@ -81,7 +82,7 @@ def representative_mission(parts: MissionParts | None = None) -> str:
       <ObservationFromGrid><Grid name="block_obs"><min x="{gx0}" y="{gy0}" z="{gz0}"/><max x="{gx1}" y="{gy1}" z="{gz1}"/></Grid></ObservationFromGrid>
       <ObservationFromFullInventory flat="true"/>
       <VideoProducer want_depth="false"><Width>{p.video[0]}</Width><Height>{p.video[1]}</Height></VideoProducer>
-      <ContinuousMovementCommands turnSpeedDegs="{p.turn_speed}"/>
+      {p.movement or f'<ContinuousMovementCommands turnSpeedDegs="{p.turn_speed}"/>'}
       <AbsoluteMovementCommands/>
       <MissionQuitCommands/>
       <InventoryCommands/>

@@ -1,0 +1,244 @@
+"""The mock's game physics and handlers, observed through the protocol as a client sees them.
+
+Expected figures are Minecraft 1.11.2's, from ../shared/minecraft/PHYSICS.md.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+import pytest
+
+from mock_client import Client, start_mock
+from mock_missions import FLOOR_Y, MissionParts, mission_init, representative_mission
+
+NO_WALLS: list = []
+
+
+@pytest.fixture()
+def mock():
+    yield from start_mock()
+
+
+def play(mock, **parts) -> Client:
+    client = Client(mock.port)
+    client.start(mission_init(representative_mission(MissionParts(**parts))))
+    return client
+
+
+def positions(client: Client, first: str, ticks: int, then: str = "") -> list[dict]:
+    """Observations after each of ``ticks`` steps: ``first`` on the first step, ``then`` after."""
+    return [client.step(first if i == 0 else then).obs for i in range(ticks)]
+
+
+def test_walking_ramps_over_6_ticks_and_reaches_4_317_blocks_per_second(mock):
+    with play(mock, walls=NO_WALLS) as c:
+        z = [0.5] + [o["ZPos"] for o in positions(c, "move 1", 40)]
+    steps = [b - a for a, b in zip(z, z[1:])]
+    # Malmo's ramp of moveForward after "move 1": 1/6, 4/9, 13/18, ... then 1; vanilla ground physics.
+    velocity, motion, expected = 0.0, 0.0, []
+    for k in range(1, 8):
+        velocity = velocity + (1.0 - velocity) * (k / 6) if k <= 6 else 1.0
+        motion = motion * 0.546 + 0.098 * velocity
+        expected.append(motion)
+    assert steps[:7] == pytest.approx(expected, abs=2e-4)
+    assert z[20] - z[0] == pytest.approx(3.68, abs=0.01)          # PHYSICS.md: 3.68 blocks in 20 ticks
+    assert steps[-1] * 20 == pytest.approx(4.317, abs=0.002)        # steady walk, blocks per second
+
+
+def test_turning_at_480_degrees_per_second_turns_24_degrees_a_tick(mock):
+    with play(mock) as c:
+        yaws = [o["Yaw"] for o in positions(c, "turn 1", 5)]
+        assert yaws == [24.0, 48.0, 72.0, 96.0, 120.0]
+        assert c.step("turn -0.5").obs["Yaw"] == 108.0
+        assert c.step("turn 0").obs["Yaw"] == 108.0
+
+
+def test_full_stats_report_all_20_keys_in_malmo_order(mock):
+    with play(mock) as c:
+        keys = list(c.step("").obs)
+    assert keys[:20] == ["DistanceTravelled", "TimeAlive", "MobsKilled", "PlayersKilled", "DamageTaken",
+                         "DamageDealt", "Life", "Score", "Food", "XP", "IsAlive", "Air", "Name", "XPos", "YPos",
+                         "ZPos", "Pitch", "Yaw", "WorldTime", "TotalTime"]
+    assert keys[20:] == ["item_obs", "block_obs"] + [k for k in keys[22:] if k.startswith("Inventory")] + \
+        ["inventoriesAvailable", "currentItemIndex"]
+
+
+def test_walking_into_a_wall_stops_at_the_wall(mock):
+    wall = [(-3, FLOOR_Y, 5, 3, FLOOR_Y + 1, 5, "stone")]
+    with play(mock, walls=wall) as c:
+        last = positions(c, "move 1", 60)[-1]
+    assert last["ZPos"] == pytest.approx(5 - 0.3, abs=1e-9) and last["XPos"] == 0.5
+
+
+def test_walking_at_an_angle_into_a_wall_slides_along_it(mock):
+    wall = [(-3, FLOOR_Y, 5, 40, FLOOR_Y + 1, 5, "stone")]
+    with play(mock, walls=wall, placement=(0.5, FLOOR_Y, 0.5, -45.0, 0.0)) as c:
+        obs = positions(c, "move 1", 80)
+    assert all(o["ZPos"] <= 4.7 + 1e-9 for o in obs) and obs[-1]["ZPos"] == pytest.approx(4.7, abs=1e-9)
+    slide = obs[-1]["XPos"] - obs[-2]["XPos"]
+    assert slide == pytest.approx(0.1526, abs=2e-3)                # 3.05 b/s along the wall
+
+
+def test_distance_travelled_is_the_path_walked_in_centimetres(mock):
+    with play(mock, walls=NO_WALLS) as c:
+        obs = positions(c, "move 1", 50) + positions(c, "move 0", 20)
+    z = [0.5] + [o["ZPos"] for o in obs]
+    per_tick = [int(round((b - a) * 100)) for a, b in zip(z, z[1:])]
+    assert obs[-1]["DistanceTravelled"] == sum(per_tick)
+    assert obs[-1]["DistanceTravelled"] == pytest.approx((z[-1] - z[0]) * 100, abs=0.5 * len(obs))
+
+
+def test_a_jump_rises_1_2522_and_lands_after_12_ticks(mock):
+    with play(mock) as c:
+        heights = [o["YPos"] - FLOOR_Y for o in positions(c, "jump 1", 13, then="jump 0")]
+    assert heights[:6] == pytest.approx([0.42, 0.7532, 1.0013, 1.1661, 1.2492, 1.2522], abs=1e-4)
+    assert heights[10] > 0 and heights[11] == 0.0 and heights[12] == 0.0
+
+
+def test_a_one_block_ledge_needs_a_jump(mock):
+    ledge = [(-3, FLOOR_Y, 3, 3, FLOOR_Y, 40, "stone")]
+    with play(mock, walls=ledge) as c:
+        walked = positions(c, "move 1", 40)[-1]
+    assert (walked["YPos"], walked["ZPos"]) == (FLOOR_Y, pytest.approx(2.7, abs=1e-9))
+    with play(mock, walls=ledge) as c:
+        positions(c, "move 1\njump 1", 20, then="")
+        jumped = positions(c, "jump 0", 20)[-1]
+    assert jumped["YPos"] == FLOOR_Y + 1 and jumped["ZPos"] > 3.3
+
+
+def test_a_half_slab_is_stepped_up_without_jumping(mock):
+    with play(mock, walls=[(-2, FLOOR_Y, 3, 2, FLOOR_Y, 40, "stone_slab")]) as c:
+        last = positions(c, "move 1", 30)[-1]
+    assert last["ZPos"] > 3.5 and last["YPos"] == FLOOR_Y + 0.5
+
+
+def test_grid_lists_names_x_fastest_then_z_then_y(mock):
+    blocks = [(1, FLOOR_Y, 0, "gold_block"), (0, FLOOR_Y, 1, "diamond_block"), (0, FLOOR_Y + 1, 0, "glass")]
+    with play(mock, blocks=blocks, grid=(-1, -1, -1, 1, 1, 1)) as c:
+        grid = c.step("").obs["block_obs"]
+    assert len(grid) == 27 and grid[:9] == ["grass"] * 9
+    layer = grid[9:18]                                   # y = feet level, index (z+1)*3 + (x+1)
+    assert layer[1 * 3 + 2] == "gold_block" and layer[2 * 3 + 1] == "diamond_block" and layer[4] == "air"
+    assert grid[18 + 4] == "glass"
+
+
+def test_an_item_within_3_blocks_is_seen_and_one_4_blocks_away_is_not(mock):
+    items = [(2, FLOOR_Y, 0, "diamond"), (0, FLOOR_Y, -4, "apple")]
+    with play(mock, items=items, walls=NO_WALLS) as c:
+        seen = positions(c, "", 6)[-1]["item_obs"]
+    assert [e["name"] for e in seen] == ["Agent", "diamond"]
+    agent, diamond = seen
+    assert list(diamond) == ["yaw", "x", "y", "z", "pitch", "id", "motionX", "motionY", "motionZ", "quantity", "name"]
+    assert list(agent)[-2:] == ["life", "name"] and agent["life"] == 20.0
+    assert (diamond["x"], diamond["y"], diamond["z"], diamond["quantity"]) == (2.5, float(FLOOR_Y), 0.5, 1)
+    assert re.fullmatch(r"[0-9a-f]{8}-[0-9a-f]{4}-4[0-9a-f]{3}-[89ab][0-9a-f]{3}-[0-9a-f]{12}", diamond["id"])
+
+
+def test_a_drawn_item_falls_from_the_block_centre_to_the_floor(mock):
+    with play(mock, items=[(1, FLOOR_Y, 0, "apple")]) as c:
+        heights = [o["item_obs"][1]["y"] - FLOOR_Y for o in positions(c, "", 6)]
+    assert heights == pytest.approx([0.46, 0.3808, 0.2632, 0.1079, 0.0, 0.0], abs=1e-3)
+
+
+def test_an_item_touched_is_picked_up_and_leaves_the_world(mock):
+    with play(mock, items=[(0, FLOOR_Y, 4, "diamond")], walls=NO_WALLS) as c:
+        first = c.step("").obs
+        assert [e["name"] for e in first["item_obs"]] == ["Agent"]           # 3.5 away: not yet seen
+        obs = positions(c, "move 1", 20)
+    seen = next(i for i, o in enumerate(obs) if len(o["item_obs"]) == 2)
+    taken = next(i for i, o in enumerate(obs) if o["InventorySlot_0_item"] == "diamond")
+    assert seen < taken
+    at_pickup = obs[taken]
+    assert at_pickup["InventorySlot_0_size"] == 1 and len(at_pickup["item_obs"]) == 1
+    assert 4.5 - 0.125 - (at_pickup["ZPos"] + 0.3 + 1.0) < 0.25                # within the grown box
+    assert obs[taken - 1]["InventorySlot_0_item"] == "air"
+
+
+def test_items_wait_out_their_pickup_delay_creative_too(mock):
+    with play(mock, items=[(0, FLOOR_Y, 0, "book")], mode="Creative") as c:
+        obs = positions(c, "", 11)
+    assert [o["InventorySlot_0_item"] for o in obs] == ["air"] * 9 + ["book", "book"]
+
+
+def test_items_despawn_after_6000_ticks(mock):
+    with play(mock, items=[(2, FLOOR_Y, 0, "diamond")]) as c:
+        for _ in range(5998):
+            c.step("")
+        assert len(c.step("").obs["item_obs"]) == 2                 # tick 5999
+        assert len(c.step("").obs["item_obs"]) == 1                 # tick 6000: gone
+
+
+def test_server_quit_from_time_up_after_ceil_ms_over_50_ticks(mock):
+    with play(mock, time_limit_ms=1025) as c:
+        done = [c.step("").done for _ in range(21)]
+    assert done == [0] * 20 + [1]
+    mock.wait_for_log("mission ended after 21 ticks: time up")
+
+
+def test_agent_quit_from_reaching_position_uses_3d_distance(mock):
+    with play(mock, markers=[(0.5, FLOOR_Y + 1.0, 3.5, 0.5)]) as c:
+        assert c.step("tp 0.5 4 3.5").done == 0                     # right below it: 1.0 away
+    with play(mock, markers=[(0.5, FLOOR_Y, 3.5, 0.5)]) as c:
+        assert c.step("tp 0.5 4 2.9").done == 0                     # 0.6 away
+        assert c.step("tp 0.5 4 3.0").done == 1                     # 0.5 away: fires (<=)
+    mock.wait_for_log("mission ended after 2 ticks: exit")
+
+
+def test_quit_command_ends_the_mission(mock):
+    with play(mock) as c:
+        reply = c.step("quit")
+        assert (reply.done, reply.sent) == (1, 1)
+
+
+def test_absolute_moves(mock):
+    with play(mock) as c:
+        obs = c.step("tp 10.5 4 -3.5\nsetYaw 400\nsetPitch -20").obs
+        assert (obs["XPos"], obs["YPos"], obs["ZPos"], obs["Pitch"]) == (10.5, 4.0, -3.5, -20.0)
+        assert obs["Yaw"] == 40.0 and obs["item_obs"][0]["yaw"] == 400.0  # server %360; client unwrapped
+        assert c.step("tpx 0.1").obs["XPos"] == math.fsum([0.10000000149011612])   # read as a Java float
+
+
+def test_discrete_moves(mock):
+    with play(mock, movement="<DiscreteMovementCommands/>") as c:
+        obs = c.step("movesouth 1").obs
+        assert (obs["XPos"], obs["ZPos"], obs["DistanceTravelled"]) == (0.5, 1.5, 100)
+        obs = c.step("turn 1\nmove 1").obs                          # yaw 90 faces -x
+        assert (obs["Yaw"], obs["XPos"], obs["ZPos"]) == (90.0, -0.5, 1.5)
+
+
+def test_inventory_commands(mock):
+    with play(mock, items=[(0, FLOOR_Y, 0, "diamond")], ranges=(5, 2, 5)) as c:
+        positions(c, "", 12)
+        obs = c.step("swapInventoryItems 0 5\nhotbar.6 1\nhotbar.6 0").obs
+        assert obs["InventorySlot_5_item"] == "diamond" and obs["currentItemIndex"] == 5
+        obs = c.step("discardCurrentItem").obs
+        assert obs["InventorySlot_5_item"] == "air"
+        landed = positions(c, "", 40)[-1]                 # thrown 0.3 b/tick ahead (+z), it lands
+        diamond = landed["item_obs"][1]
+        assert (diamond["name"], diamond["y"]) == ("diamond", float(FLOOR_Y)) and 3 < diamond["z"] < 4.5
+        walked = positions(c, "move 1", 20)
+        assert walked[-1]["InventorySlot_0_item"] == "diamond" and len(walked[-1]["item_obs"]) == 1
+
+
+@pytest.fixture()
+def lagging_mock():
+    yield from start_mock("--lag", "3")
+
+
+def test_lag_returns_observations_n_ticks_old(lagging_mock):
+    with play(lagging_mock) as c:
+        times = [o["TotalTime"] for o in positions(c, "", 8)]
+    assert times == [0, 0, 0, 1, 2, 3, 4, 5]
+
+
+@pytest.fixture()
+def coarse_mock():
+    yield from start_mock("--ticks-per-step", "5")
+
+
+def test_ticks_per_step(coarse_mock):
+    with play(coarse_mock) as c:
+        assert [o["TotalTime"] for o in positions(c, "turn 1", 3)] == [5, 10, 15]
+        assert c.step("").obs["Yaw"] == 480.0 % 360

@@ -1,0 +1,267 @@
+"""The MalmoEnv wire protocol of the mock, over TCP against a real ``python -m mock_minecraft``."""
+
+from __future__ import annotations
+
+import socket
+import struct
+
+import pytest
+
+from mock_client import Client, framed, start_mock
+from mock_missions import MissionParts, mission_init, representative_mission
+
+FRAME_BYTES = 32 * 24 * 3
+
+
+@pytest.fixture()
+def mock():
+    yield from start_mock()
+
+
+@pytest.fixture()
+def xml() -> bytes:
+    return mission_init(representative_mission())
+
+
+def test_startup_line_and_shutdown_on_sigterm(mock):
+    assert f"listening on 127.0.0.1:{mock.port}" in mock.log_text()
+    assert mock.stop() == 0
+    assert "SIGTERM received" in mock.log_text()
+    with pytest.raises(OSError):
+        socket.create_connection(("127.0.0.1", mock.port), timeout=2)
+
+
+@pytest.mark.parametrize("hello", [b"<MalmoEnv0.36.0/>", b"<HelloThere/>", b"", b"<MalmoEnv0.37.0/>xx"])
+def test_bad_hello_closes_without_reply(mock, hello):
+    with Client(mock.port, hello=b"") as c:
+        c.send(hello)
+        assert c.closed_by_server()
+    mock.wait_for_log("protocol error: .*hello")
+
+
+def test_hello_is_a_prefix_check(mock):
+    with Client(mock.port, hello=b"<MalmoEnv0.37.0>") as c:
+        c.send("<Status/>")
+        assert c.recv() == b"{}"
+
+
+def test_status_echo_exit_close(mock):
+    with Client(mock.port) as c:
+        c.send("<Status/>")
+        assert c.recv() == b"{}"
+        c.send("<Echo>hi</Echo>")
+        assert c.recv() == b"<Echo><Echo>hi</Echo></Echo>"
+        c.send("<Exit>x:0:1</Exit>")
+        assert c.recv_int() == 1
+        c.send("<Close>x:0:1</Close>")
+        assert c.recv_int() == 1
+        c.send("<Status/>")                  # still served: <Exit> does not stop the mock
+        assert c.recv() == b"{}"
+    mock.wait_for_log("<Exit> received")
+
+
+def test_init_replies_1_then_closes_as_malmo_does(mock):
+    with Client(mock.port) as c:
+        c.send("<Init>x:0:1</Init>")
+        assert c.recv_int() == 1
+        assert c.closed_by_server()
+    mock.wait_for_log("closed after <Init>")
+
+
+def test_find_returns_the_port_for_another_role_of_a_started_mission(mock, xml):
+    with Client(mock.port) as head, Client(mock.port) as other:
+        head.start(xml, "multi:0:1:2")
+        other.send("<Find>multi:1:1</Find>")
+        assert other.recv_int() == mock.port
+
+
+def test_mission_init_replies_started_and_empty_turn_key(mock, xml):
+    with Client(mock.port) as c:
+        assert c.mission_init(xml, "exp:0:1:1") == (1, b"")
+    mock.wait_for_log(r"connection 1: mission started: 'representative test mission', agent Agent")
+
+
+def test_file_world_generator_is_refused_cleanly(mock):
+    file_world = representative_mission().replace(
+        '<FlatWorldGenerator generatorString="3;7,2*3,2;1;village" forceReset="true"/>',
+        '<FileWorldGenerator src="/saves/town"/>')
+    with Client(mock.port) as c:
+        assert c.mission_init(mission_init(file_world), "exp:0:1:1") == (0, b"")
+        c.send("<Status/>")                   # the connection stays open
+        assert c.recv() == b"{}"
+    mock.wait_for_log("mission refused .*FileWorldGenerator")
+
+
+def test_schema_invalid_mission_is_refused(mock):
+    broken = representative_mission().replace("<Name>Agent</Name>", "")
+    with Client(mock.port) as c:
+        assert c.mission_init(mission_init(broken), "exp:0:1:1") == (0, b"")
+    mock.wait_for_log("mission refused .*schema")
+
+
+@pytest.mark.parametrize("document", [b"<MissionInit><oops", b"<MissionInit xmlns='urn:other'/>"])
+def test_mission_init_that_is_not_a_mission_closes_the_connection(mock, document):
+    with Client(mock.port) as c:
+        c.send(document, "exp:0:1:1")
+        assert c.closed_by_server()
+    mock.wait_for_log("protocol error")
+
+
+def test_malformed_token_closes_the_connection(mock, xml):
+    with Client(mock.port) as c:
+        c.send(xml, "exp:zero")
+        assert c.closed_by_server()
+
+
+def test_peek_before_during_and_after_a_mission(mock, xml):
+    with Client(mock.port) as c:
+        assert c.peek() == (b"", 0)
+        c.start(xml)
+        frame, done = c.peek()
+        assert (len(frame), set(frame), done) == (FRAME_BYTES, {0}, 0)
+        assert c.quit() == 0
+        assert c.quit() == 1
+        assert c.peek()[1] == 1
+
+
+def test_step_before_any_mission(mock):
+    with Client(mock.port) as c:
+        reply = c.step("move 1")
+        assert (reply.frame, reply.reward, reply.done, reply.sent, reply.info, reply.turn_key) == \
+            (b"", 0.0, 0, 0, "", b"")
+
+
+@pytest.mark.parametrize("option, has_info, has_key", [(0, True, True), (1, False, True), (2, True, False),
+                                                       (3, False, False)])
+def test_step_reply_layouts(mock, xml, option, has_info, has_key):
+    with Client(mock.port) as c:
+        c.start(xml)
+        reply = c.step("move 1", option=option)
+        assert len(reply.frame) == FRAME_BYTES and reply.sent == 1 and reply.done == 0
+        assert (reply.info is not None) == has_info and (reply.turn_key is not None) == has_key
+        if has_info:
+            assert reply.obs["TotalTime"] == 1
+        c.send("<Status/>")                   # nothing left unread: the reply had exactly that layout
+        assert c.recv() == b"{}"
+
+
+def test_step_reply_is_one_10_byte_dbb_message(mock, xml):
+    with Client(mock.port) as c:
+        c.start(xml)
+        c.send("<Step3></Step3 >")
+        assert len(c.recv()) == FRAME_BYTES
+        assert len(c.recv()) == 10
+
+
+def test_several_commands_in_one_step(mock, xml):
+    with Client(mock.port) as c:
+        c.start(xml)
+        obs = c.step("turn 1\ntpx 7.5\nsetPitch 30").obs
+        assert (obs["Yaw"], obs["XPos"], obs["Pitch"]) == (24.0, 7.5, 30.0)
+
+
+def test_a_turn_key_when_none_was_issued_is_out_of_turn(mock, xml):
+    with Client(mock.port) as c:
+        c.start(xml)
+        reply = c.step("move 1", option=0, turn_key=b"KEY")
+        assert (reply.sent, reply.info, reply.turn_key, len(reply.frame)) == (0, "", b"KEY", FRAME_BYTES)
+
+
+def test_commands_a_mission_did_not_enable_are_accepted_but_ignored(mock, xml):
+    with Client(mock.port) as c:
+        c.start(xml)
+        reply = c.step("movenorth 1\ncraft stick\nbogus 3")
+        assert reply.sent == 1 and (reply.obs["XPos"], reply.obs["ZPos"]) == (0.5, 0.5)
+
+
+def test_after_done_steps_answer_done_and_not_sent(mock):
+    quick = mission_init(representative_mission(MissionParts(time_limit_ms=100)))
+    with Client(mock.port) as c:
+        c.start(quick)
+        assert c.step("move 1").done == 0
+        last = c.step("move 1")
+        assert (last.done, last.sent, len(last.frame)) == (1, 1, FRAME_BYTES)
+        assert last.obs["TotalTime"] == 2
+        after = c.step("move 1")
+        assert (after.frame, after.done, after.sent, after.info) == (b"", 1, 0, "")
+        assert c.quit() == 1
+    mock.wait_for_log("mission ended after 2 ticks: time up")
+
+
+def test_quit_before_the_first_step_leaves_the_first_frame_to_collect(mock, xml):
+    with Client(mock.port) as c:
+        c.start(xml)
+        assert c.quit() == 0
+        first = c.step("")
+        assert (len(first.frame), first.done, first.sent) == (FRAME_BYTES, 1, 0)
+        assert first.obs["TotalTime"] == 0
+        assert c.step("").frame == b""
+
+
+def test_several_missions_in_a_row_on_one_connection(mock, xml):
+    with Client(mock.port) as c:
+        for reset in range(1, 4):
+            c.start(xml, f"exp:0:{reset}:1")
+            obs = c.step("tpx 3.5").obs
+            assert (obs["XPos"], obs["TotalTime"]) == (3.5, 1)
+            while c.quit() != 1:
+                pass
+    assert mock.log_text().count("mission started") == 3
+
+
+def test_a_new_mission_init_replaces_a_running_mission(mock, xml):
+    with Client(mock.port) as c:
+        c.start(xml, "exp:0:1:1")
+        c.step("tpx 9.5")
+        c.start(xml, "exp:0:2:1")
+        assert c.step("").obs["XPos"] == 0.5
+    mock.wait_for_log("mission ended after 1 ticks: a new MissionInit replaced it")
+
+
+def test_reconnect_after_disconnect(mock, xml):
+    with Client(mock.port) as c:
+        c.start(xml)
+        c.step("move 1")
+    mock.wait_for_log("mission ended after 1 ticks: the client disconnected")
+    with Client(mock.port) as c:
+        c.start(xml)
+        assert c.step("").obs["TotalTime"] == 1
+
+
+def test_two_clients_at_once_have_separate_worlds(mock, xml):
+    with Client(mock.port) as a, Client(mock.port) as b:
+        a.start(xml)
+        b.start(xml)
+        for _ in range(5):
+            ra = a.step("tpx 5.5").obs
+            rb = b.step("move 1").obs
+        assert ra["XPos"] == 5.5 and ra["ZPos"] == 0.5
+        assert rb["XPos"] == 0.5 and rb["ZPos"] > 0.5 and ra["TotalTime"] == rb["TotalTime"] == 5
+
+
+@pytest.mark.parametrize("garbage, then_leave", [
+    (framed("<Bogus/>"), False),                          # unknown tag
+    (framed(b"\xff\xfe\x00garbage"), False),              # not UTF-8
+    (struct.pack("!I", 64 * 1024 * 1024 + 1), False),     # over the length limit
+    (framed("<Step0>x</Step0 >")[:-3], True),             # vanishes mid-message
+    (framed("<Step0>"), False),                           # too short to be a Step
+], ids=["unknown-tag", "not-utf8", "too-long", "vanishes", "short-step"])
+def test_bad_input_closes_only_that_connection(mock, xml, garbage, then_leave):
+    with Client(mock.port) as good, Client(mock.port) as bad:
+        good.start(xml)
+        bad.sock.sendall(garbage)
+        if then_leave:
+            bad.sock.shutdown(socket.SHUT_WR)
+        assert bad.closed_by_server()
+        assert good.step("move 1").sent == 1
+    mock.wait_for_log("connection 2 closed: (protocol error|the client vanished)")
+
+
+def test_log_has_one_line_per_connection_event(mock, xml):
+    with Client(mock.port) as c:
+        c.start(xml)
+        c.quit()
+    mock.wait_for_log("connection 1 closed: closed by the client")
+    text = mock.log_text()
+    assert text.count("connection 1 from") == 1 and text.count("connection 1: mission started") == 1
+    assert text.count("connection 1: mission ended after 0 ticks: Env quit") == 1

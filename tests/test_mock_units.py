@@ -1,0 +1,115 @@
+"""Unit tests of the mock's parts that need no server: number formatting, block data, world
+generation, mission parsing and collision."""
+
+from __future__ import annotations
+
+import pytest
+
+from mock_minecraft.blocks import FULL_CUBE, BlockRegistry, UnknownBlock
+from mock_minecraft.inventory import Inventory, Stack
+from mock_minecraft.jsonfmt import java_double, java_float, to_float32
+from mock_minecraft.mission import MissionRefused, NotAMission, parse_mission_init
+from mock_minecraft.physics import move
+from mock_minecraft.world import VoxelWorld
+from mock_minecraft.worldgen import flat_layers
+from mock_missions import MissionParts, mission_init, representative_mission
+
+
+@pytest.fixture(scope="module")
+def registry() -> BlockRegistry:
+    return BlockRegistry()
+
+
+@pytest.mark.parametrize("value, text", [(227.0, "227.0"), (0.5, "0.5"), (1e-4, "1.0E-4"),
+                                         (-0.0784000015258789, "-0.0784000015258789"),
+                                         (12345678.9, "1.23456789E7"), (0.0, "0.0"), (-0.0, "-0.0")])
+def test_doubles_print_as_java_does(value, text):
+    assert java_double(value) == text
+
+
+@pytest.mark.parametrize("value, text", [(20.0, "20.0"), (0.1, "0.1"), (24.0, "24.0"), (1e-5, "1.0E-5"),
+                                         (12345678.0, "1.2345678E7"), (-90.0, "-90.0")])
+def test_floats_print_as_java_does(value, text):
+    assert java_float(to_float32(value)) == text
+
+
+def test_collision_shapes_come_from_minecraft_data(registry):
+    states = registry.states
+    assert states[registry.state("stone")].boxes == (FULL_CUBE,)
+    assert states[registry.state("air")].boxes == ()
+    assert states[registry.state("tallgrass")].boxes == ()           # 'empty' in blocks.json
+    assert states[registry.state("carpet")].boxes == ((0.0, 0.0, 0.0, 1.0, 0.0625, 1.0),)
+    assert states[registry.state("stone_slab")].boxes[0][4] == 0.5
+    closed, opened = registry.state("fence_gate", 0), registry.state("fence_gate", 4)
+    assert states[closed].boxes[0][4] == 1.5 and states[opened].boxes == ()
+    with pytest.raises(UnknownBlock):
+        registry.state("no_such_block")
+    assert registry.name_of_id(7) == "bedrock" and registry.name_of_id(2) == "grass"
+
+
+def test_fences_grow_arms_towards_solid_neighbours_and_are_1_5_high(registry):
+    world = VoxelWorld(registry, flat_layers(registry, "3;7,2*3,2;1;"))
+    world.set(0, 4, 0, registry.state("fence"))
+    alone = world.collision_boxes(-1, 4, -1, 2, 6, 2)
+    assert alone == [(0.375, 4.0, 0.375, 0.625, 5.5, 0.625)]
+    world.set(1, 4, 0, registry.state("stone"))
+    joined = world.collision_boxes(-1, 4, -1, 1, 6, 2)
+    assert (0.625, 4.0, 0.375, 1.0, 5.5, 0.625) in joined          # the east arm
+
+
+def test_flat_generator_strings(registry):
+    names = lambda s: [registry.states[i].name for i in flat_layers(registry, s)]
+    assert names("3;7,2*3,2;1;village") == ["bedrock", "dirt", "dirt", "grass"]
+    layers = names("3;7,220*1,5*3,2;3;,biome_1")
+    assert len(layers) == 227 and layers[226] == "grass" and layers[1] == "stone"
+    assert names("3;minecraft:bedrock,2*minecraft:dirt,minecraft:grass;1;") == ["bedrock", "dirt", "dirt", "grass"]
+    assert names("2;7,2x3,2;1;") == ["bedrock", "dirt", "dirt", "grass"]
+    assert names("garbage;;") == ["bedrock", "dirt", "dirt", "grass"]     # falls back to the default preset
+
+
+def test_walls_stop_a_box_and_diagonal_moves_slide(registry):
+    world = VoxelWorld(registry, flat_layers(registry, "3;7,2*3,2;1;"))
+    for x in range(-3, 4):
+        world.set(x, 4, 2, registry.state("stone"))
+    box = [0.2, 4.0, 0.2, 0.8, 5.8, 0.8]
+    result = move(world, box, 0.5, 0.0, 2.0)
+    assert box[5] == 2.0 and result.hit_z and not result.hit_x
+    assert box[0] == pytest.approx(0.7)
+
+
+def test_inventory_stacks_then_uses_the_first_free_slot():
+    inv = Inventory()
+    assert inv.add(Stack("diamond", 1)) == 1
+    assert inv.add(Stack("diamond", 70)) == 70
+    assert [(s.name, s.count) for s in inv.slots[:2]] == [("diamond", 64), ("diamond", 7)]
+    assert inv.add(Stack("wool", 1, colour="RED")) == 1 and inv.slots[2].colour == "RED"
+    fragment = inv.json_fragment(flat=True)
+    assert fragment.startswith('"InventorySlot_0_size":64,"InventorySlot_0_item":"diamond"')
+    assert '"InventorySlot_2_colour":"RED"' in fragment and '"InventorySlot_40_item":"air"' in fragment
+    assert fragment.endswith('"inventoriesAvailable":[{"name":"inventory","size":41}],"currentItemIndex":0')
+
+
+def test_mission_parsing_reads_the_representative_mission():
+    spec = parse_mission_init(mission_init(representative_mission()), role=0)
+    assert spec.agent.name == "Agent" and spec.agent.video == (32, 24, 3)
+    assert spec.agent.placement.y == 4 and spec.ms_per_tick == 50 and spec.start_time == 6000
+    assert [h.tag for h in spec.drawing][:1] == ["DrawCuboid"]
+    assert [h.tag for h in spec.agent.handlers][:3] == ["ObservationFromFullStats", "ObservationFromNearbyEntities",
+                                                        "ObservationFromGrid"]
+
+
+def test_mission_parsing_refuses_or_rejects():
+    with pytest.raises(NotAMission):
+        parse_mission_init(b"<not xml", 0)
+    with pytest.raises(NotAMission):
+        parse_mission_init(b'<Mission xmlns="http://ProjectMalmo.microsoft.com"/>', 0)
+    file_world = representative_mission().replace(
+        '<FlatWorldGenerator generatorString="3;7,2*3,2;1;village" forceReset="true"/>',
+        '<FileWorldGenerator src="/worlds/town"/>')
+    with pytest.raises(MissionRefused, match="FileWorldGenerator"):
+        parse_mission_init(mission_init(file_world), 0)
+    with pytest.raises(MissionRefused, match="schema"):
+        parse_mission_init(mission_init(representative_mission().replace("<About>", "<Abuot>")
+                                        .replace("</About>", "</Abuot>")), 0)
+    with pytest.raises(MissionRefused, match="role 1"):
+        parse_mission_init(mission_init(representative_mission(MissionParts())), 1)
