@@ -22,7 +22,7 @@ class MockServer:
         self.listener = socket.create_server((host, port), backlog=64)
         self.port = self.listener.getsockname()[1]
         self.context = ServerContext(BlockRegistry(), TokenRegistry(self.port), options)
-        self._sessions: set[Session] = set()
+        self._sessions: dict[Session, threading.Thread] = {}
         self._lock = threading.Lock()
         self._numbers = itertools.count(1)
         self._stopping = False
@@ -39,25 +39,28 @@ class MockServer:
                 raise
             tune(conn)
             session = Session(conn, f"{address[0]}:{address[1]}", next(self._numbers), self.context)
+            thread = threading.Thread(target=self._run, args=(session,), name=session.name, daemon=True)
             with self._lock:
-                self._sessions.add(session)
-            threading.Thread(target=self._run, args=(session,), name=session.name, daemon=True).start()
+                self._sessions[session] = thread
+            thread.start()
 
     def _run(self, session: Session) -> None:
         try:
             session.run()
         finally:
             with self._lock:
-                self._sessions.discard(session)
+                self._sessions.pop(session, None)
 
-    def stop(self) -> None:
-        """Stop accepting and drop every connection."""
+    def stop(self, wait: float = 2.0) -> None:
+        """Stop accepting, drop every connection and give their threads ``wait`` s to log it."""
         self._stopping = True
         try:
             self.listener.close()
         except OSError:
             pass
         with self._lock:
-            sessions = list(self._sessions)
-        for session in sessions:
+            sessions = list(self._sessions.items())
+        for session, _ in sessions:
             session.abort()
+        for _, thread in sessions:
+            thread.join(wait / max(len(sessions), 1))

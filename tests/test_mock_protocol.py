@@ -265,3 +265,13 @@ def test_log_has_one_line_per_connection_event(mock, xml):
     text = mock.log_text()
     assert text.count("connection 1 from") == 1 and text.count("connection 1: mission started") == 1
     assert text.count("connection 1: mission ended after 0 ticks: Env quit") == 1
+
+
+def test_the_same_token_again_does_not_restart_the_mission(mock, xml):
+    with Client(mock.port) as c:
+        c.start(xml, "same:0:1:1")
+        c.step("tpx 6.5")
+        c.start(xml, "same:0:1:1")            # Malmo: "pre-started", answered 1, nothing restarts
+        obs = c.step("").obs
+        assert (obs["XPos"], obs["TotalTime"]) == (6.5, 2)
+    assert mock.log_text().count("mission started") == 1

@@ -3,6 +3,8 @@ generation, mission parsing and collision."""
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
 from mock_minecraft.blocks import FULL_CUBE, BlockRegistry, UnknownBlock
@@ -10,6 +12,7 @@ from mock_minecraft.inventory import Inventory, Stack
 from mock_minecraft.jsonfmt import java_double, java_float, to_float32
 from mock_minecraft.mission import MissionRefused, NotAMission, parse_mission_init
 from mock_minecraft.physics import move
+from mock_minecraft.simulation import Mission, RunOptions
 from mock_minecraft.world import VoxelWorld
 from mock_minecraft.worldgen import flat_layers
 from mock_missions import MissionParts, mission_init, representative_mission
@@ -113,3 +116,20 @@ def test_mission_parsing_refuses_or_rejects():
                                         .replace("</About>", "</Abuot>")), 0)
     with pytest.raises(MissionRefused, match="role 1"):
         parse_mission_init(mission_init(representative_mission(MissionParts())), 1)
+
+
+def test_nearby_entities_update_frequency_and_malmos_key_name_quirk(registry):
+    ranges = ('<Range name="every" xrange="3" yrange="1" zrange="3"/>'
+              '<Range name="slow" xrange="9" yrange="1" zrange="9" update_frequency="3"/>')
+    xml = representative_mission().replace(
+        '<Range name="item_obs" xrange="3" yrange="1" zrange="3"/>', ranges)
+    mission = Mission(parse_mission_init(mission_init(xml), 0), registry, RunOptions())
+    keys = [[k for k in json.loads(mission.step("")) if k in ("every", "slow")] for _ in range(6)]
+    assert keys == [["every"], ["every"], ["every", "slow"], ["every"], ["every"], ["every", "slow"]]
+
+    swapped = representative_mission().replace('<Range name="item_obs" xrange="3" yrange="1" zrange="3"/>',
+                                               '<Range name="slow" xrange="9" yrange="1" zrange="9" update_frequency="2"/>'
+                                               '<Range name="every" xrange="3" yrange="1" zrange="3"/>')
+    mission = Mission(parse_mission_init(mission_init(swapped), 0), registry, RunOptions())
+    first = json.loads(mission.step(""))
+    assert "slow" in first and "every" not in first      # the firing 'every' list is published as 'slow'

@@ -1,0 +1,38 @@
+"""``clt mock`` runs the same program as ``python -m mock_minecraft``."""
+
+from __future__ import annotations
+
+import re
+import signal
+import subprocess
+import sys
+
+from harness.cli import build_parser
+from harness.commands.mock import command_line
+from mock_client import ROOT, Client
+
+
+def test_clt_mock_passes_its_options_through():
+    args = build_parser().parse_args(["--log-level", "WARNING", "mock", "--port", "0", "--lag", "2", "--realtime"])
+    argv = command_line(args)
+    assert argv[1:3] == ["-m", "mock_minecraft"]
+    assert argv[argv.index("--lag") + 1] == "2" and "--realtime" in argv
+    assert argv[argv.index("--log-level") + 1] == "WARNING"
+
+
+def test_clt_mock_serves_and_stops_on_sigint():
+    proc = subprocess.Popen([sys.executable, "-m", "harness", "mock", "--port", "0"], cwd=ROOT,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        line = proc.stderr.readline()
+        port = int(re.search(r"listening on 127\.0\.0\.1:(\d+)", line).group(1))
+        with Client(port) as c:
+            c.send("<Status/>")
+            assert c.recv() == b"{}"
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(10) == 0
+        assert "SIGINT received: shutting down" in proc.stderr.read()
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
