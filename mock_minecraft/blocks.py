@@ -46,9 +46,6 @@ class BlockState:
     slipperiness: float
     opaque: bool
     connect: ConnectRule | None
-    #: Lowest and highest y of its collision (a fence reaches 1.5), for quick rejection.
-    bottom: float = 0.0
-    top: float = 0.0
 
     @property
     def full_cube(self) -> bool:
@@ -128,8 +125,7 @@ class BlockRegistry:
         state = BlockState(
             index=len(self.states), name=name, meta=meta, boxes=boxes,
             slipperiness=slip.get(name, slip["_default"]),
-            opaque=not block.get("transparent", False), connect=self._connect_rules.get(name),
-            bottom=min((b[1] for b in boxes), default=0.0), top=max((b[4] for b in boxes), default=0.0))
+            opaque=not block.get("transparent", False), connect=self._connect_rules.get(name))
         self.states.append(state)
         self._index[key] = state.index
         return state.index

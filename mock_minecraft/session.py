@@ -15,7 +15,7 @@ from __future__ import annotations
 import logging
 import socket
 import struct
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from mock_minecraft.blocks import BlockRegistry
 from mock_minecraft.framing import MessageReader, PeerClosed, ProtocolError, frame, int_message
@@ -72,8 +72,6 @@ class EnvState:
     done: bool = False
     #: True while the world holds a frame and JSON that no Step has returned yet.
     unconsumed: bool = False
-    quit_requested: bool = False
-    ticks_at_start: int = field(default=0)
 
 
 class Session:
@@ -230,8 +228,6 @@ class Session:
         if state.mission is not None and not state.done:
             state.mission.end(ENV_QUIT)
             self._mission_over()
-        elif not state.done:
-            state.quit_requested = True
         self._send(int_message(1 if was_done else 0))
 
     # -- peek and step ------------------------------------------------------------------------------

@@ -40,6 +40,7 @@ class VoxelWorld:
         self.edits: dict[int, int] = {}
         #: Bumped on every block change, so observation caches know when to rebuild.
         self.version = 0
+        self._regions: dict[tuple[int, ...], list[Box]] = {}
 
     def get(self, x: int, y: int, z: int) -> int:
         if not 0 <= y < WORLD_HEIGHT:
@@ -58,6 +59,8 @@ class VoxelWorld:
         else:
             self.edits[key] = state
         self.version += 1
+        if self._regions:
+            self._regions.clear()
 
     def top_solid_y(self, x: int, z: int) -> int:
         """The y of the highest block with a collision box in column (x, z), or -1."""
@@ -79,35 +82,37 @@ class VoxelWorld:
         """World-space collision boxes that overlap the given box (strictly, as vanilla tests).
 
         Blocks one below the box are looked at too: a fence or wall there reaches 0.5 higher.
+        The boxes of a block region are cached until the world changes: a walking player asks
+        about the same few regions tick after tick.
         """
+        region = (floor(minx), ceil(maxx), max(floor(miny) - 1, 0), min(ceil(maxy), WORLD_HEIGHT),
+                  floor(minz), ceil(maxz))
+        boxes = self._regions.get(region)
+        if boxes is None:
+            if len(self._regions) >= 256:
+                self._regions.clear()
+            boxes = self._regions[region] = self._region_boxes(*region)
+        return [b for b in boxes
+                if b[3] > minx and b[0] < maxx and b[4] > miny and b[1] < maxy and b[5] > minz and b[2] < maxz]
+
+    def _region_boxes(self, x_lo: int, x_hi: int, y_lo: int, y_hi: int, z_lo: int, z_hi: int) -> list[Box]:
         found: list[Box] = []
         states = self.states
         edits = self.edits
         layers = self.layers
-        y_lo = max(floor(miny) - 1, 0)
-        y_hi = min(ceil(maxy), WORLD_HEIGHT)
-        if y_lo >= y_hi:
-            return found
-        for x in range(floor(minx), ceil(maxx)):
+        for x in range(x_lo, x_hi):
             kx = x_key(x)
-            for z in range(floor(minz), ceil(maxz)):
+            for z in range(z_lo, z_hi):
                 kxz = kx | z_key(z)
                 for y in range(y_lo, y_hi):
                     state = states[edits.get(kxz | y, layers[y])]
                     boxes = state.boxes
-                    if not boxes or y + state.top <= miny or y + state.bottom >= maxy:
+                    if not boxes:
                         continue
                     if state.connect is not None:
                         boxes = self._connected_boxes(x, y, z, state)
-                    for bx0, by0, bz0, bx1, by1, bz1 in boxes:
-                        x0 = bx0 + x
-                        x1 = bx1 + x
-                        y0 = by0 + y
-                        y1 = by1 + y
-                        z0 = bz0 + z
-                        z1 = bz1 + z
-                        if x1 > minx and x0 < maxx and y1 > miny and y0 < maxy and z1 > minz and z0 < maxz:
-                            found.append((x0, y0, z0, x1, y1, z1))
+                    found.extend((bx0 + x, by0 + y, bz0 + z, bx1 + x, by1 + y, bz1 + z)
+                                 for bx0, by0, bz0, bx1, by1, bz1 in boxes)
         return found
 
     def touching(self, minx: float, miny: float, minz: float,
