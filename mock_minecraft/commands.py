@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 
 from mock_minecraft.jsonfmt import to_float32
 from mock_minecraft.mission import AgentSpec, Handler
+from mock_minecraft.physics import offset
 
 if TYPE_CHECKING:
     from mock_minecraft.simulation import Mission
@@ -131,8 +132,8 @@ class DiscreteMovement(CommandHandler):
             return True
         dy = 1 if verb.startswith("jump") else 0
         if self.spec.flag("autoJump", False) and dy == 0 and (dx or dz):
-            if mission.world.collision_boxes(*[v + o for v, o in zip(player.box, (dx, 0, dz) * 2)]):
-                dy = 1
+            if mission.world.collision_boxes(*offset(player.box, dx, 0, dz)):
+                dy = 1                      # something is in the way: jump the move
         if dx or dy or dz:
             player.move_discrete(mission.world, dx, dy, dz)
             if self.spec.flag("autoFall", False):

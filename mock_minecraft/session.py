@@ -82,6 +82,7 @@ class Session:
         self.context = context
         self.reader = MessageReader(sock)
         self.state = EnvState()
+        self.aborted = False
 
     # -- lifetime -----------------------------------------------------------------------------------
     def run(self) -> None:
@@ -94,14 +95,14 @@ class Session:
         except CloseAfterReply as exc:
             reason = str(exc)
         except PeerClosed as exc:
-            reason = str(exc)
-            level = logging.WARNING if exc.mid_message else logging.INFO
+            reason = "the server is shutting down" if self.aborted else str(exc)
+            level = logging.WARNING if exc.mid_message and not self.aborted else logging.INFO
         except ProtocolError as exc:
             reason, level = f"protocol error: {exc}", logging.WARNING
         except OSError as exc:
             reason, level = f"socket error: {exc}", logging.WARNING
         finally:
-            self._end_mission("the client disconnected")
+            self._end_mission("the server is shutting down" if self.aborted else "the client disconnected")
             try:
                 self.sock.close()
             except OSError:
@@ -110,6 +111,7 @@ class Session:
 
     def abort(self) -> None:
         """Called at server shutdown: unblock this session's read."""
+        self.aborted = True
         try:
             self.sock.shutdown(socket.SHUT_RDWR)
         except OSError:

@@ -22,7 +22,7 @@ from mock_minecraft.frames import BlackFrames
 from mock_minecraft.inventory import Stack
 from mock_minecraft.items import DROPPED_PICKUP_DELAY, ItemStore
 from mock_minecraft.jsonfmt import json_string
-from mock_minecraft.mission import MissionRefused, MissionSpec
+from mock_minecraft.mission import MissionSpec
 from mock_minecraft.observations import build_producers
 from mock_minecraft.player import EYE_HEIGHT, Player
 from mock_minecraft.quits import build_quits
@@ -83,12 +83,13 @@ class Mission:
         return player
 
     def _fill_inventory(self) -> None:
+        """AgentStart/Inventory: each object into its slot (or the first free one)."""
         for obj in self.spec.agent.inventory:
             stack = Stack(obj.attrs.get("type", ""), obj.integer("quantity", 1),
                           obj.attrs.get("colour"), obj.attrs.get("variant"))
-            try:
+            if "slot" in obj.attrs:
                 self.player.inventory.put(obj.integer("slot"), stack)
-            except MissionRefused:
+            else:
                 self.player.inventory.add(stack)
 
     # -- what handlers call -------------------------------------------------------------------------

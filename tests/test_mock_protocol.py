@@ -275,3 +275,14 @@ def test_the_same_token_again_does_not_restart_the_mission(mock, xml):
         obs = c.step("").obs
         assert (obs["XPos"], obs["TotalTime"]) == (6.5, 2)
     assert mock.log_text().count("mission started") == 1
+
+
+def test_sigterm_with_a_mission_running_ends_it_and_closes_the_connection(mock, xml):
+    with Client(mock.port) as c:
+        c.start(xml)
+        c.step("move 1")
+        assert mock.stop() == 0
+        assert c.closed_by_server()
+    text = mock.log_text()
+    assert "mission ended after 1 ticks: the server is shutting down" in text
+    assert "connection 1 closed: the server is shutting down" in text
