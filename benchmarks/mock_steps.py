@@ -140,8 +140,8 @@ def malmoenv_rate(port: int, steps: int) -> float:
     return rate
 
 
-def breakdown(steps: int, profile: bool) -> None:
-    """Time the simulation in-process (no sockets): physics ticks vs observation JSON."""
+def breakdown(steps: int, profile: bool) -> tuple[float, bytes]:
+    """Time the simulation in process (no sockets); returns (idle-gap step time, a Step reply)."""
     from mock_minecraft.blocks import BlockRegistry
     from mock_minecraft.mission import parse_mission_init
     from mock_minecraft.simulation import Mission, RunOptions
@@ -150,7 +150,7 @@ def breakdown(steps: int, profile: bool) -> None:
     spec = parse_mission_init(mission_init(town_xml()), 0)
     mission = Mission(spec, BlockRegistry(), RunOptions(), seed="breakdown")
     build = time.perf_counter() - t0
-    mission.step("move 1\nturn 0.05")
+    mission.step(WALK)
     t0 = time.perf_counter()
     for _ in range(steps):
         mission._tick()
@@ -159,9 +159,17 @@ def breakdown(steps: int, profile: bool) -> None:
     for _ in range(steps):
         mission.observation()
     observe = (time.perf_counter() - t0) / steps
+    gapped = 0.0
+    for _ in range(steps):
+        time.sleep(0.0001)               # a client round trip's idle time: caches and clocks cool
+        t0 = time.perf_counter()
+        mission.step("")
+        gapped += time.perf_counter() - t0
+    gapped /= steps
     print(f"mission build (parse + {len(mission.world.edits)} blocks + {mission.items.count} items): {build * 1000:.0f} ms")
-    print(f"per step, in process: game tick {tick * 1e6:.1f} us, observation JSON {observe * 1e6:.1f} us "
-          f"({len(mission.observation())} bytes)")
+    print(f"simulation per step, in process: game tick {tick * 1e6:.1f} us + observation JSON {observe * 1e6:.1f} us "
+          f"({len(mission.observation())} bytes) in a tight loop; {gapped * 1e6:.1f} us a step when each "
+          f"follows a 0.1 ms idle gap, as steps do behind a socket")
     if profile:
         profiler = cProfile.Profile()
         profiler.enable()
@@ -172,7 +180,32 @@ def breakdown(steps: int, profile: bool) -> None:
         pstats.Stats(profiler, stream=out).sort_stats("tottime").print_stats(12)
         print("cProfile of Mission.step, top entries by own time:")
         print("\n".join(line for line in out.getvalue().splitlines() if line.strip())[-1600:])
-    return tick + observe
+    info = mission.observation().encode()
+    reply = (framed(mission.frames.frame) + struct.pack("!Idbb", 10, 0.0, 0, 1) + framed(info) + framed(b""))
+    return gapped, reply
+
+
+def _stub_server(listener: socket.socket, reply: bytes) -> None:
+    conn, _ = listener.accept()
+    conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+    while conn.recv(65536):
+        conn.sendall(reply)
+
+
+def socket_floor(reply: bytes, steps: int) -> float:
+    """Round trips/s against a stub that answers every request with a canned Step reply."""
+    listener = socket.create_server(("127.0.0.1", 0))
+    stub = multiprocessing.Process(target=_stub_server, args=(listener, reply), daemon=True)
+    stub.start()
+    client = OneWriteClient(listener.getsockname()[1])
+    start = time.perf_counter()
+    for _ in range(steps):
+        client.step(b"")
+    rate = steps / (time.perf_counter() - start)
+    client.sock.close()
+    stub.join(5)
+    listener.close()
+    return rate
 
 
 def main() -> None:
@@ -183,17 +216,21 @@ def main() -> None:
     ap.add_argument("--profile", action="store_true", help="also print cProfile's top entries")
     args = ap.parse_args()
 
-    sim = breakdown(min(args.steps, 5000), args.profile)
-    server = MockProcess("--log-level", "WARNING")
+    sim, reply = breakdown(min(args.steps, 5000), args.profile)
 
     def summary(rates: list[float]) -> str:
         return f"{statistics.median(rates):,.0f} steps/s (runs: {', '.join(f'{r:,.0f}' for r in rates)})"
 
+    floor = [socket_floor(reply, args.steps) for _ in range(args.repeat)]
+    print(f"socket floor, a stub sending a canned {len(reply)}-byte Step reply to our client: "
+          f"{summary(floor)}; {1e6 / statistics.median(floor):.0f} us a round trip")
+    server = MockProcess("--log-level", "WARNING")
     try:
         one = [run_client(server.port, args.steps, f"bench:0:{i + 1}:1") for i in range(args.repeat)]
-        median = statistics.median(one)
-        print(f"1 client, one write per request: {summary(one)}; {1e6 / median:.0f} us/step, of which "
-              f"~{sim * 1e6:.0f} us simulation, the rest protocol, sockets and the client")
+        per_step = 1e6 / statistics.median(one)
+        print(f"1 client, one write per request: {summary(one)}; {per_step:.0f} us a step = "
+              f"~{1e6 / statistics.median(floor):.0f} us sockets and client + ~{sim * 1e6:.0f} us simulation "
+              f"+ ~{max(per_step - 1e6 / statistics.median(floor) - sim * 1e6, 0):.0f} us protocol handling")
         pairs = [sum(two_clients(server.port, args.steps)) for _ in range(args.repeat)]
         print(f"2 clients at once (separate processes, one mission each), total: {summary(pairs)}")
         official = [malmoenv_rate(server.port, args.malmoenv_steps) for _ in range(args.repeat)]

@@ -36,6 +36,9 @@ def add_arguments(parser: argparse.ArgumentParser, log_level_default: str | None
                         help="answer with observations N ticks old (default 0)")
     parser.add_argument("--realtime", action="store_true",
                         help="pace ticks at the mission's MsPerTick instead of running flat out")
+    parser.add_argument("--spin-us", type=int, default=200, metavar="US",
+                        help="poll this long for a client's next request before sleeping, which saves "
+                             "the wake-up of an idle CPU (default 200; 0 = never poll)")
     parser.add_argument("--log-level", default=log_level_default if log_level_default else argparse.SUPPRESS,
                         choices=("DEBUG", "INFO", "WARNING", "ERROR"), help="logging threshold (default INFO)")
 
@@ -47,7 +50,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     logging.basicConfig(level=args.log_level, stream=sys.stderr,
                         format="%(asctime)s %(levelname)s %(name)s: %(message)s")
-    options = RunOptions(ticks_per_step=args.ticks_per_step, lag=args.lag, realtime=args.realtime)
+    options = RunOptions(ticks_per_step=args.ticks_per_step, lag=args.lag, realtime=args.realtime,
+                         spin_us=max(args.spin_us, 0))
     try:
         server = MockServer(args.host, args.port, options)
     except OSError as exc:

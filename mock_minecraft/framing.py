@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import socket
 import struct
+import time
 
 #: Longest message accepted (a MissionInit with a large DrawingDecorator is a few MiB).
 MAX_MESSAGE = 64 * 1024 * 1024
@@ -16,6 +17,7 @@ MAX_MESSAGE = 64 * 1024 * 1024
 MAX_HELLO = len("<MalmoEnv") + 8
 _LENGTH = struct.Struct("!I")
 _QUICKACK = getattr(socket, "TCP_QUICKACK", None)
+_DONTWAIT = getattr(socket, "MSG_DONTWAIT", 0)
 
 
 class ProtocolError(Exception):
@@ -48,16 +50,32 @@ def tune(sock: socket.socket) -> None:
 
 
 class MessageReader:
-    def __init__(self, sock: socket.socket, limit: int = MAX_MESSAGE):
+    """Reads messages; ``spin`` seconds of polling precede each blocking read (see ``_poll``)."""
+
+    def __init__(self, sock: socket.socket, limit: int = MAX_MESSAGE, spin: float = 0.0):
         self.sock = sock
         self.limit = limit
+        self.spin = spin if _DONTWAIT else 0.0
         self._buf = bytearray()
         self._pos = 0
+
+    def _poll(self) -> bytes | None:
+        """Poll without blocking for up to ``spin`` s. A client that answers within that time
+        finds this thread awake: on a VM, waking a sleeping CPU costs tens of microseconds."""
+        deadline = time.perf_counter() + self.spin
+        while True:
+            try:
+                return self.sock.recv(65536, _DONTWAIT)
+            except BlockingIOError:
+                if time.perf_counter() >= deadline:
+                    return None
 
     def _fill(self) -> None:
         if _QUICKACK is not None:
             self.sock.setsockopt(socket.IPPROTO_TCP, _QUICKACK, 1)
-        chunk = self.sock.recv(65536)       # below malloc's mmap threshold: no page faults per read
+        chunk = self._poll() if self.spin else None
+        if chunk is None:
+            chunk = self.sock.recv(65536)   # below malloc's mmap threshold: no page faults per read
         if not chunk:
             raise PeerClosed(mid_message=len(self._buf) > self._pos)
         if self._pos == len(self._buf):

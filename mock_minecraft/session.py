@@ -80,7 +80,7 @@ class Session:
         self.peer = peer
         self.name = f"connection {number}"
         self.context = context
-        self.reader = MessageReader(sock)
+        self.reader = MessageReader(sock, spin=context.options.spin_us / 1e6)
         self.state = EnvState()
         self.aborted = False
 

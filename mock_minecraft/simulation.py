@@ -37,6 +37,8 @@ class RunOptions:
     ticks_per_step: int = 1
     lag: int = 0
     realtime: bool = False
+    #: Microseconds a connection polls for the next request before it blocks (framing.py).
+    spin_us: int = 200
 
 
 class Mission:

@@ -286,3 +286,17 @@ def test_sigterm_with_a_mission_running_ends_it_and_closes_the_connection(mock, 
     text = mock.log_text()
     assert "mission ended after 1 ticks: the server is shutting down" in text
     assert "connection 1 closed: the server is shutting down" in text
+
+
+@pytest.fixture()
+def sleeping_mock():
+    yield from start_mock("--spin-us", "0")
+
+
+def test_without_polling_reads_block_and_work_the_same(sleeping_mock, xml):
+    with Client(sleeping_mock.port) as c, Client(sleeping_mock.port) as bad:
+        c.start(xml)
+        assert c.step("tpx 2.5").obs["XPos"] == 2.5
+        bad.send("<Bogus/>")
+        assert bad.closed_by_server()
+        assert c.step("").obs["TotalTime"] == 2
