@@ -140,17 +140,26 @@ def malmoenv_rate(port: int, steps: int) -> float:
     return rate
 
 
-def breakdown(steps: int, profile: bool) -> tuple[float, bytes]:
-    """Time the simulation in process (no sockets); returns (idle-gap step time, a Step reply)."""
+def fresh_mission():
+    """A started town mission in process, walking (dropped items despawn after 6000 ticks, so
+    every measurement below starts a new one and stays under that)."""
     from mock_minecraft.blocks import BlockRegistry
     from mock_minecraft.mission import parse_mission_init
     from mock_minecraft.simulation import Mission, RunOptions
 
-    t0 = time.perf_counter()
-    spec = parse_mission_init(mission_init(town_xml()), 0)
-    mission = Mission(spec, BlockRegistry(), RunOptions(), seed="breakdown")
-    build = time.perf_counter() - t0
+    mission = Mission(parse_mission_init(mission_init(town_xml()), 0), BlockRegistry(), RunOptions(),
+                      seed="breakdown")
     mission.step(WALK)
+    return mission
+
+
+def breakdown(steps: int, profile: bool) -> tuple[float, bytes]:
+    """Time the simulation in process (no sockets); returns (idle-gap step time, a Step reply)."""
+    t0 = time.perf_counter()
+    mission = fresh_mission()
+    build = time.perf_counter() - t0
+    print(f"mission build (parse + {len(mission.world.edits)} blocks + {mission.items.count} items): "
+          f"{build * 1000:.0f} ms")
     t0 = time.perf_counter()
     for _ in range(steps):
         mission._tick()
@@ -159,19 +168,18 @@ def breakdown(steps: int, profile: bool) -> tuple[float, bytes]:
     for _ in range(steps):
         mission.observation()
     observe = (time.perf_counter() - t0) / steps
-    gapped = 0.0
+    mission, gapped = fresh_mission(), 0.0
     for _ in range(steps):
         time.sleep(0.0001)               # a client round trip's idle time: caches and clocks cool
         t0 = time.perf_counter()
         mission.step("")
         gapped += time.perf_counter() - t0
     gapped /= steps
-    print(f"mission build (parse + {len(mission.world.edits)} blocks + {mission.items.count} items): {build * 1000:.0f} ms")
     print(f"simulation per step, in process: game tick {tick * 1e6:.1f} us + observation JSON {observe * 1e6:.1f} us "
           f"({len(mission.observation())} bytes) in a tight loop; {gapped * 1e6:.1f} us a step when each "
           f"follows a 0.1 ms idle gap, as steps do behind a socket")
     if profile:
-        profiler = cProfile.Profile()
+        mission, profiler = fresh_mission(), cProfile.Profile()
         profiler.enable()
         for _ in range(steps):
             mission.step("")
@@ -186,10 +194,19 @@ def breakdown(steps: int, profile: bool) -> tuple[float, bytes]:
 
 
 def _stub_server(listener: socket.socket, reply: bytes) -> None:
+    """Reads requests as the mock does (its MessageReader, same polling) and sends ``reply``."""
+    from mock_minecraft.framing import MessageReader, PeerClosed, tune
+
     conn, _ = listener.accept()
-    conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-    while conn.recv(65536):
-        conn.sendall(reply)
+    tune(conn)
+    reader = MessageReader(conn, spin=200e-6)
+    try:
+        while True:
+            reader.read()                    # the Step
+            reader.read()                    # its turn key
+            conn.sendall(reply)
+    except PeerClosed:
+        pass
 
 
 def socket_floor(reply: bytes, steps: int) -> float:
@@ -210,27 +227,30 @@ def socket_floor(reply: bytes, steps: int) -> float:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--steps", type=int, default=20000, help="steps per client (our client)")
+    ap.add_argument("--steps", type=int, default=5000,
+                    help="steps per run (under 6000, when the drawn items despawn)")
     ap.add_argument("--malmoenv-steps", type=int, default=5000)
     ap.add_argument("--repeat", type=int, default=3, help="runs per figure (median reported)")
     ap.add_argument("--profile", action="store_true", help="also print cProfile's top entries")
     args = ap.parse_args()
 
     sim, reply = breakdown(min(args.steps, 5000), args.profile)
+    print(f"server: python -m mock_minecraft with its defaults (--spin-us 200)")
 
     def summary(rates: list[float]) -> str:
         return f"{statistics.median(rates):,.0f} steps/s (runs: {', '.join(f'{r:,.0f}' for r in rates)})"
 
     floor = [socket_floor(reply, args.steps) for _ in range(args.repeat)]
-    print(f"socket floor, a stub sending a canned {len(reply)}-byte Step reply to our client: "
+    print(f"socket floor, a stub that reads like the mock and sends a canned {len(reply)}-byte Step reply: "
           f"{summary(floor)}; {1e6 / statistics.median(floor):.0f} us a round trip")
     server = MockProcess("--log-level", "WARNING")
     try:
         one = [run_client(server.port, args.steps, f"bench:0:{i + 1}:1") for i in range(args.repeat)]
         per_step = 1e6 / statistics.median(one)
-        print(f"1 client, one write per request: {summary(one)}; {per_step:.0f} us a step = "
-              f"~{1e6 / statistics.median(floor):.0f} us sockets and client + ~{sim * 1e6:.0f} us simulation "
-              f"+ ~{max(per_step - 1e6 / statistics.median(floor) - sim * 1e6, 0):.0f} us protocol handling")
+        floor_us = 1e6 / statistics.median(floor)
+        print(f"1 client, one write per request: {summary(one)}; {per_step:.0f} us a step: ~{floor_us:.0f} us "
+              f"sockets and client (the floor above), the other ~{per_step - floor_us:.0f} us the mock's "
+              f"simulation and protocol code")
         pairs = [sum(two_clients(server.port, args.steps)) for _ in range(args.repeat)]
         print(f"2 clients at once (separate processes, one mission each), total: {summary(pairs)}")
         official = [malmoenv_rate(server.port, args.malmoenv_steps) for _ in range(args.repeat)]
