@@ -101,6 +101,9 @@ class Session:
             reason, level = f"protocol error: {exc}", logging.WARNING
         except OSError as exc:
             reason, level = f"socket error: {exc}", logging.WARNING
+        except Exception:                   # a bug in the mock: keep serving the others
+            log.exception("%s: internal error", self.name)
+            reason, level = "internal error (see above)", logging.ERROR
         finally:
             self._end_mission("the server is shutting down" if self.aborted else "the client disconnected")
             try:
@@ -201,6 +204,10 @@ class Session:
             mission = Mission(spec, self.context.registry, self.context.options, seed=token)
         except MissionRefused as exc:
             log.warning("%s: mission refused (started flag 0): %s", self.name, exc)
+            return False
+        except (KeyError, ValueError, AttributeError, TypeError) as exc:
+            # Only a mission that skipped schema validation (no MALMO_XSD_PATH) gets here.
+            log.warning("%s: mission refused (started flag 0): cannot build it: %r", self.name, exc)
             return False
         self.state = EnvState(mission=mission, token=token, unconsumed=True)
         tokens.mission_started(experiment, role, reset, agent_count)

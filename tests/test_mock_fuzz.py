@@ -64,4 +64,4 @@ def test_fuzzed_connections_do_not_stop_a_normal_mission(mock):
         c.start(short, "after-fuzz:0:1:1")
         replies = [c.step("move 1") for _ in range(10)]
     assert [r.done for r in replies] == [0] * 9 + [1]
-    assert "Traceback" not in mock.log_text()
+    assert "Traceback" not in mock.log_text() and "internal error" not in mock.log_text()

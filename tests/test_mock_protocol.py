@@ -300,3 +300,17 @@ def test_without_polling_reads_block_and_work_the_same(sleeping_mock, xml):
         bad.send("<Bogus/>")
         assert bad.closed_by_server()
         assert c.step("").obs["TotalTime"] == 2
+
+
+@pytest.fixture()
+def schemaless_mock(monkeypatch):
+    monkeypatch.delenv("MALMO_XSD_PATH", raising=False)
+    yield from start_mock()
+
+
+def test_without_schemas_a_broken_handler_is_refused_not_fatal(schemaless_mock, xml):
+    broken = mission_init(representative_mission().replace('<Grid name="block_obs">', '<Grid>'))
+    with Client(schemaless_mock.port) as c:
+        assert c.mission_init(broken, "broken:0:1:1") == (0, b"")
+        c.start(xml, "fine:0:2:1")
+    schemaless_mock.wait_for_log(r"mission refused .*cannot build it: KeyError\('name'\)")
