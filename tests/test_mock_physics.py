@@ -127,8 +127,10 @@ def test_grid_lists_names_x_fastest_then_z_then_y(mock):
 def test_an_item_within_3_blocks_is_seen_and_one_4_blocks_away_is_not(mock):
     items = [(2, FLOOR_Y, 0, "diamond"), (0, FLOOR_Y, -4, "apple")]
     with play(mock, items=items, walls=NO_WALLS) as c:
-        seen = positions(c, "", 6)[-1]["item_obs"]
+        observations = positions(c, "", 6)
+    seen = observations[-1]["item_obs"]
     assert [e["name"] for e in seen] == ["Agent", "diamond"]
+    assert observations[0]["item_obs"][1]["id"] == seen[1]["id"]          # stable per entity
     agent, diamond = seen
     assert list(diamond) == ["yaw", "x", "y", "z", "pitch", "id", "motionX", "motionY", "motionZ", "quantity", "name"]
     assert list(agent)[-2:] == ["life", "name"] and agent["life"] == 20.0
@@ -242,3 +244,14 @@ def test_ticks_per_step(coarse_mock):
     with play(coarse_mock) as c:
         assert [o["TotalTime"] for o in positions(c, "turn 1", 3)] == [5, 10, 15]
         assert c.step("").obs["Yaw"] == 480.0 % 360
+
+
+def test_crouching_walks_at_1_3_blocks_per_second_and_does_not_walk_off_an_edge(mock):
+    platform = [(-3, FLOOR_Y, -3, 3, FLOOR_Y, 5, "stone")]             # top at FLOOR_Y + 1, edge z=6
+    start = (0.5, FLOOR_Y + 1, 0.5, 0.0, 0.0)
+    with play(mock, walls=platform, placement=start) as c:
+        obs = positions(c, "crouch 1\nmove 1", 100)
+    assert (obs[40]["ZPos"] - obs[39]["ZPos"]) * 20 == pytest.approx(1.295, abs=0.01)
+    assert all(o["YPos"] == FLOOR_Y + 1 for o in obs) and 5.9 < obs[-1]["ZPos"] < 6.3
+    with play(mock, walls=platform, placement=start) as c:
+        assert positions(c, "move 1", 60)[-1]["YPos"] == FLOOR_Y          # upright, it falls off
