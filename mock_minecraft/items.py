@@ -1,9 +1,15 @@
-"""Dropped item entities: falling, resting, being picked up and despawning (PHYSICS.md section 5).
+"""Dropped item entities: falling, resting, merging, being picked up and despawning
+(PHYSICS.md section 5).
 
 Items sit in a spatial hash of 8 x 8 block columns so that "what is near the agent" costs a few
 dict probes however many items the world holds. An item that has come to rest (on the ground,
 no motion) is asleep: it costs nothing per tick until it is picked up or despawns, and its
 observation fragment is cached.
+
+As vanilla ``EntityItem`` does every 25 ticks of its life and whenever it moves into another
+block, an item merges with like stacks within 0.5 blocks sideways (the smaller stack joins the
+larger, up to a full stack): that is how a NearbyEntities ``quantity`` above 1 comes about. A
+resting item whose check found nothing stops checking; the items that come near it later check.
 """
 
 from __future__ import annotations
@@ -13,7 +19,7 @@ import random
 import uuid
 from math import floor
 
-from mock_minecraft.inventory import Stack
+from mock_minecraft.inventory import Stack, max_stack
 from mock_minecraft.jsonfmt import java_double, java_float, json_string, to_float32
 from mock_minecraft.physics import move
 from mock_minecraft.world import VoxelWorld
@@ -24,13 +30,15 @@ ITEM_GRAVITY = 0.03999999910593033
 DESPAWN_AGE = 6000
 DRAW_ITEM_PICKUP_DELAY = 10
 DROPPED_PICKUP_DELAY = 40
+MERGE_EVERY = 25
+MERGE_REACH = 0.5
 CELL = 8
 
 
 class ItemEntity:
     """One ``EntityItem``: a stack lying (or falling) in the world."""
     __slots__ = ("seq", "uuid", "stack", "box", "motion", "on_ground", "yaw", "pickable_at",
-                 "despawn_at", "cell", "_json", "removed")
+                 "despawn_at", "spawned_at", "cell", "_json", "removed", "merge_scheduled")
 
     def __init__(self, seq: int, ident: str, stack: Stack, x: float, y: float, z: float,
                  yaw: float, spawned_at: int, pickup_delay: int):
@@ -44,6 +52,8 @@ class ItemEntity:
         self.yaw = yaw
         self.pickable_at = spawned_at + pickup_delay
         self.despawn_at = spawned_at + DESPAWN_AGE
+        self.spawned_at = spawned_at
+        self.merge_scheduled = False
         self.cell = (0, 0)
         self._json: str | None = None
         self.removed = False
@@ -84,6 +94,9 @@ class ItemEntity:
     def json_changed(self) -> None:
         self._json = None
 
+    def block(self) -> tuple[int, int, int]:
+        return floor(self.x), floor(self.y), floor(self.z)
+
     def tick(self, world: VoxelWorld) -> None:
         """``EntityItem.onUpdate``: gravity, collision move, friction, a small bounce."""
         m = self.motion
@@ -120,6 +133,7 @@ class ItemStore:
         self.cells: dict[tuple[int, int], dict[int, ItemEntity]] = {}
         self.awake: dict[int, ItemEntity] = {}
         self._despawn: list[tuple[int, int, ItemEntity]] = []
+        self._merge_checks: list[tuple[int, int, ItemEntity]] = []
         self._rng = random.Random(seed)
         self._seq = 0
         self.count = 0
@@ -135,8 +149,43 @@ class ItemStore:
         self._place(item)
         self.awake[item.seq] = item
         heapq.heappush(self._despawn, (item.despawn_at, item.seq, item))
+        self._schedule_merge_check(item, tick)
         self.count += 1
         return item
+
+    def _schedule_merge_check(self, item: ItemEntity, after: int) -> None:
+        """Queue the item's next 25-tick check (ticks spawned_at + 25k) after tick ``after``."""
+        if not item.merge_scheduled:
+            due = after + MERGE_EVERY - (after - item.spawned_at) % MERGE_EVERY
+            item.merge_scheduled = True
+            heapq.heappush(self._merge_checks, (due, item.seq, item))
+
+    def _merge_nearby(self, item: ItemEntity, tick: int) -> bool:
+        """``searchForOtherItemsNearby``: join like stacks within reach; True if any merged."""
+        b = item.box
+        x0, x1, z0, z1 = b[0] - MERGE_REACH, b[3] + MERGE_REACH, b[2] - MERGE_REACH, b[5] + MERGE_REACH
+        others = sorted((o for o in self.near(x0, x1, z0, z1) if o is not item), key=lambda o: o.seq)
+        merged = False
+        for other in others:
+            if item.removed:
+                break
+            ob = other.box
+            if other.removed or not (ob[3] > x0 and ob[0] < x1 and ob[4] > b[1] and ob[1] < b[4]
+                                     and ob[5] > z0 and ob[2] < z1 and other.stack.same_kind(item.stack)):
+                continue
+            small, big = (item, other) if item.stack.count <= other.stack.count else (other, item)
+            if small.stack.count + big.stack.count > max_stack(big.stack.name):
+                continue
+            big.stack.count += small.stack.count
+            big.pickable_at = max(big.pickable_at, small.pickable_at)
+            if small.despawn_at > big.despawn_at:           # the merged stack keeps the younger age
+                big.despawn_at = small.despawn_at
+                heapq.heappush(self._despawn, (big.despawn_at, big.seq, big))
+            big.json_changed()
+            self.remove(small)
+            self._schedule_merge_check(big, tick)            # a bigger stack may join others
+            merged = True
+        return merged
 
     def _place(self, item: ItemEntity) -> None:
         item.cell = (floor(item.x) // CELL, floor(item.z) // CELL)
@@ -166,10 +215,11 @@ class ItemStore:
         return found
 
     def tick(self, world: VoxelWorld, tick: int) -> None:
-        """Advance falling items one tick, then despawn those that reached their age."""
+        """Advance falling items one tick, merge, then despawn those that reached their age."""
+        moved: list[ItemEntity] = []
         if self.awake:
             for item in list(self.awake.values()):
-                old_cell = item.cell
+                old_cell, old_block = item.cell, item.block()
                 item.tick(world)
                 new_cell = (floor(item.x) // CELL, floor(item.z) // CELL)
                 if new_cell != old_cell:
@@ -177,14 +227,21 @@ class ItemStore:
                     if not self.cells[old_cell]:
                         del self.cells[old_cell]
                     self._place(item)
+                if item.block() != old_block:
+                    moved.append(item)
                 if item.asleep:
                     del self.awake[item.seq]
+        for item in moved:
+            if not item.removed:
+                self._merge_nearby(item, tick)
+        checks = self._merge_checks
+        while checks and checks[0][0] <= tick:
+            _, _, item = heapq.heappop(checks)
+            item.merge_scheduled = False
+            if not item.removed and (self._merge_nearby(item, tick) or not item.asleep):
+                self._schedule_merge_check(item, tick)
         despawn = self._despawn
         while despawn and despawn[0][0] <= tick:
             _, _, item = heapq.heappop(despawn)
-            self.remove(item)
-
-    def all_items(self) -> list[ItemEntity]:
-        items = [item for cell in self.cells.values() for item in cell.values()]
-        items.sort(key=lambda item: item.seq)
-        return items
+            if item.despawn_at <= tick:
+                self.remove(item)

@@ -255,3 +255,13 @@ def test_crouching_walks_at_1_3_blocks_per_second_and_does_not_walk_off_an_edge(
     assert all(o["YPos"] == FLOOR_Y + 1 for o in obs) and 5.9 < obs[-1]["ZPos"] < 6.3
     with play(mock, walls=platform, placement=start) as c:
         assert positions(c, "move 1", 60)[-1]["YPos"] == FLOOR_Y          # upright, it falls off
+
+
+def test_like_items_at_one_spot_merge_into_one_stack_at_25_ticks(mock):
+    items = [(2, FLOOR_Y, 0, "apple"), (2, FLOOR_Y, 0, "apple"), (2, FLOOR_Y, 0, "book"), (3, FLOOR_Y, 0, "apple")]
+    with play(mock, items=items, ranges=(5, 1, 5)) as c:
+        obs = positions(c, "", 25)
+    before = [(e["name"], e["quantity"]) for e in obs[23]["item_obs"][1:]]
+    after = [(e["name"], e["quantity"]) for e in obs[24]["item_obs"][1:]]
+    assert before == [("apple", 1), ("apple", 1), ("book", 1), ("apple", 1)]
+    assert after == [("apple", 2), ("book", 1), ("apple", 1)]         # 0.5 reach: the next block stays
