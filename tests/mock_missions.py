@@ -40,6 +40,7 @@ class MissionParts:
     mode: str = "Survival"
     extra_handlers: str = ""
     extra_drawing: str = ""
+    ms_per_tick: int = 50
 
 
 def representative_mission(parts: MissionParts | None = None) -> str:
@@ -60,7 +61,7 @@ def representative_mission(parts: MissionParts | None = None) -> str:
     return f"""<?xml version="1.0" encoding="UTF-8"?>
 <Mission xmlns="{NS}" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance">
   <About><Summary>representative test mission</Summary></About>
-  <ModSettings><MsPerTick>50</MsPerTick></ModSettings>
+  <ModSettings><MsPerTick>{p.ms_per_tick}</MsPerTick></ModSettings>
   <ServerSection>
     <ServerInitialConditions>
       <Time><StartTime>6000</StartTime><AllowPassageOfTime>false</AllowPassageOfTime></Time>

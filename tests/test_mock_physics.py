@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import re
+import time
 
 import pytest
 
@@ -265,3 +266,16 @@ def test_like_items_at_one_spot_merge_into_one_stack_at_25_ticks(mock):
     after = [(e["name"], e["quantity"]) for e in obs[24]["item_obs"][1:]]
     assert before == [("apple", 1), ("apple", 1), ("book", 1), ("apple", 1)]
     assert after == [("apple", 2), ("book", 1), ("apple", 1)]         # 0.5 reach: the next block stays
+
+
+@pytest.fixture()
+def realtime_mock():
+    yield from start_mock("--realtime", "--ticks-per-step", "5")
+
+
+def test_realtime_paces_ticks_at_ms_per_tick(realtime_mock):
+    with play(realtime_mock, ms_per_tick=20) as c:
+        started = time.monotonic()
+        obs = c.step("").obs
+        elapsed = time.monotonic() - started
+    assert obs["TotalTime"] == 5 and elapsed >= 5 * 0.020 * 0.9     # slept through 5 ticks of 20 ms

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import socket
 import struct
+import threading
 
 import pytest
 
@@ -314,3 +315,15 @@ def test_without_schemas_a_broken_handler_is_refused_not_fatal(schemaless_mock, 
         assert c.mission_init(broken, "broken:0:1:1") == (0, b"")
         c.start(xml, "fine:0:2:1")
     schemaless_mock.wait_for_log(r"mission refused .*cannot build it: KeyError\('name'\)")
+
+
+def test_multi_agent_head_waits_for_the_other_role_to_find_its_new_token(mock, xml):
+    with Client(mock.port) as head, Client(mock.port) as joiner:
+        head.start(xml, "team:0:1:2")                       # registers team:1:1 for role 1
+        found: list[int] = []
+        joiner.send("<Find>team:1:2</Find>")                 # drops team:1:1, waits for team:1:2
+        waiter = threading.Thread(target=lambda: found.append(joiner.recv_int()))
+        waiter.start()
+        assert head.mission_init(xml, "team:0:2:2") == (1, b"")
+        waiter.join(10)
+        assert found == [mock.port]
