@@ -31,6 +31,7 @@ from harness.world.maze import Maze
 log = logging.getLogger(__name__)
 
 Point = tuple[float, float]
+WALK_BLOCKS_PER_TICK = 0.2159   # Minecraft's steady walking speed (4.317 blocks/s)
 
 
 @dataclass(frozen=True)
@@ -38,7 +39,7 @@ class NavigationSettings:
     motion: str = "continuous"          # continuous | teleport
     waypoint_tolerance: float = 1.0     # blocks, at the leg's final target
     pass_tolerance: float = 1.6         # blocks, at intermediate waypoints
-    leg_ticks: int = 1200               # game ticks a leg may take (60 s)
+    leg_ticks: int = 1200               # game ticks a leg may take at least (60 s)
     stall_ticks: int = 20               # window in which too little progress means stalled
     stall_distance: float = 0.35        # blocks of progress expected in that window
     max_recoveries: int = 6             # per leg, then the leg is abandoned
@@ -103,9 +104,18 @@ class Navigator:
     # -- acting --------------------------------------------------------------------------
     def walk_to(self, body: Body, target: Point, *, stop_when: Callable[[], bool] | None = None,
                 max_ticks: int | None = None, avoid_exits: bool = True) -> LegResult:
-        """Go to ``target``; observe all the while (the body reports every observation)."""
-        budget = self.settings.leg_ticks if max_ticks is None else min(max_ticks, self.settings.leg_ticks)
+        """Go to ``target``; observe all the while (the body reports every observation).
+
+        ``max_ticks`` bounds the leg (a search passes what is left of its budget); without it a
+        leg may take three times as long as walking its A* path would, and at least ``leg_ticks``.
+        """
         body.wait_for_position()
+        if max_ticks is not None:
+            budget = max_ticks
+        else:
+            finder = self.safe if avoid_exits else self.plain
+            walk_ticks = finder.distance(body.position, target) / WALK_BLOCKS_PER_TICK
+            budget = max(self.settings.leg_ticks, math.ceil(3 * walk_ticks))
         if self.settings.motion == "teleport":
             return self._hop_to(body, target, stop_when, budget, avoid_exits)
         return self._drive_to(body, target, stop_when, budget, avoid_exits)
