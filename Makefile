@@ -38,7 +38,9 @@ report: $(VENV)
 
 bench: $(VENV)
 	$(PY) benchmarks/astar.py
-	$(PY) benchmarks/mission_xml.py
+	$(PY) benchmarks/mission_build.py
+	$(PY) benchmarks/mock_steps.py
+	$(PY) benchmarks/plan_run.py
 	$(PY) benchmarks/construal.py
 	$(PY) benchmarks/paper_distances.py
 

@@ -31,10 +31,12 @@ def main() -> None:
     base = load_config(args.config)
     world = load_world(base.clt_dir)
     placed = mission_xml.item_placements(world, "low", args.seed, base.mission.placement)
-    # one item really placed at each of the six locations: every search can succeed
+    # at each of the six locations one item really placed there whose Malmo type stands for it
+    # alone and is drawn nowhere else (so it is seen only where it lies): every search can succeed
     plan, seen = [], set()
     for p in placed:
-        if p.location not in seen:
+        unique = len(world.items.names_of_type(p.malmo_type)) == 1 and p.malmo_type != "air"
+        if p.location not in seen and unique:
             seen.add(p.location)
             plan.append(PlanVisit(p.location, (p.name,)))
     print(f"plan: {', '.join(f'{v.location}: {v.items[0]}' for v in plan)}")

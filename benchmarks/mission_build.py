@@ -1,6 +1,6 @@
 """Size and generation time of one plan run's mission XML, per map and world mode.
 
-    python benchmarks/mission_xml.py [--runs N] [--data DIR]
+    python benchmarks/mission_build.py [--runs N] [--data DIR]
 
 Time is per build_mission call, validation against Mission.xsd included, median over N calls:
 ``new seed`` gives every call another seed (the first mission of a trial: item placement is
@@ -12,21 +12,14 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
-import sys
 import time
 from collections import Counter
-from pathlib import Path
 
-# Run as a script, this file's folder comes first on sys.path and its name would shadow the
-# mission_xml package it measures.
-if sys.path and Path(sys.path[0]).resolve() == Path(__file__).resolve().parent:
-    sys.path.pop(0)
+from lxml import etree
 
-from lxml import etree  # noqa: E402
-
-from harness.config import Config, MissionConfig  # noqa: E402
-from harness.world import load_world  # noqa: E402
-from mission_xml import build_mission  # noqa: E402
+from harness.config import Config, MissionConfig
+from harness.world import load_world
+from mission_xml import build_mission
 
 MODES = {"built": MissionConfig(), "file": MissionConfig(world="file", world_file="saves/small_town")}
 
