@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import re
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 _SLOT = re.compile(r"^InventorySlot_(\d+)_(item|size|colour|variant)$")
@@ -50,8 +51,20 @@ class Observation:
     total_time: int | None = None           # world ticks (TotalTime)
     entities: dict[str, tuple[Entity, ...]] = field(default_factory=dict)  # per NearbyEntities range
     grids: dict[str, tuple[str, ...]] = field(default_factory=dict)        # per Grid name
-    inventory: tuple[Slot, ...] = ()
     raw: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
+
+    @cached_property
+    def inventory(self) -> tuple[Slot, ...]:
+        """FullInventory's flat slots (parsed on first use: the agent's loop rarely needs them)."""
+        slots: dict[int, dict[str, Any]] = {}
+        for key, value in self.raw.items():
+            if key.startswith("InventorySlot_"):
+                m = _SLOT.match(key)
+                if m:
+                    slots.setdefault(int(m.group(1)), {})[m.group(2)] = value
+        return tuple(Slot(index=i, item=str(v.get("item", "air")), size=int(v.get("size", 0)),
+                          colour=v.get("colour"), variant=v.get("variant"))
+                     for i, v in sorted(slots.items()))
 
     @property
     def has_position(self) -> bool:
@@ -74,6 +87,14 @@ def _int(v: Any) -> int | None:
     return int(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
 
 
+def _entities(value: list) -> tuple[Entity, ...]:
+    return tuple(
+        Entity(name=str(e.get("name", "")), x=float(e.get("x", 0.0)), y=float(e.get("y", 0.0)),
+               z=float(e.get("z", 0.0)), quantity=int(e.get("quantity", 1)),
+               colour=e.get("colour"), variation=e.get("variation"), id=str(e.get("id", "")))
+        for e in value if isinstance(e, dict))
+
+
 def parse_observation(text: str, grid_names: tuple[str, ...] = (), range_names: tuple[str, ...] = ()) -> Observation:
     """Parse one observation JSON string. Unknown lists are classified by shape: a list of objects
     is a NearbyEntities range, a list of strings a Grid (names may also be given explicitly)."""
@@ -82,28 +103,20 @@ def parse_observation(text: str, grid_names: tuple[str, ...] = (), range_names: 
         raise ValueError(f"observation JSON is a {type(data).__name__}, not an object")
     entities: dict[str, tuple[Entity, ...]] = {}
     grids: dict[str, tuple[str, ...]] = {}
-    slots: dict[int, dict[str, Any]] = {}
     for key, value in data.items():
-        m = _SLOT.match(key)
-        if m:
-            slots.setdefault(int(m.group(1)), {})[m.group(2)] = value
-        elif isinstance(value, list) and key not in ("inventoriesAvailable", "inventory"):
-            if key in grid_names or (key not in range_names and all(isinstance(v, str) for v in value) and value):
-                grids[key] = tuple(str(v) for v in value)
-            elif key in range_names or all(isinstance(v, dict) for v in value):
-                entities[key] = tuple(
-                    Entity(name=str(e.get("name", "")), x=float(e.get("x", 0.0)), y=float(e.get("y", 0.0)),
-                           z=float(e.get("z", 0.0)), quantity=int(e.get("quantity", 1)),
-                           colour=e.get("colour"), variation=e.get("variation"), id=str(e.get("id", "")))
-                    for e in value if isinstance(e, dict))
-    inventory = tuple(
-        Slot(index=i, item=str(s.get("item", "air")), size=int(s.get("size", 0)),
-             colour=s.get("colour"), variant=s.get("variant"))
-        for i, s in sorted(slots.items()))
+        if isinstance(value, list) and key not in ("inventoriesAvailable", "inventory"):
+            if key in grid_names:
+                grids[key] = tuple(value)
+            elif key in range_names:
+                entities[key] = _entities(value)
+            elif value and all(isinstance(v, str) for v in value):
+                grids[key] = tuple(value)
+            elif all(isinstance(v, dict) for v in value):
+                entities[key] = _entities(value)
     return Observation(
         x=_num(data.get("XPos")), y=_num(data.get("YPos")), z=_num(data.get("ZPos")),
         yaw=_num(data.get("Yaw")), pitch=_num(data.get("Pitch")),
         name=data.get("Name") if isinstance(data.get("Name"), str) else None,
         distance_travelled=_int(data.get("DistanceTravelled")), time_alive=_int(data.get("TimeAlive")),
         total_time=_int(data.get("TotalTime")),
-        entities=entities, grids=grids, inventory=inventory, raw=data)
+        entities=entities, grids=grids, raw=data)
