@@ -118,6 +118,7 @@ def test_a_placed_item_is_found_at_its_location(world, mock):
     assert (lake.name, "lake") in result.sightings
     assert result.searches[0].found == (lake.name,)
     assert result.end_reason == "exited"          # walked out through an exit marker
+    assert (result.motion, result.route_mode) == ("continuous", "listed")
     assert result.ticks > 0 and result.distance_cm > 0
 
 
@@ -176,3 +177,112 @@ def test_no_server_is_one_clear_error():
     with pytest.raises(MalmoUnavailable, match=rf"no Malmo at 127\.0\.0\.1:{port} — start Minecraft with "
                                                rf"launchClient\.sh -port {port} -env, or use --backend mock"):
         client.connect()
+
+
+def with_extra_blocks(xml: str, cuboids: list[tuple[str, int, int, int, int, int, int]]) -> str:
+    """The mission with obstacles drawn after everything else (still valid against the schema)."""
+    extra = "".join(f'<DrawCuboid type="{t}" x1="{x1}" y1="{y1}" z1="{z1}" x2="{x2}" y2="{y2}" z2="{z2}"/>'
+                    for t, x1, y1, z1, x2, y2, z2 in cuboids)
+    out = xml.replace("</DrawingDecorator>", extra + "</DrawingDecorator>", 1)
+    mission_xml.validate_mission(out)
+    return out
+
+
+@pytest.mark.parametrize("obstacle, expect_recovery", [
+    # a one-block step across the whole street: the agent has to jump it
+    ([("stone", 115, 4, 684, 125, 4, 684)], "jump"),
+    # a fence (1.5 high, cannot be jumped) across most of the street: back off, side-step, re-plan
+    ([("fence", 115, 4, 684, 122, 4, 684)], "side-step"),
+])
+def test_stalls_are_recovered(world, mock, obstacle, expect_recovery):
+    cfg = config("continuous")
+    nav = navigator(world, cfg)
+    build = mission_factory(world, cfg, map_name="high", seed=SEED)
+    start, target = (120.0, 690.0), (120.0, 678.0)    # north along the street at x 116..124
+    xml = with_extra_blocks(build(start), obstacle)
+    with client_for(mock, cfg) as client:
+        body = Body(client, client.start_mission(xml))
+        body.wait_for_position()
+        leg = nav.walk_to(body, target)
+    assert leg.outcome == "reached" and leg.recoveries >= 1
+    if expect_recovery == "side-step":
+        assert leg.recoveries >= 2     # the jump (first recovery) cannot clear a fence
+    assert np.hypot(body.position[0] - target[0], body.position[1] - target[1]) < cfg.agent.waypoint_tolerance
+
+
+def test_legs_keep_away_from_the_exit_markers(world, mock):
+    # from the north-west corner to the hospital: the west street passes the exits at (0, 620) and (0, 710)
+    cfg = config("continuous")
+    leg, body = walk(world, mock, cfg, world.town.location("hospital").entrance, start=(2.0, 592.0))
+    assert leg.outcome == "reached" and not body.done       # the mission is still running
+    for ex, _y, ez, tol in mission_xml.exit_markers():
+        assert np.hypot(body.position[0] - ex, body.position[1] - ez) > tol
+
+
+def test_search_time_limit_ends_the_search(world, mock):
+    by_loc = placed_by_location(world, "low", SEED)
+    at_landfill = {p.malmo_type for p in by_loc["landfill"]}
+    absent = next(p for p in by_loc["house"] if p.malmo_type not in at_landfill)
+    cfg = config("continuous", search_seconds=2.0)     # 40 ticks: the pattern cannot be finished
+    result = plan_run(world, mock, cfg, [PlanVisit("landfill", (absent.name,))])
+    search = result.searches[0]
+    assert search.reason == "time_up" and not search.success
+    assert len(search.points_visited) < 6
+    assert result.failed_searches == ((absent.name, "landfill"),)
+
+
+def test_shortest_route_is_recorded_and_shortest(world, mock):
+    by_loc = placed_by_location(world, "low", SEED)
+    names = ["church", "lake", "house"]
+    plan = [PlanVisit(n, (by_loc[n][0].name,)) for n in names]
+    cfg = config("teleport", route="shortest")
+    result = plan_run(world, mock, cfg, plan)
+    nav = navigator(world, cfg)
+    ent = {n: world.town.location(n).entrance for n in names}
+    start = nav.safe_point(*START)
+
+    def length(order):
+        pts = [start] + [ent[n] for n in order]
+        return sum(nav.route_distance(a, b) for a, b in zip(pts, pts[1:]))
+
+    import itertools
+    best = min(itertools.permutations(names), key=length)
+    assert length(result.route) == pytest.approx(length(best))
+
+
+def test_client_runs_missions_back_to_back_on_one_connection(world, mock):
+    cfg = config("teleport")
+    build = mission_factory(world, cfg, map_name="low", seed=SEED)
+    client = client_for(mock, cfg)
+    with client:
+        first = client.start_mission(build(START))
+        assert first.has_position and (first.x, first.z) == pytest.approx(START, abs=0.01)
+        step = client.step(["tp 120.5 4 713.5"])
+        assert step.fresh and not step.done
+        assert (step.observation.x, step.observation.z) == pytest.approx((120.5, 713.5))
+        client.quit_mission()
+        assert client.done
+        second = client.start_mission(build((50.0, 700.0)))
+        assert client.resets == 2 and second.has_position
+        assert second.distance_travelled == 0       # a new mission: a new world and fresh stats
+        assert client.step([]).observation.total_time >= second.total_time
+    assert client._conn is None
+
+
+def test_clt_walk_prints_a_trace_and_draws_the_path(tmp_path, clt_dir):
+    import subprocess
+    import sys
+
+    from harness import PROJECT_ROOT
+
+    png = tmp_path / "walk.png"
+    out = subprocess.run([sys.executable, "-m", "harness", "walk", "--config", "configs/demo.yaml", "--map", "low",
+                          "--to", "church", "--motion", "continuous", "--every", "10", "--png", str(png)],
+                         capture_output=True, text=True, cwd=PROJECT_ROOT, timeout=300)
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    assert lines[0].startswith("walk from") and "church entrance (71.0, 768.0)" in lines[0]
+    rows = [l.split() for l in lines[2:] if l.strip() and l.strip()[0].isdigit()]
+    assert len(rows) > 10 and all(r[4] == "turn" for r in rows)   # tick x z yaw  turn v; move v
+    assert any(l.startswith("outcome: reached") for l in lines)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

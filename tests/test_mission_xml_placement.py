@@ -14,7 +14,7 @@ from harness.world import DataError
 from harness.world.malmo_types import enumeration, rejected_types
 from mission_xml import build_mission, item_placements, skipped_items
 from mission_xml.placement import interior_columns
-from mission_xml.block_shapes import collision_top, is_full_cube
+from harness.world.blocks import collision_top, is_full_cube
 from mission_xml.geometry import FLOOR_Y, GROUND_Y, INTERIOR_MARGIN
 from mission_xml.skips import hazards
 

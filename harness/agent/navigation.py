@@ -21,10 +21,9 @@ from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-import numpy as np
-
 from harness.agent.body import Body
 from harness.agent.controller import STOP, ControlGains, steer
+from harness.agent.local_map import detour
 from harness.world import PathFinder, World
 from harness.world.maze import Maze
 
@@ -46,6 +45,7 @@ class NavigationSettings:
     teleport_hop: float = 2.0           # blocks per tp in teleport mode
     ground_y: float = 4.0               # feet height for tp
     exit_margin: float = 0.5            # blocks kept between the agent and an exit's tolerance
+    grid_name: str = "block_obs"        # the mission's ObservationFromGrid, read to find detours
     gains: ControlGains = ControlGains()
 
 
@@ -166,7 +166,7 @@ class Navigator:
                 if recoveries > s.max_recoveries:
                     body.act(STOP.as_malmo())
                     return LegResult("stuck", body.ticks - start_ticks, recoveries)
-                self._recover(body, recoveries)
+                self._recover(body, recoveries, path[min(i + 1, len(path) - 1)])
                 history.clear()
                 path, i = self.waypoints(body.position, target, avoid_exits), 0
                 continue
@@ -186,17 +186,42 @@ class Navigator:
         x1, z1 = history[-1][1], history[-1][2]
         return math.hypot(x1 - x0, z1 - z0) < s.stall_distance
 
-    def _recover(self, body: Body, attempt: int) -> None:
-        """Odd attempts: jump forward (climbs a one-block obstacle). Even: back off, side-step."""
+    def _recover(self, body: Body, attempt: int, goal: Point) -> None:
+        """A detour around what the agent sees in its way, if there is one. Else, on odd
+        attempts, jump forward (climbs a one-block obstacle); on even ones back off and side-step,
+        further each time and to alternate sides, and look for a detour again from there."""
         log.debug("stalled at %s (attempt %d)", body.position, attempt)
+        if self._detour(body, goal):
+            return
         if attempt % 2 == 1:
             self._hold(body, ["move 1", "turn 0", "jump 1"], 12)
             body.act(["jump 0"])
-        else:
-            side = 1 if (attempt // 2) % 2 else -1
-            self._hold(body, ["move -1", "turn 0", "strafe 0"], 8)
-            self._hold(body, ["move 0", f"strafe {side}"], 10)
-            body.act(["strafe 0"])
+            return
+        side = 1 if (attempt // 2) % 2 else -1
+        self._hold(body, ["move -1", "turn 0", "strafe 0"], 8)
+        self._hold(body, ["move 0", f"strafe {side}"], 10 * (attempt // 2))
+        body.act(["strafe 0"])
+        self._detour(body, goal)
+
+    def _detour(self, body: Body, goal: Point) -> bool:
+        grid = body.obs.grids.get(self.settings.grid_name)
+        route = detour(grid, *body.position, goal) if grid else None
+        if route:
+            self._follow(body, route)
+        return bool(route)
+
+    def _follow(self, body: Body, route: list[Point]) -> None:
+        """Walk a short block-level route (a detour), each point within half a block."""
+        s = self.settings
+        for k, (tx, tz) in enumerate(route):
+            final = k == len(route) - 1
+            start = body.ticks
+            while body.ticks - start < s.stall_ticks * 2:
+                x, z = body.position
+                if math.hypot(tx - x, tz - z) < 0.5:
+                    break
+                body.act(steer(x, z, body.yaw, tx, tz, final, s.gains).as_malmo())
+        body.act(STOP.as_malmo())
 
     @staticmethod
     def _hold(body: Body, commands: list[str], ticks: int) -> None:
@@ -207,7 +232,3 @@ class Navigator:
                 return
             body.act([])
 
-
-def free_points(maze: Maze) -> np.ndarray:
-    """World centres of the free cells (for tests and benchmarks that pick random points)."""
-    return np.array([maze.centre((int(r), int(c))) for r, c in maze.free_cells])

@@ -47,6 +47,8 @@ class PlanRunResult:
     steps: int
     wall_s: float
     server_s: float                                # of wall_s, waiting on the MalmoEnv server
+    motion: str                                    # continuous | teleport
+    route_mode: str                                # listed | shortest
 
     def found(self) -> dict[str, bool]:
         return {item: item in s.found for s in self.searches for item in s.found + s.not_found}
@@ -105,4 +107,5 @@ def run_plan(client: MalmoEnvClient, world: World, nav: Navigator, *, map_name: 
         success=complete, route=tuple(order), searches=tuple(searches), sightings=sightings.pairs(),
         failed_searches=failed, start=start, end=end, end_reason=end_reason, ticks=body.stats.ticks,
         distance_cm=body.stats.distance_cm, path_blocks=round(body.stats.path_blocks, 3),
-        steps=body.stats.steps, wall_s=time.perf_counter() - t0, server_s=client.wait_seconds - wait0)
+        steps=body.stats.steps, wall_s=time.perf_counter() - t0, server_s=client.wait_seconds - wait0,
+        motion=nav.settings.motion, route_mode=route_mode)

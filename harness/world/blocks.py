@@ -1,9 +1,9 @@
-"""Which Malmo block types are full solid cubes, from Minecraft 1.11.2's own collision data.
+"""Block collision shapes of Minecraft 1.11.2, from the game's own data (PyPI ``minecraft-data``,
+``blockCollisionShapes.json`` for 1.11): which blocks are full solid cubes, and how high a
+block's collision box reaches.
 
-A full cube set into the floor (y = 3) is still seen in ``block_obs`` (which reaches one block
-below the agent's feet) but is walked over, so a crowded location stays walkable. The collision
-boxes come from the PyPI package ``minecraft-data`` (``blockCollisionShapes.json`` for 1.11):
-a type counts as a full cube only if every one of its states is the unit box.
+The mission builder sets full cubes into the floor so crowded locations stay walkable; the agent
+reads the blocks it sees to find its way around the ones in its path.
 """
 
 from __future__ import annotations

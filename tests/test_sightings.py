@@ -1,0 +1,45 @@
+"""From observations to located sightings, with shared Malmo types kept distinguishable."""
+
+from __future__ import annotations
+
+from harness.agent.sightings import SightingLog
+from harness.malmo.observation import Entity, Observation
+
+
+def obs(x, z, items=(), blocks=()):
+    agent = Entity(name="Agent", x=x, y=4.0, z=z)
+    return Observation(x=x, y=4.0, z=z, yaw=0.0, name="Agent",
+                       entities={"item_obs": (agent, *items)}, grids={"block_obs": tuple(blocks)})
+
+
+def test_dropped_item_colour_narrows_the_names(world):
+    log = SightingLog(world.items, world.town, "low")
+    house = world.town.location("house").middle
+    log(obs(*house, items=[Entity("wool", house[0] + 1, 4.0, house[1], colour="ORANGE")]))
+    assert log.has_seen("orange wool", "house")
+    assert not log.has_seen("white wool")
+    assert not log.has_seen("Agent")                 # the agent itself is not an item
+
+
+def test_a_block_counts_for_every_name_it_may_be(world):
+    log = SightingLog(world.items, world.town, "low")
+    lake = world.town.location("lake").middle
+    log(obs(*lake, blocks=["stained_glass", "double_stone_slab", ""]))
+    assert all(log.has_seen(n, "lake") for n in world.items.names_of_type("stained_glass"))
+    assert len([p for p in log.pairs() if p[1] == "lake"]) == 16     # scenery is not an item
+
+
+def test_location_is_the_rectangle_grown_by_three(world):
+    log = SightingLog(world.items, world.town, "low")
+    r = world.town.location("church").rect
+    log(obs(r.xmin - 2.5, (r.zmin + r.zmax) / 2, items=[Entity("apple", r.xmin - 2, 4.0, r.zmin + 3)]))
+    log(obs(r.xmin - 4.0, (r.zmin + r.zmax) / 2, items=[Entity("bone", r.xmin - 4, 4.0, r.zmin + 3)]))
+    assert log.has_seen("apple", "church")
+    assert not log.has_seen("bone")                  # outside every location: not located, not kept
+
+
+def test_locations_off_the_map_do_not_count(world):
+    log = SightingLog(world.items, world.town, "low")
+    farm = world.town.location("farm").middle         # the farm is added only on the medium map
+    log(obs(*farm, items=[Entity("apple", farm[0], 4.0, farm[1])]))
+    assert log.pairs() == ()
