@@ -7,6 +7,7 @@ Each mission goes through init, two reset/step episodes and close. To cover anot
 from __future__ import annotations
 
 import json
+import os
 import random
 import warnings
 from pathlib import Path
@@ -22,10 +23,22 @@ with warnings.catch_warnings():
 
 MALMO_MISSIONS = Path(__file__).resolve().parents[2] / "shared" / "malmo" / "missions"
 
+def generated_mission(map_name: str, seed: int) -> str:
+    """A plan run's mission exactly as the harness generates it ([B])."""
+    from harness.config import MissionConfig
+    from harness.world import load_world
+    from mission_xml import build_mission
+
+    world = load_world(os.environ["CLT_DATA"])   # conftest.py sets it (../shared by default)
+    return build_mission(world, MissionConfig(), map_name=map_name, seed=seed)
+
+
 MISSIONS = {
     "cliffwalking": lambda: (MALMO_MISSIONS / "cliffwalking.xml").read_text(),
     "defaultflatworld": lambda: (MALMO_MISSIONS / "defaultflatworld.xml").read_text(),
     "representative": representative_mission,
+    "generated-low": lambda: generated_mission("low", 1),
+    "generated-high": lambda: generated_mission("high", 7),
 }
 
 
