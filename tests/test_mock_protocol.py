@@ -93,6 +93,19 @@ def test_file_world_generator_is_refused_cleanly(mock):
     mock.wait_for_log("mission refused .*FileWorldGenerator")
 
 
+def test_a_decorator_the_mock_does_not_simulate_is_named_in_the_log(mock):
+    maze = representative_mission().replace(
+        "<DrawingDecorator>",
+        '<MazeDecorator><SizeAndPosition length="5" width="5" scale="1" yOrigin="3" zOrigin="0" height="2"/>'
+        '<GapProbability variance="0.4">0.5</GapProbability><Seed>1</Seed><MaterialSeed>1</MaterialSeed>'
+        '<AllowDiagonalMovement>false</AllowDiagonalMovement><StartBlock fixedToEdge="true" type="emerald_block" '
+        'height="1"/><EndBlock fixedToEdge="true" type="lapis_block" height="1"/><PathBlock type="stone" height="1"/>'
+        '<FloorBlock type="glowstone"/><GapBlock type="stone" height="2"/></MazeDecorator><DrawingDecorator>', 1)
+    with Client(mock.port) as c:
+        assert c.mission_init(mission_init(maze), "exp:0:1:1") == (1, b"")
+    mock.wait_for_log("MazeDecorator not simulated")
+
+
 def test_schema_invalid_mission_is_refused(mock):
     broken = representative_mission().replace("<Name>Agent</Name>", "")
     with Client(mock.port) as c:
