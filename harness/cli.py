@@ -35,6 +35,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     from harness.config import ConfigError
+    from harness.malmo.client import MalmoUnavailable, MissionError
+    from harness.malmo.protocol import ProtocolError
     from harness.world import DataError
     from mission_xml.validate import MissionInvalid
 
@@ -47,6 +49,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ConfigError, DataError, MissionInvalid) as exc:
         print(f"clt: error: {exc}", file=sys.stderr)
         return 2
+    except (MalmoUnavailable, MissionError, ProtocolError) as exc:
+        print(f"clt: error: {exc}", file=sys.stderr)
+        return 3
     except KeyboardInterrupt:
         print("clt: interrupted", file=sys.stderr)
         return 130

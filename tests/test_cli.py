@@ -46,3 +46,19 @@ def test_config_errors_are_one_line_and_exit_2(tmp_path):
     out = clt("data", "check", "--config", str(bad))
     assert out.returncode == 2
     assert out.stderr.strip() == f"clt: error: {bad}: grid.maps[0]: 'huge' is not one of low, medium, high"
+
+
+def test_walk_against_no_malmo_is_one_clear_line(tmp_path, clt_dir):
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]          # nothing listens there once the block ends
+    cfg = tmp_path / "malmo.yaml"
+    cfg.write_text(f"data: {{clt_dir: {clt_dir}}}\n"
+                   f"backend: {{kind: malmo, malmo: ['127.0.0.1:{port}'], connect_timeout_s: 1}}\n")
+    out = clt("walk", "--config", str(cfg), "--map", "low", "--to", "house")
+    assert out.returncode == 3
+    assert out.stderr.strip().startswith(
+        f"clt: error: no Malmo at 127.0.0.1:{port} — start Minecraft with launchClient.sh -port {port} -env, "
+        "or use --backend mock")
