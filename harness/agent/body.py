@@ -33,8 +33,9 @@ class BodyStats:
 
     @property
     def ticks(self) -> int:
+        """Game ticks from TotalTime; a mission without it counts one tick per step."""
         if self.first_ticks is None or self.last_ticks is None:
-            return 0
+            return self.steps
         return self.last_ticks - self.first_ticks
 
     @property

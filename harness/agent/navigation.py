@@ -1,11 +1,12 @@
 """Walking from where the agent is to a target point: A* waypoints driven by the controller.
 
 A leg is planned on the coarse maze (A* from [A]) and followed waypoint by waypoint with
-position feedback, observing every step. When progress stalls (a block drawn in the way, a
-door frame) the agent first jumps forward (a one-block obstacle can be climbed), then backs off,
-side-steps and re-plans from where it is. A leg ends when the target is reached, when a
-``stop_when`` test says so (e.g. every item looked for has been seen), or when its game-time
-budget runs out.
+position feedback, observing every step. When progress stalls (a block drawn in the way, a fence
+across a street) the agent looks at the blocks it sees (``block_obs``) for a detour at block
+resolution (:mod:`harness.agent.local_map`); without one it jumps forward (a one-block obstacle
+can be climbed), or backs off and side-steps, and then re-plans from where it is. A leg ends when
+the target is reached, when a ``stop_when`` test says so (e.g. every item looked for has been
+seen), when its game-time budget runs out, or after too many recoveries.
 
 The nine exit markers end the mission when the agent comes within their tolerance, so legs other
 than the final walk to an exit are planned on a maze where the cells near the markers count as
@@ -216,7 +217,9 @@ class Navigator:
         for k, (tx, tz) in enumerate(route):
             final = k == len(route) - 1
             start = body.ticks
-            while body.ticks - start < s.stall_ticks * 2:
+            for _ in range(8 * s.stall_ticks):    # bounded in steps too, should the clock stop
+                if body.ticks - start >= s.stall_ticks * 2:
+                    break
                 x, z = body.position
                 if math.hypot(tx - x, tz - z) < 0.5:
                     break
