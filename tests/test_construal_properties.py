@@ -263,3 +263,27 @@ def test_clustering_matches_a_plain_reference(world, threshold, strict, keeps):
                              clustering_keeps_beliefs=keeps)
     fast = construe("clustering", beliefs, Facts(), 0, knowledge, params)
     np.testing.assert_array_equal(fast.matrix, reference_clustering(knowledge, beliefs, threshold, strict, keeps))
+
+
+@pytest.mark.parametrize("method", ["similarity", "clustering"])
+def test_inference_starts_from_the_beliefs_revised_by_the_facts(method):
+    # gate and door are close; gate was believed at X, then not found there and seen at Y
+    vectors = np.array([[1.0, 0.0], [0.95, 0.3122]])          # cosine distance 0.05
+    k = make_knowledge(vectors, ("gate", "door"), ("X", "Y"))
+    b = Beliefs.from_dict(("gate", "door"), ("X", "Y"), {"gate": ["X"]})
+    facts = Facts().with_failed_search("gate", "X").with_sighting("gate", "Y")
+    params = ConstrualParams(similarity_thresholds=(0.5,), clustering_thresholds=(0.5,))
+    out = construe(method, b, facts, 0, k, params)
+    assert out.locations_of("door") == ("Y",)     # the sighting spreads; the disproved belief does not
+    assert out.locations_of("gate") == ("Y",)
+
+
+def test_a_centroid_whose_members_cancel_out_breaks_nothing():
+    vectors = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0]])
+    k = make_knowledge(vectors, ("a", "b", "c"), ("X",))
+    b = Beliefs.from_dict(("a", "b", "c"), ("X",), {"a": ["X"], "b": ["X"]})
+    params = ConstrualParams(clustering_thresholds=(2.0,), clustering_keeps_beliefs=False)
+    with np.errstate(all="raise"):
+        out = construe("clustering", b, Facts(), 0, k, params)
+    # a and b (distance 2) join into a zero sum; at threshold 2 every vector is within reach anyway
+    assert out.to_dict() == {"a": ("X",), "b": ("X",), "c": ("X",)}

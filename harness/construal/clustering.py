@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from harness.construal.beliefs import Beliefs, Facts, apply_facts
+from harness.construal.beliefs import Beliefs, Facts, apply_facts, revise
 from harness.construal.knowledge import Knowledge, VectorGroups, check_axes
 from harness.construal.params import WITHIN_TOLERANCE, ConstrualParams, level_value
 
@@ -48,7 +48,8 @@ def cluster(groups: VectorGroups, members: np.ndarray, threshold: float,
     used = 0
     for pos, v in enumerate(members):
         if used:
-            scaled = dots[:used, v] / length[:used]
+            # a centroid whose members cancel out (v and -v, possible at threshold 2) has no direction
+            scaled = np.divide(dots[:used, v], length[:used], out=np.full(used, -np.inf), where=length[:used] > 0)
             j = int(scaled.argmax())         # the nearest centroid (first of equals)
             best = scaled[j]
             if best > bound * groups.norms[v] if strict_join else best >= bound * groups.norms[v]:
@@ -60,7 +61,8 @@ def cluster(groups: VectorGroups, members: np.ndarray, threshold: float,
         dots[used], sq[used], assignment[pos] = groups.gram[v], groups.gram[v, v], used
         length[used] = groups.norms[v]
         used += 1
-    similarity = dots[:used] / (length[:used, None] * groups.norms[None, :])
+    scale = length[:used, None] * groups.norms[None, :]
+    similarity = np.divide(dots[:used], scale, out=np.full(dots[:used].shape, -1.0), where=scale > 0)
     return LocationClusters(assignment, similarity)
 
 
@@ -87,6 +89,7 @@ def location_centroids(beliefs: Beliefs, knowledge: Knowledge, threshold: float,
 def construe(beliefs: Beliefs, facts: Facts, level: int, knowledge: Knowledge,
              params: ConstrualParams) -> Beliefs:
     check_axes(beliefs, knowledge)
+    beliefs = revise(beliefs, facts)   # cluster what is believed after the facts (authors: revise, then reason)
     threshold = level_value(params.clustering_thresholds, level, "clustering thresholds")
     groups = knowledge.vector_groups
     has = groups.group >= 0

@@ -12,26 +12,13 @@ WITHIN_TOLERANCE = 1e-9
 
 
 @dataclass(frozen=True)
-class ConstrualParams:
-    """Everything a construal method needs besides beliefs, facts and knowledge.
-
-    Field meanings are documented on :class:`harness.config.ConstrualConfig`, which has the
-    same fields; build one with :meth:`from_config`.
-    """
-
-    similarity_thresholds: tuple[float, ...] = (0.0, 0.8, 1.0)
-    clustering_thresholds: tuple[float, ...] = (0.0, 0.8, 1.0)
-    direct_hops: tuple[int, ...] = (0, 1, 2)
-    direct_uses_facts: bool = True
-    direct_cumulative: bool = True
-    similarity_upper_triangle: bool = False
-    similarity_decimals: int | None = None
-    clustering_strict_join: bool = False
-    clustering_keeps_beliefs: bool = True
+class ConstrualParams(ConstrualConfig):
+    """Everything a construal method needs besides beliefs, facts and knowledge: the config
+    section's fields (documented on :class:`harness.config.ConstrualConfig`) and helpers."""
 
     @classmethod
     def from_config(cls, config: ConstrualConfig) -> ConstrualParams:
-        return cls(**{f.name: getattr(config, f.name) for f in fields(cls)})
+        return cls(**{f.name: getattr(config, f.name) for f in fields(config)})
 
     @classmethod
     def authors(cls) -> ConstrualParams:

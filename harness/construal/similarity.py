@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from harness.construal.beliefs import Beliefs, Facts, apply_facts
+from harness.construal.beliefs import Beliefs, Facts, apply_facts, revise
 from harness.construal.knowledge import Knowledge, check_axes
 from harness.construal.params import WITHIN_TOLERANCE, ConstrualParams, level_value
 
@@ -32,6 +32,7 @@ def inheritance(distances: np.ndarray, threshold: float, params: ConstrualParams
 def construe(beliefs: Beliefs, facts: Facts, level: int, knowledge: Knowledge,
              params: ConstrualParams) -> Beliefs:
     check_axes(beliefs, knowledge)
+    beliefs = revise(beliefs, facts)   # infer from what is believed after the facts (authors: revise, then reason)
     threshold = level_value(params.similarity_thresholds, level, "similarity thresholds")
     inherits = inheritance(knowledge.distances, threshold, params)
     # per location, any of the items believed there (boolean, no BLAS: a few ms at most)
