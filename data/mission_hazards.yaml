@@ -1,5 +1,5 @@
 # Malmo types that a mission never draws, because in the game they trap the agent, kill it, or
-# wreck the town around them. Items of truth.xlsx with one of these types are left out of every
+# wreck the town around them (or, for air, because drawing it draws nothing). Items of truth.xlsx with one of these types are left out of every
 # mission (as are the types Malmo's schema rejects; see harness.world.malmo_types).
 #
 # `authors: true` marks the authors' own problemList (models/malmo.py, get_missionXML: "problematic
@@ -29,3 +29,6 @@ hazards:
   - {type: black_shulker_box, authors: false, reason: "the sixteenth shulker box: the authors' list names gray twice and misses black"}
   - {type: ice, authors: false, reason: "melts into a water source block, which then flows, when a light source (torch, glowstone, sea lantern, jack o'lantern) is drawn near it"}
   - {type: tnt, authors: false, reason: "explodes when powered (a redstone block or torch beside it, a pressure plate the agent steps on, a daylight detector at noon), destroying the items and walls around it"}
+  - {type: piston, authors: false, reason: "pushes the blocks and items beside it when powered (an item on a wooden pressure plate, a daylight detector at noon, a redstone block beside it), rearranging the location"}
+  - {type: sticky_piston, authors: false, reason: "pushes and pulls the blocks beside it when powered, as a piston does"}
+  - {type: air, authors: false, reason: "draws nothing: air is where no block is (the agent sees it in every block_obs all the same)"}

@@ -19,13 +19,15 @@ columns), so the blocks are laid out to keep the location walkable and everythin
 - colour and variant come from the display name (``orange stained glass`` is drawn orange).
 
 ``one_per_type``: the authors' scheme (:mod:`mission_xml.authors_placement`): one draw per
-distinct Malmo type, at the first row's survey location, at exactly their (x, z). Their y was 4
-for the very first item and block and 5 for all others (an artefact of how they built the
-string): here heights follow the same rule as above (a full cube in the floor, other blocks on
-the ground, a later block in the same column stacked on top where their later block overwrote
-the earlier one, items on top of a column's standing blocks), so nothing drawn is lost. Each
-draw carries the display name, colour and variant of the type's first row (the authors drew the
-default).
+distinct Malmo type, at the first row's survey location, at their (x, z). Their y was 4 for the
+very first item and block and 5 for all others (an artefact of how they built the string): here
+heights follow the same rule as above (a full cube in the floor, other blocks on the ground, a
+later block in the same column stacked on top where their later block overwrote the earlier one,
+items on top of a column's standing block). Where their positions put more in one column than
+can be seen from the ground (a third standing block, an item on a block a block high), that draw
+moves to the nearest interior column where it can be seen: a few per mission, so nothing drawn
+is lost or hidden. Each draw carries the display name, colour and variant of the type's first
+row (the authors drew the default).
 """
 
 from __future__ import annotations
@@ -77,28 +79,51 @@ def item_placements(world: World, map_name: str, seed: int,
         draws = authors_draws(world, map_name, seed)
     else:
         raise ValueError(f"placement {mode!r} is not one of {', '.join(PLACEMENT_MODES)}")
-    return settle(draws)
+    return settle(draws, {loc.name: interior_columns(loc) for loc in world.town.locations(map_name)})
 
 
-def settle(draws: Sequence[ColumnDraw]) -> tuple[Placed, ...]:
-    """Give each draw its y: the first full cube of a column is set into the floor; other blocks
-    stack from the ground in draw order; items lie on top of their column's standing blocks."""
+def settle(draws: Sequence[ColumnDraw], interiors: dict[str, list[Column]]) -> tuple[Placed, ...]:
+    """Give each draw its y, so that everything drawn can be seen from the ground: the first full
+    cube of a column is set into the floor; other blocks stand on the ground, at most
+    ``TOP_VISIBLE_Y - GROUND_Y + 1`` high; items lie on top of their column's standing block,
+    where it is lower than one block. A draw that would not be seen where its column says (the
+    authors' positions can put several in one column) moves to the nearest interior column of
+    its location where it can be."""
+    layers = TOP_VISIBLE_Y - GROUND_Y + 1
     floor_taken: set[Column] = set()
-    standing: dict[Column, int] = {}
-    block_y: list[int] = []
-    for item, _, x, z in draws:
+    standing: dict[Column, list[str]] = {}
+    at: dict[int, tuple[int, int, int]] = {}          # draw index -> (x, y, z)
+
+    def nearest(location: str, x: int, z: int, fits) -> Column:
+        spots = [c for c in interiors[location] if fits(c)]
+        if not spots:
+            raise DataError(f"{location}: no interior column left where its items can be seen")
+        return min(spots, key=lambda c: ((c[0] - x) ** 2 + (c[1] - z) ** 2, c[1], c[0]))
+
+    for n, (item, location, x, z) in enumerate(draws):
         if item.draw != "block":
             continue
         if is_full_cube(item.malmo_type) and (x, z) not in floor_taken:
             floor_taken.add((x, z))
-            block_y.append(FLOOR_Y)
-        else:
-            block_y.append(GROUND_Y + standing.get((x, z), 0))
-            standing[(x, z)] = standing.get((x, z), 0) + 1
-    next_block = iter(block_y)
+            at[n] = (x, FLOOR_Y, z)
+            continue
+        if len(standing.get((x, z), ())) >= layers:
+            x, z = nearest(location, x, z, lambda c: len(standing.get(c, ())) < layers)
+        standing.setdefault((x, z), []).append(item.malmo_type)
+        at[n] = (x, GROUND_Y + len(standing[(x, z)]) - 1, z)
+
+    def item_visible(c: Column) -> bool:
+        under = standing.get(c, ())
+        return not under or (len(under) == 1 and collision_top(under[0]) < 1)
+
     out = []
-    for item, location, x, z in draws:
-        y = next(next_block) if item.draw == "block" else GROUND_Y + standing.get((x, z), 0)
+    for n, (item, location, x, z) in enumerate(draws):
+        if item.draw == "block":
+            x, y, z = at[n]
+        else:
+            if not item_visible((x, z)):
+                x, z = nearest(location, x, z, item_visible)
+            y = GROUND_Y + len(standing.get((x, z), ()))
         out.append(Placed(item.name, item.malmo_type, item.draw, x, y, z, location, item.colour, item.variant))
     return tuple(out)
 

@@ -13,6 +13,7 @@ from harness.config import MissionConfig
 from harness.world import DataError
 from harness.world.malmo_types import enumeration, rejected_types
 from mission_xml import build_mission, item_placements, skipped_items
+from mission_xml.authors_placement import authors_draws
 from mission_xml.placement import interior_columns
 from harness.world.blocks import collision_top, is_full_cube
 from mission_xml.geometry import FLOOR_Y, GROUND_Y, INTERIOR_MARGIN
@@ -26,6 +27,15 @@ def drawn(world):
     """What the built missions really draw, for two seeds per map."""
     return {(m, s): drawn_items(parse(build_mission(world, MissionConfig(), map_name=m, seed=s)))
             for m in MAPS for s in (0, 5)}
+
+
+@pytest.fixture(scope="module")
+def drawn_both_modes(world, drawn):
+    """The same for the authors' one_per_type placement too."""
+    authors = MissionConfig(placement="one_per_type")
+    return {**{(m, s, "every_item"): v for (m, s), v in drawn.items()},
+            **{(m, s, "one_per_type"): drawn_items(parse(build_mission(world, authors, map_name=m, seed=s)))
+               for m in MAPS for s in (0, 5)}}
 
 
 def _interior_location(world, map_name, x, z):
@@ -50,11 +60,11 @@ def test_every_drawable_item_appears_once_inside_its_survey_location(world, draw
             found.setdefault((d.tag, d.type, d.colour, d.variant), Counter())[
                 _interior_location(world, m, d.x, d.z)] += 1
         assert found == expected, (m, seed)
-        assert len(elements) == 746 - len(skipped) == 724
+        assert len(elements) == 746 - len(skipped) == 721
 
 
-def test_blocks_never_share_a_position_and_items_stay_visible(drawn):
-    for key, elements in drawn.items():
+def test_blocks_never_share_a_position_and_items_stay_visible(drawn_both_modes):
+    for key, elements in drawn_both_modes.items():
         blocks = {(d.x, d.y, d.z): d.type for d in elements if d.tag == "DrawBlock"}
         assert len(blocks) == sum(1 for d in elements if d.tag == "DrawBlock"), key
         standing: dict[tuple[int, int], list[str]] = {}
@@ -144,18 +154,39 @@ def test_item_placements_is_pure_and_leaves_the_global_generator_alone(world):
 def test_one_per_type_reproduces_the_authors_positions(world):
     # (type, x, z) from running the authors' published get_xz/get_DrawItem/get_DrawBlock logic
     # (models/malmo.py, pRan = 0) on their truth.xlsx and map.xlsx
-    low0 = {(p.malmo_type, p.x, p.z) for p in item_placements(world, "low", 0, "one_per_type")}
+    theirs = {(d[0].malmo_type, d[2], d[3]) for d in authors_draws(world, "low", 0)}
     assert {("acacia_boat", 171, 690), ("acacia_door", 80, 767), ("apple", 167, 688), ("acacia_fence", 78, 768),
             ("acacia_fence_gate", 170, 693), ("acacia_stairs", 167, 689), ("wool", 72, 611),
-            ("yellow_flower", 145, 614)} <= low0
-    high7 = {(p.malmo_type, p.x, p.z) for p in item_placements(world, "high", 7, "one_per_type")}
+            ("yellow_flower", 145, 614)} <= theirs
+    high7 = {(d[0].malmo_type, d[2], d[3]) for d in authors_draws(world, "high", 7)}
     assert {("acacia_boat", 32, 683), ("acacia_door", 140, 648), ("yellow_flower", 210, 760)} <= high7
+
+
+@pytest.mark.parametrize("map_name, seed", [("low", 0), ("medium", 3), ("high", 7)])
+def test_one_per_type_keeps_their_positions_unless_a_draw_could_not_be_seen_there(world, map_name, seed):
+    draws = authors_draws(world, map_name, seed)
+    placed = item_placements(world, map_name, seed, "one_per_type")
+    assert [p.malmo_type for p in placed] == [d[0].malmo_type for d in draws]   # their order
+    moved = [(d, p) for d, p in zip(draws, placed) if (d[2], d[3]) != (p.x, p.z)]
+    assert len(moved) < 0.1 * len(placed)
+    blocks = {}
+    for p in placed:
+        if p.draw == "block" and p.y >= GROUND_Y:
+            blocks.setdefault((p.x, p.z), []).append(p.malmo_type)
+    for d, p in moved:
+        under = blocks.get((d[2], d[3]), [])
+        if p.draw == "block":
+            assert len(under) == 2                        # their column was full to the visible top
+        else:                                             # an item there would rest out of sight
+            assert len(under) >= 2 or any(collision_top(k) >= 1 for k in under)
+        interior = interior_columns(world.town.location(p.location))
+        assert (p.x, p.z) in interior
 
 
 def test_one_per_type_draws_each_type_once_and_loses_nothing(world):
     placed = item_placements(world, "medium", 2, "one_per_type")
     kinds = [(p.malmo_type, p.draw) for p in placed]
-    assert len(kinds) == len(set(kinds)) == 370  # 374 types they drew, less end_crystal, ice, tnt, black box
+    assert len(kinds) == len(set(kinds)) == 367  # 374 types they drew, less end_crystal and 6 of our hazards
     blocks = [(p.x, p.y, p.z) for p in placed if p.draw == "block"]
     assert len(set(blocks)) == len(blocks)
     item_types = [p.malmo_type for p in placed if p.draw == "item"]
