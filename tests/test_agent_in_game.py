@@ -111,8 +111,11 @@ def plan_run(world, address, cfg, plan, map_name="low", start=START):
 
 def test_a_placed_item_is_found_at_its_location(world, mock):
     by_loc = placed_by_location(world, "low", SEED)
-    # an item whose type is drawn only once, so the sighting can only come from this placement
-    lake = [p for p in by_loc["lake"] if len(world.items.names_of_type(p.malmo_type)) == 1][0]
+    # an item whose type is drawn only once, so the sighting can only come from this placement,
+    # lying near the middle of the lake, which the search pattern passes
+    middle = world.town.location("lake").middle
+    lake = min((p for p in by_loc["lake"] if len(world.items.names_of_type(p.malmo_type)) == 1
+                and p.malmo_type != "air"), key=lambda p: np.hypot(p.x + 0.5 - middle[0], p.z + 0.5 - middle[1]))
     result = plan_run(world, mock, config("continuous"), [PlanVisit("lake", (lake.name,))])
     assert result.success, result.searches
     assert (lake.name, "lake") in result.sightings
