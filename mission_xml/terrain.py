@@ -1,5 +1,10 @@
 """The authors' terrain edits on their saved town (``data/authors_terrain.yaml``), drawn in
-``mission.world: file`` missions on top of the user's copy of that map."""
+``mission.world: file`` missions on top of the user's copy of that map.
+
+The edits use blocks that are also items of truth.xlsx (glowstone over the landfill, dirt and
+flowers in the farm and garden, a blue shulker box floor in the lake, fences, iron bars, glass
+panes...), so in a file world the agent sees them in ``block_obs`` and counts them as sightings,
+as the authors' agent did; the ``built`` world keeps its scenery out of the item types."""
 
 from __future__ import annotations
 

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
-from harness.config import Config, with_overrides
+from harness.config import Config, ConfigError, with_overrides
 from harness.construal import ConstrualParams, Facts, construe, initial_beliefs
 from harness.knowledge import build
 from harness.knowledge.build import build_knowledge
@@ -58,7 +60,10 @@ def test_a_second_build_reads_the_distance_cache(world, cfg, high, monkeypatch):
 
 
 def test_numberbatch_without_a_path_is_a_clear_error(world, cfg):
-    nb = with_overrides(cfg, knowledge={"vectors": "numberbatch"})
+    with pytest.raises(ConfigError, match=r"knowledge\.vectors_path: must name .*clt data fetch numberbatch"):
+        with_overrides(cfg, knowledge={"vectors": "numberbatch"})
+    # a Config assembled in code skips the loader's checks; building its knowledge still refuses
+    nb = dataclasses.replace(cfg, knowledge=dataclasses.replace(cfg.knowledge, vectors="numberbatch"))
     with pytest.raises(VectorSourceError, match="vectors_path is not set .*clt data fetch numberbatch"):
         build_knowledge(world, "low", nb)
 

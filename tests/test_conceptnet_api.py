@@ -141,7 +141,8 @@ def test_connection_refused_is_retried_then_reported(tmp_path):
 def test_offline_answers_from_the_cache_only(tmp_path):
     with Loopback(PAGES) as server:
         offline = client(server, tmp_path, offline=True)
-        with pytest.raises(OfflineMiss, match=r"no answer for GET /query\?limit=2&rel=/r/AtLocation&start=/c/en/boat"):
+        with pytest.raises(OfflineMiss, match=r"no answer for GET http://127\.0\.0\.1:\d+/query\?limit=2&rel=/r/"
+                                              r"AtLocation&start=/c/en/boat"):
             offline.query(start="/c/en/boat", rel="/r/AtLocation")
         assert server.requests == []
         client(server, tmp_path).query(start="/c/en/boat", rel="/r/AtLocation")
@@ -247,3 +248,28 @@ def test_levels_through_the_api_equal_the_store_and_are_cached(world, tmp_path):
     # the API's edges were copied into the relation store: it answers alone now
     assert levels_from_source(mirror, items, concepts, locations, 2) == expected
     assert expected[1].locations_of("a boat") and expected[2].locations_of("a door")
+
+
+def test_another_server_is_another_cache_entry(tmp_path):
+    with Loopback(PAGES) as first, Loopback(PAGES) as second:
+        client(first, tmp_path).query(start="/c/en/boat", rel="/r/AtLocation")
+        client(second, tmp_path).query(start="/c/en/boat", rel="/r/AtLocation")
+        assert len(first.requests) == 1 and len(second.requests) == 1
+
+
+def test_a_next_page_that_repeats_a_page_is_an_error_not_a_loop(tmp_path):
+    looping = {LOCATED: Reply.json({"edges": [], "view": {"nextPage": "/query?start=/c/en/boat&rel=/r/AtLocation&limit=2"}})}
+    with Loopback(looping) as server:
+        with pytest.raises(ConceptNetError, match="pagination does not end"):
+            client(server, tmp_path).query(start="/c/en/boat", rel="/r/AtLocation")
+
+
+def test_waiting_between_retries_stops_at_the_total_budget(tmp_path):
+    asks = [Reply(429, b"slow down", {"Retry-After": "600"}) for _ in range(6)]
+    with Loopback(PAGES, faults=asks) as server:
+        sleeps = Sleeps()
+        c = client(server, tmp_path, sleep=sleeps, max_attempts=6, max_wait_s=900.0)
+        with pytest.raises(ConceptNetError, match="HTTP 429"):
+            c.query(start="/c/en/boat", rel="/r/AtLocation")
+    assert sleeps == [600.0, 300.0]          # Retry-After honoured, then only what the budget leaves
+    assert len(server.requests) == 3

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from harness import PROJECT_ROOT
-from harness.config import PAPER_TASKS, ConfigError, check_tasks, config_from_mapping, load_config
+from harness.config import PAPER_TASKS, ConfigError, check_tasks, config_from_mapping, load_config, with_overrides
 
 
 def write(tmp_path: Path, text: str) -> Path:
@@ -51,6 +51,14 @@ def test_shipped_tasks_are_items(world):
     ("mission:\n  ms_per_tick: true\n", r"mission\.ms_per_tick: True should be an integer"),
     ("backend:\n  kind: mock\n  read_timeout_s: -1\n", r"backend\.read_timeout_s: -1\.0 must be greater than 0"),
     ("grid: [1, 2\n", r"exp\.yaml: not valid YAML \(line 2"),
+    ("knowledge:\n  timeout_s: .inf\n", r"knowledge\.timeout_s: inf is not a finite number"),
+    ("construal:\n  similarity_thresholds: [0.5, .nan]\n", r"construal\.similarity_thresholds\[1\]: nan is not a finite"),
+    ("construal:\n  direct_hops: [0, 1, 5]\n", r"construal\.direct_hops\[2\]: 5 hops, but the authors' level tables"),
+    ("knowledge:\n  vectors: numberbatch\n", r"knowledge\.vectors_path: must name numberbatch"),
+    ("knowledge:\n  requests_per_minute: 5000\n", r"knowledge\.requests_per_minute: 5000 is more than .*3600"),
+    ("knowledge:\n  conceptnet_url: api.conceptnet.io\n", r"knowledge\.conceptnet_url: 'api\.conceptnet\.io' is not an http"),
+    ("mission:\n  world: file\n", r"mission\.world_file: must name the saved town map"),
+    ("backend:\n  malmo: [localhost]\n", r"backend\.malmo\[0\]: 'localhost' is not host:port"),
 ])
 def test_errors_name_file_key_and_value(tmp_path, text, message):
     with pytest.raises(ConfigError, match=message):
@@ -89,3 +97,16 @@ def test_defaults_are_the_papers():
     cfg = config_from_mapping({})
     assert cfg.trial.max_plans == 20 and cfg.agent.search_seconds == 60.0
     assert cfg.mission.time_limit_ms == 600_000
+
+
+def test_overrides_are_checked_together_too():
+    cfg = config_from_mapping({})
+    with pytest.raises(ConfigError, match=r"mission\.world_file: must name"):
+        with_overrides(cfg, mission={"world": "file"})
+
+
+def test_default_caches_and_results_do_not_depend_on_the_working_directory(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    cfg = config_from_mapping({})
+    for p in (cfg.knowledge.cache, cfg.knowledge.vectors_cache, cfg.experiment.out):
+        assert p.is_absolute() and PROJECT_ROOT in p.parents

@@ -72,8 +72,9 @@ def test_a_bad_file_is_deleted_not_kept(tmp_path, body, message):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_recorded_sha256_is_checked(tmp_path):
-    dest = tmp_path / "out" / "numberbatch-en-19.08.txt.gz"
+@pytest.mark.parametrize("saved_as", ["numberbatch-en-19.08.txt.gz", "my-vectors.gz"])
+def test_recorded_sha256_is_checked(tmp_path, saved_as):
+    dest = tmp_path / "out" / saved_as        # the digest is the published file's, whatever it is saved as
     sums = tmp_path / "sums"
     sums.write_text(f"{'0' * 64}  numberbatch-en-19.08.txt.gz\n")
     with Loopback(handler=ranged(FILE)) as server:

@@ -93,15 +93,6 @@ class Knowledge:
         return a
 
     @cached_property
-    def unit_vectors(self) -> np.ndarray:
-        """Item vectors scaled to length 1 (NaN rows stay NaN); cosine similarity is a dot product."""
-        norms = np.linalg.norm(self.vectors, axis=1, keepdims=True)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            a = self.vectors / norms
-        a.setflags(write=False)
-        return a
-
-    @cached_property
     def vector_groups(self) -> VectorGroups:
         """Items grouped by identical vectors (many items share a concept), with the groups' Gram
         matrix, so clustering works on a few hundred distinct vectors with dot products only."""

@@ -32,8 +32,8 @@ from harness.knowledge.uri import strip_sense
 
 log = logging.getLogger(__name__)
 
-#: Longest Retry-After honoured (seconds); a server asking for more is waited on this long.
-MAX_RETRY_AFTER = 3600.0
+#: Pages one query may take (ConceptNet's largest nodes have some 10^5 edges: 100 pages of 1000).
+MAX_PAGES = 1000
 
 
 class ConceptNetError(RuntimeError):
@@ -76,6 +76,7 @@ class ConceptNetClient:
     def __init__(self, base_url: str, cache: AnswerCache, *, timeout_s: float = 30.0,
                  limiter: RateLimiter | None = None, offline: bool = False, max_attempts: int = 6,
                  page_limit: int = 1000, backoff_s: float = 1.0, max_backoff_s: float = 60.0,
+                 max_wait_s: float = 900.0,
                  sleep: Callable[[float], None] = time.sleep, session: requests.Session | None = None):
         self.base_url = base_url.rstrip("/")
         self.cache = cache
@@ -87,8 +88,9 @@ class ConceptNetClient:
         self.requests_made = 0
         self._retrying = tenacity.Retrying(
             retry=tenacity.retry_if_exception_type(TransientError),
-            stop=tenacity.stop_after_attempt(max_attempts),
-            wait=self._wait_strategy(tenacity.wait_exponential(multiplier=backoff_s, max=max_backoff_s)),
+            # at most max_attempts tries, and never more than max_wait_s of waiting in all
+            stop=tenacity.stop_after_attempt(max_attempts) | (lambda state: state.idle_for >= max_wait_s),
+            wait=self._wait_strategy(tenacity.wait_exponential(multiplier=backoff_s, max=max_backoff_s), max_wait_s),
             sleep=sleep, reraise=True,
             before_sleep=lambda s: log.warning("ConceptNet: %s; retry %d after %.1f s",
                                                s.outcome.exception(), s.attempt_number, s.next_action.sleep))
@@ -99,14 +101,16 @@ class ConceptNetClient:
         limiter = RateLimiter.per_minute_and_hour(cfg.requests_per_minute, cfg.requests_per_hour,
                                                   clock=clock, sleep=sleep)
         return cls(cfg.conceptnet_url, AnswerCache(cfg.cache), timeout_s=cfg.timeout_s, limiter=limiter,
-                   offline=cfg.offline, max_attempts=cfg.max_attempts, page_limit=cfg.page_limit, sleep=sleep)
+                   offline=cfg.offline, max_attempts=cfg.max_attempts, page_limit=cfg.page_limit,
+                   max_wait_s=cfg.max_wait_s, sleep=sleep)
 
     @staticmethod
-    def _wait_strategy(backoff: Callable) -> Callable:
+    def _wait_strategy(backoff: Callable, max_wait_s: float) -> Callable:
+        """Exponential backoff, at least what Retry-After asks, never past the total budget."""
         def wait(state: tenacity.RetryCallState) -> float:
             exc = state.outcome.exception() if state.outcome else None
             asked = getattr(exc, "retry_after", None) or 0.0
-            return max(backoff(state), min(asked, MAX_RETRY_AFTER))
+            return min(max(backoff(state), asked), max(0.0, max_wait_s - state.idle_for))
         return wait
 
     # ------------------------------------------------------------------ queries
@@ -116,7 +120,12 @@ class ConceptNetClient:
         all pages followed."""
         key: str | None = request_key("/query", {"limit": self.page_limit, **params})
         edges: list[dict] = []
+        seen: set[str] = set()
         while key is not None:
+            if key in seen or len(seen) >= MAX_PAGES:
+                raise ConceptNetError(f"GET {self.base_url + key}: pagination does not end "
+                                      f"({len(seen)} pages; a nextPage link repeats an earlier page)")
+            seen.add(key)
             page = self.page(key)
             edges.extend(page.get("edges", []))
             next_page = (page.get("view") or {}).get("nextPage")
@@ -124,15 +133,17 @@ class ConceptNetClient:
         return edges
 
     def page(self, key: str) -> dict:
-        """One answer, from the cache or the server (then cached)."""
-        cached = self.cache.get(key)
+        """One answer, from the cache (keyed by the full URL: another server is another cache
+        entry) or the server (then cached)."""
+        url = self.base_url + key
+        cached = self.cache.get(url)
         if cached is not None:
             return cached
         if self.offline:
             raise OfflineMiss(f"offline, and the ConceptNet cache {self.cache.path} has no answer for "
-                              f"GET {key}; run once online (knowledge.offline: false) to fill it")
+                              f"GET {url}; run once online (knowledge.offline: false) to fill it")
         answer = self._retrying(self._fetch, key)
-        self.cache.put(key, answer)
+        self.cache.put(url, answer)
         return answer
 
     def _fetch(self, key: str) -> dict:
@@ -144,6 +155,9 @@ class ConceptNetClient:
             response = self.session.get(url, timeout=self.timeout_s, headers={"Accept": "application/json"})
         except requests.Timeout as exc:
             raise TransientError(f"GET {url}: no answer within {self.timeout_s} s ({type(exc).__name__})") from None
+        except (requests.exceptions.MissingSchema, requests.exceptions.InvalidSchema,
+                requests.exceptions.InvalidURL) as exc:
+            raise ConceptNetError(f"knowledge.conceptnet_url {self.base_url!r} is not a usable URL: {exc}") from None
         except (requests.ConnectionError, requests.exceptions.ChunkedEncodingError,
                 requests.exceptions.ContentDecodingError) as exc:
             raise TransientError(f"GET {url}: {type(exc).__name__}: {exc}") from None

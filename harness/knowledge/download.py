@@ -86,12 +86,13 @@ def fetch(url: str, dest: Path, *, timeout: float = 60.0, sums_file: Path = KNOW
     part = dest.with_name(dest.name + ".part")
     _stream_to(part, url, timeout, session or requests.Session())
     try:
-        count, dim = verify_word2vec_gzip(part, recorded_digest(dest.name, sums_file))
+        expected = recorded_digest(url.rsplit("/", 1)[-1], sums_file)   # by the published file's name
+        count, dim = verify_word2vec_gzip(part, expected)
     except DownloadError:
         part.unlink(missing_ok=True)
         raise
-    if recorded_digest(dest.name, sums_file) is None:
-        log.warning("no SHA-256 recorded for %s in %s: verified as gzip word2vec only", dest.name, sums_file)
+    if expected is None:
+        log.warning("no SHA-256 recorded for %s in %s: verified as gzip word2vec only", url, sums_file)
     os.replace(part, dest)
     log.info("%s: %d vectors of %d dimensions", dest, count, dim)
     return dest

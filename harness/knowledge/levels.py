@@ -8,6 +8,12 @@ to it lies h RelatedTo hops from c (h = 0: c's own AtLocation edges). As in the 
 
 Location labels are matched after dropping one leading determiner ("a lake", "your house"),
 as the authors' ``remove_determiner`` did, and lower-casing.
+
+Built from a relation store, the levels equal the authors' table on what the store holds, but a
+store filled from today's API or dump will not reproduce ``conceptnet.xlsx`` row for row: the
+authors read only the first page of each query (50 edges), identified a RelatedTo neighbour by
+its label trimmed to a concept their Numberbatch knew (``get_uri``) where this reads the edge's
+node, and ConceptNet itself has changed since. ``knowledge.levels: authors`` is their table.
 """
 
 from __future__ import annotations
@@ -124,11 +130,13 @@ def relation_source(cfg: Config) -> RelationSource:
     from harness.knowledge.dump import import_dump
     from harness.knowledge.store import RelationStore
 
-    store = RelationStore(cfg.knowledge.cache)
+    # one store per source, beside the API cache, so edges of one source never mix with another's
+    cache = cfg.knowledge.cache
     if cfg.knowledge.dump is not None:
+        store = RelationStore(cache.with_name(f"relations-{cfg.knowledge.dump.name}.sqlite"))
         import_dump(cfg.knowledge.dump, store)
         return store
-    return ApiRelations(ConceptNetClient.from_config(cfg.knowledge), store)
+    return ApiRelations(ConceptNetClient.from_config(cfg.knowledge), RelationStore(cache.with_name("relations-api.sqlite")))
 
 
 def direct_levels(world: World, map_name: str, cfg: Config, concepts: Sequence[str]) -> dict[int, Beliefs]:

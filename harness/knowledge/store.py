@@ -9,7 +9,7 @@ levels (:mod:`.levels`). Concepts are stored without senses (``/c/en/dog``, not
 from __future__ import annotations
 
 import sqlite3
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -76,14 +76,8 @@ class RelationStore:
                 ((e.rel, e.start, e.end, e.end_label, e.weight) for e in edges))
         return self.count() - before
 
-    def count(self, rel: str | None = None) -> int:
-        if rel is None:
-            return self._db.execute("SELECT COUNT(*) FROM edges").fetchone()[0]
-        return self._db.execute("SELECT COUNT(*) FROM edges WHERE rel = ?", (rel,)).fetchone()[0]
-
-    def edges(self) -> Iterator[Edge]:
-        for row in self._db.execute('SELECT rel, start, "end", end_label, weight FROM edges ORDER BY rowid'):
-            yield Edge(*row)
+    def count(self) -> int:
+        return self._db.execute("SELECT COUNT(*) FROM edges").fetchone()[0]
 
     def location_labels(self, concept: str) -> list[str]:
         """End labels of the AtLocation edges that start at ``concept``."""

@@ -169,7 +169,7 @@ def load_numberbatch_text(path: Path, wanted: Collection[str] | None = None,
                     continue
                 vocabulary.add(term)
                 if (wanted is None or term in wanted) and term not in keys:
-                    values = np.array(rest.split(" "), dtype=np.float32)
+                    values = np.array(rest.split(), dtype=np.float32)
                     if values.shape != (dim,):
                         raise VectorSourceError(f"{path}:{n}: {values.size} values, the header says {dim}")
                     keys[term] = len(rows)

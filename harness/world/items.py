@@ -97,9 +97,6 @@ class ItemTable(Mapping[str, Item]):
             names = tuple(n for n in names if self[n].variant in (None, variant.lower()))
         return names
 
-    def ingredients_of(self, name: str) -> tuple[tuple[str, int], ...]:
-        return self[name].ingredients
-
 
 def _text(value: object) -> str | None:
     if value is None:
