@@ -6,6 +6,7 @@ it through the harness's own MalmoEnv client, exactly as a trial would.
 
 from __future__ import annotations
 
+import dataclasses
 import socket
 
 import numpy as np
@@ -289,3 +290,13 @@ def test_clt_walk_prints_a_trace_and_draws_the_path(tmp_path, clt_dir):
     assert len(rows) > 10 and all(r[4] == "turn" for r in rows)   # tick x z yaw  turn v; move v
     assert any(l.startswith("outcome: reached") for l in lines)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_plan_run_is_a_function_of_its_inputs(world, mock):
+    by_loc = placed_by_location(world, "low", SEED)
+    plan = [PlanVisit("church", (by_loc["church"][0].name,)), PlanVisit("brewery", (by_loc["brewery"][0].name,))]
+    cfg = config("continuous")
+    runs = [plan_run(world, mock, cfg, plan) for _ in range(2)]
+    same = [dataclasses.replace(r, wall_s=0.0, server_s=0.0) for r in runs]
+    assert same[0] == same[1]
+    assert runs[0].ticks > 0 and runs[0].sightings
