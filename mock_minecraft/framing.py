@@ -95,12 +95,13 @@ class MessageReader:
         (length,) = _LENGTH.unpack_from(self._buf, self._pos)
         if length > limit:
             raise ProtocolError(f"message length {length} is over the limit of {limit} bytes")
-        end = self._pos + 4 + length
-        while len(self._buf) < end:
+        # _fill may drop the consumed prefix of the buffer (and move _pos), so the message's
+        # place is worked out only once all of it is in.
+        while len(self._buf) - self._pos < 4 + length:
             self._fill()
-        data = bytes(self._buf[self._pos + 4:end])
-        self._pos = end
-        return data
+        start = self._pos + 4
+        self._pos = start + length
+        return bytes(self._buf[start:self._pos])
 
     def read_hello(self) -> bytes:
         while len(self._buf) - self._pos < 4:

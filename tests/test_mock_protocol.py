@@ -69,6 +69,23 @@ def test_init_replies_1_then_closes_as_malmo_does(mock):
     mock.wait_for_log("closed after <Init>")
 
 
+@pytest.mark.parametrize("size", [70_000, 100_000, 300_000])
+def test_a_message_split_right_after_a_large_one_is_read_whole(mock, size):
+    # The reader drops the consumed part of its buffer once that is over 64 KiB. Here the next
+    # message's header (and 2 bytes of it) arrive with a large message, the rest only after the
+    # large one was answered, i.e. while the server waits for it.
+    with Client(mock.port) as c:
+        echo = "<Echo>" + "x" * size + "</Echo>"
+        status = framed("<Status/>")
+        c.sock.sendall(framed(echo) + status[:6])
+        assert c.recv() == ("<Echo>" + echo + "</Echo>").encode()
+        c.sock.sendall(status[6:])
+        c.sock.settimeout(10)
+        assert c.recv() == b"{}"
+        c.send("<Echo>after</Echo>")
+        assert c.recv() == b"<Echo><Echo>after</Echo></Echo>"
+
+
 def test_find_returns_the_port_for_another_role_of_a_started_mission(mock, xml):
     with Client(mock.port) as head, Client(mock.port) as other:
         head.start(xml, "multi:0:1:2")
