@@ -14,10 +14,6 @@ from mock_minecraft.simulation import RunOptions
 log = logging.getLogger("mock_minecraft")
 
 
-class _Stop(Exception):
-    """Raised from a signal handler to leave the accept loop."""
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="python -m mock_minecraft",
@@ -52,22 +48,30 @@ def main(argv: Sequence[str] | None = None) -> int:
                         format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     options = RunOptions(ticks_per_step=args.ticks_per_step, lag=args.lag, realtime=args.realtime,
                          spin_us=max(args.spin_us, 0))
+    received: list[str] = []
+    server: MockServer | None = None
+
+    def stop(signum: int, _frame: object) -> None:
+        # Never raise here: the handler runs wherever the main thread happens to be, and an
+        # exception raised inside logging (the "listening on" line) would be swallowed by it.
+        received.append(signal.Signals(signum).name)
+        if server is not None:
+            server.request_stop()
+
+    signal.signal(signal.SIGTERM, stop)
+    signal.signal(signal.SIGINT, stop)
     try:
         server = MockServer(args.host, args.port, options)
     except OSError as exc:
         log.error("cannot listen on %s:%d: %s", args.host, args.port, exc)
         return 1
-
-    def stop(signum: int, _frame: object) -> None:
-        raise _Stop(signal.Signals(signum).name)
-
-    signal.signal(signal.SIGTERM, stop)
-    signal.signal(signal.SIGINT, stop)
+    if received:
+        server.request_stop()
     try:
         server.serve_forever()
-    except _Stop as exc:
-        log.info("%s received: shutting down", exc)
     finally:
+        if received:
+            log.info("%s received: shutting down", received[0])
         server.stop()
     return 0
 

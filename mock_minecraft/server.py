@@ -28,7 +28,7 @@ class MockServer:
         self._stopping = False
 
     def serve_forever(self) -> None:
-        """Accept until ``stop``; every connection gets its own daemon thread."""
+        """Accept until ``request_stop``; every connection gets its own daemon thread."""
         log.log(max(logging.INFO, log.getEffectiveLevel()), "listening on %s:%d", self.host, self.port)
         while not self._stopping:
             try:
@@ -50,6 +50,15 @@ class MockServer:
         finally:
             with self._lock:
                 self._sessions.pop(session, None)
+
+    def request_stop(self) -> None:
+        """Make ``serve_forever`` return; safe in a signal handler (no locks, never raises).
+        Shutting the listener down wakes a blocked ``accept``."""
+        self._stopping = True
+        try:
+            self.listener.shutdown(socket.SHUT_RDWR)
+        except OSError:
+            pass
 
     def stop(self, wait: float = 2.0) -> None:
         """Stop accepting, drop every connection and give their threads ``wait`` s to log it."""

@@ -2,13 +2,19 @@
 
 from __future__ import annotations
 
+import fcntl
+import os
+import signal
 import socket
 import struct
+import subprocess
+import sys
 import threading
+import time
 
 import pytest
 
-from mock_client import Client, framed, start_mock
+from mock_client import ROOT, Client, framed, start_mock
 from mock_missions import MissionParts, mission_init, representative_mission
 
 FRAME_BYTES = 32 * 24 * 3
@@ -30,6 +36,51 @@ def test_startup_line_and_shutdown_on_sigterm(mock):
     assert "SIGTERM received" in mock.log_text()
     with pytest.raises(OSError):
         socket.create_connection(("127.0.0.1", mock.port), timeout=2)
+
+
+def _blocked_writing_to_a_pipe(pid: int) -> bool:
+    with open(f"/proc/{pid}/wchan") as f:
+        return "pipe_write" in f.read()
+
+
+def test_sigterm_while_the_listening_line_is_being_written_still_stops_the_server():
+    # The mock's stderr is a pipe we filled ourselves, so its first log line ("listening on")
+    # blocks in write(); SIGTERM arrives right there, inside logging, which swallows exceptions.
+    read_end, write_end = os.pipe()
+    fcntl.fcntl(write_end, 1031, 4096)                   # F_SETPIPE_SZ: one page
+    os.set_blocking(write_end, False)
+    try:
+        while True:
+            os.write(write_end, b"#" * 512)
+    except BlockingIOError:
+        pass
+    os.set_blocking(write_end, True)
+    proc = subprocess.Popen([sys.executable, "-m", "mock_minecraft", "--port", "0"], cwd=ROOT,
+                            env=dict(os.environ, PYTHONUNBUFFERED="1"), stderr=write_end)
+    os.close(write_end)
+    output = bytearray()
+    try:
+        deadline = time.monotonic() + 30
+        while not _blocked_writing_to_a_pipe(proc.pid):
+            assert proc.poll() is None and time.monotonic() < deadline, "the mock never wrote its first line"
+            time.sleep(0.01)
+        proc.send_signal(signal.SIGTERM)
+        def drain() -> None:
+            while chunk := os.read(read_end, 65536):
+                output.extend(chunk)
+
+        reader = threading.Thread(target=drain)
+        reader.start()
+        assert proc.wait(10) == 0
+        reader.join(10)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        os.close(read_end)
+    text = output.decode(errors="replace")
+    assert "listening on" in text and "SIGTERM received: shutting down" in text
+    assert "Logging error" not in text
 
 
 @pytest.mark.parametrize("hello", [b"<MalmoEnv0.36.0/>", b"<HelloThere/>", b"", b"<MalmoEnv0.37.0/>xx"])
