@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import logging
 import math
+import re
 from typing import TYPE_CHECKING
 
 from mock_minecraft.jsonfmt import to_float32
@@ -23,18 +24,30 @@ if TYPE_CHECKING:
 log = logging.getLogger("mock_minecraft.commands")
 
 
+_JAVA_FLOAT = re.compile(
+    r"(?P<sign>[+-]?)(?:(?P<special>NaN|Infinity)"
+    r"|(?:(?P<dec>(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)"
+    r"|(?P<hex>0[xX](?:[0-9a-fA-F]+\.?[0-9a-fA-F]*|\.[0-9a-fA-F]+)[pP][+-]?\d+))[fFdD]?)")
+_JAVA_BLANKS = "".join(chr(c) for c in range(33))       # what String.trim() removes
+
+
 def java_float(text: str) -> float:
-    """``Float.valueOf``: surrounding blanks and a trailing f/F/d/D allowed; ValueError if not a number."""
-    text = text.strip()
-    if text[-1:] in ("f", "F", "d", "D"):
-        text = text[:-1]
-    value = float(text)
-    if not math.isfinite(value) and text.lower() not in ("infinity", "+infinity", "-infinity", "nan"):
+    """``Float.valueOf``: Java's syntax (``NaN``, ``Infinity``, decimal or hex, an optional f/F/d/D,
+    blanks around); ValueError if it is not a number. Out of float range -> +-Infinity, as Java."""
+    match = _JAVA_FLOAT.fullmatch(text.strip(_JAVA_BLANKS))
+    if match is None:
         raise ValueError(text)
-    return to_float32(value)
+    if match["special"]:
+        value = math.nan if match["special"] == "NaN" else math.inf
+    elif match["hex"]:
+        value = float.fromhex(match["hex"])
+    else:
+        value = float(match["dec"])
+    return to_float32(-value if match["sign"] == "-" else value)
 
 
 def clamp(value: float) -> float:
+    """Malmo's clamp to [-1, 1] (an infinity becomes +-1; NaN is for the caller to refuse)."""
     return -1.0 if value < -1.0 else (1.0 if value > 1.0 else value)
 
 
@@ -80,7 +93,12 @@ class ContinuousMovement(CommandHandler):
         elif verb == "crouch":
             player.sneaking = parameter.lower() == "1"
         else:
-            value = clamp(java_float(parameter))
+            value = java_float(parameter)
+            if math.isnan(value):
+                # Malmo would pass NaN on and the player's position would become NaN.
+                log.warning("ignored %s %r: NaN", verb, parameter)
+                return True
+            value = clamp(value)
             if verb == "move":
                 player.set_target_velocity(value)
             elif verb == "strafe":
@@ -151,18 +169,25 @@ class AbsoluteMovement(CommandHandler):
             coords = parameter.split(" ")
             if len(coords) != 3:
                 return False
-            x, y, z = (java_float(c) for c in coords)
-            player.teleport(world, x, y, z)
-        elif verb == "tpx":
-            player.teleport(world, x=java_float(parameter))
-        elif verb == "tpy":
-            player.teleport(world, y=java_float(parameter))
-        elif verb == "tpz":
-            player.teleport(world, z=java_float(parameter))
-        elif verb == "setyaw":
-            player.yaw = java_float(parameter)
+            values = [java_float(c) for c in coords]
         else:
-            player.pitch = java_float(parameter)
+            values = [java_float(parameter)]
+        if not all(math.isfinite(v) for v in values):
+            # Malmo would put the player at NaN or infinity; the mock keeps it where it is.
+            log.warning("ignored %s %r: not a finite number", verb, parameter)
+            return True
+        if verb == "tp":
+            player.teleport(world, *values)
+        elif verb == "tpx":
+            player.teleport(world, x=values[0])
+        elif verb == "tpy":
+            player.teleport(world, y=values[0])
+        elif verb == "tpz":
+            player.teleport(world, z=values[0])
+        elif verb == "setyaw":
+            player.yaw = values[0]
+        else:
+            player.pitch = values[0]
         return True
 
 
@@ -246,7 +271,7 @@ class CommandSet:
                 try:
                     if handler.execute(verb, parameter, mission):
                         return True
-                except (ValueError, IndexError):
-                    log.debug("ignored %r: bad parameter", line)
+                except (ValueError, IndexError, ArithmeticError) as exc:
+                    log.debug("ignored %r: bad parameter (%s)", line, exc)
                     return False
         return False

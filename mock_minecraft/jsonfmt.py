@@ -18,8 +18,12 @@ _F32 = struct.Struct("<f")
 
 
 def to_float32(value: float) -> float:
-    """Round a Python float to the nearest 32-bit float, as a Java ``float`` stores it."""
-    return _F32.unpack(_F32.pack(value))[0]
+    """Round a Python float to the nearest 32-bit float, as Java's ``(float)`` cast does: a value
+    beyond the float range becomes an infinity of its sign (``struct`` would raise instead)."""
+    try:
+        return _F32.unpack(_F32.pack(value))[0]
+    except OverflowError:
+        return math.copysign(math.inf, value)
 
 
 def _special(value: float) -> str | None:

@@ -13,6 +13,7 @@ When ``MALMO_XSD_PATH`` names Malmo's schema folder, the document is also valida
 from __future__ import annotations
 
 import logging
+import math
 import os
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -54,9 +55,12 @@ class Handler:
                 raise MissionRefused(f"<{self.tag}> needs attribute {name}")
             return default
         try:
-            return float(value)
+            number = float(value)
         except ValueError:
-            raise MissionRefused(f"<{self.tag} {name}={value!r}> is not a number") from None
+            number = math.nan
+        if not math.isfinite(number):            # xs:decimal has no NaN or INF
+            raise MissionRefused(f"<{self.tag} {name}={value!r}> is not a number")
+        return number
 
     def integer(self, name: str, default: int | None = None) -> int:
         return int(self.number(name, None if default is None else float(default)))

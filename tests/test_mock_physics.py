@@ -203,6 +203,25 @@ def test_absolute_moves(mock):
         assert c.step("tpx 0.1").obs["XPos"] == math.fsum([0.10000000149011612])   # read as a Java float
 
 
+def test_move_beyond_the_float_range_is_move_1(mock):
+    with play(mock, walls=NO_WALLS) as big, play(mock, walls=NO_WALLS) as one:
+        assert [o["ZPos"] for o in positions(big, "move 1e39", 10)] == \
+            [o["ZPos"] for o in positions(one, "move 1", 10)]
+    assert "internal error" not in mock.log_text()
+
+
+@pytest.mark.parametrize("command", ["tpx 1e39", "tp NaN 4 0", "tp Infinity 4 0", "tpz -Infinity", "setYaw Infinity",
+                                     "setYaw NaN", "setPitch -1e39", "move NaN", "strafe NaN", "turn NaN", "pitch NaN"])
+def test_non_finite_values_are_ignored_and_the_agent_carries_on(mock, command):
+    with play(mock, walls=NO_WALLS) as c:
+        obs = c.step(command).obs
+        assert (obs["XPos"], obs["YPos"], obs["ZPos"], obs["Yaw"], obs["Pitch"]) == (0.5, FLOOR_Y, 0.5, 0.0, 0.0)
+        walked = positions(c, "move 1\nturn 0\npitch 0\nstrafe 0", 10)[-1]
+        assert walked["XPos"] == 0.5 and walked["ZPos"] > 1.0 and walked["Yaw"] == 0.0
+    mock.wait_for_log(r"ignored \w+ '.*': (NaN|not a finite number)")
+    assert "internal error" not in mock.log_text()
+
+
 def test_discrete_moves(mock):
     with play(mock, movement="<DiscreteMovementCommands/>") as c:
         obs = c.step("movesouth 1").obs

@@ -4,10 +4,12 @@ generation, mission parsing and collision."""
 from __future__ import annotations
 
 import json
+import math
 
 import pytest
 
 from mock_minecraft.blocks import FULL_CUBE, BlockRegistry, UnknownBlock
+from mock_minecraft.commands import java_float as java_float_value
 from mock_minecraft.inventory import Inventory, Stack
 from mock_minecraft.jsonfmt import java_double, java_float, to_float32
 from mock_minecraft.mission import MissionRefused, NotAMission, parse_mission_init
@@ -34,6 +36,25 @@ def test_doubles_print_as_java_does(value, text):
                                          (12345678.0, "1.2345678E7"), (-90.0, "-90.0")])
 def test_floats_print_as_java_does(value, text):
     assert java_float(to_float32(value)) == text
+
+
+@pytest.mark.parametrize("text, value", [("1", 1.0), (" 0.5f ", 0.5), ("-2e3D", -2000.0), ("0x1p3", 8.0), (".5", 0.5),
+                                         ("1e39", math.inf), ("-1e39", -math.inf), ("-Infinity", -math.inf),
+                                         ("0.1", 0.10000000149011612), ("1e-50", 0.0)])
+def test_command_numbers_are_read_as_java_floats(text, value):
+    assert java_float_value(text) == value
+
+
+@pytest.mark.parametrize("text", ["inf", "nan", "1_0", "Infinityf", "", "1 2", "0x10"])
+def test_command_numbers_java_would_not_read_are_refused(text):
+    with pytest.raises(ValueError):
+        java_float_value(text)
+
+
+def test_float32_rounding_overflows_to_infinity_as_java_does():
+    assert to_float32(1e39) == math.inf and to_float32(-1e39) == -math.inf
+    assert to_float32(3.4028235e38) == 3.4028234663852886e38
+    assert math.isnan(to_float32(math.nan)) and math.isnan(java_float_value("NaN"))
 
 
 def test_collision_shapes_come_from_minecraft_data(registry):
@@ -116,6 +137,14 @@ def test_mission_parsing_refuses_or_rejects():
                                         .replace("</About>", "</Abuot>")), 0)
     with pytest.raises(MissionRefused, match="role 1"):
         parse_mission_init(mission_init(representative_mission(MissionParts())), 1)
+
+
+@pytest.mark.parametrize("value", ["NaN", "inf", "-Infinity"])
+def test_without_schemas_a_non_finite_attribute_is_refused(registry, monkeypatch, value):
+    monkeypatch.delenv("MALMO_XSD_PATH", raising=False)
+    xml = representative_mission(MissionParts(turn_speed=value))
+    with pytest.raises(MissionRefused, match="turnSpeedDegs"):
+        Mission(parse_mission_init(mission_init(xml), 0), registry, RunOptions())
 
 
 def test_nearby_entities_update_frequency_and_malmos_key_name_quirk(registry):
