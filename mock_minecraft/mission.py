@@ -15,6 +15,7 @@ from __future__ import annotations
 import logging
 import math
 import os
+import threading
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -128,14 +129,24 @@ def _schema(directory: str) -> etree.XMLSchema | None:
     return etree.XMLSchema(etree.parse(str(path)))
 
 
+#: One XMLSchema serves every connection, and its error_log belongs to the schema, not to a call:
+#: validating and reading the error must not interleave with another thread's validation.
+_SCHEMA_LOCK = threading.Lock()
+
+
 def _validate_schema(root: etree._Element) -> None:
     directory = os.environ.get("MALMO_XSD_PATH")
     if not directory:
         return
     schema = _schema(directory)
-    if schema is not None and not schema.validate(root):
+    if schema is None:
+        return
+    with _SCHEMA_LOCK:
+        if schema.validate(root):
+            return
         error = schema.error_log.last_error
-        raise MissionRefused(f"the mission does not validate against Malmo's schema: line {error.line}: {error.message}")
+        where = f"line {error.line}: {error.message}" if error is not None else "no details given"
+    raise MissionRefused(f"the mission does not validate against Malmo's schema: {where}")
 
 
 def _need(parent: Handler, tag: str) -> Handler:

@@ -15,7 +15,7 @@ import time
 import pytest
 
 from mock_client import ROOT, Client, framed, start_mock
-from mock_missions import MissionParts, mission_init, representative_mission
+from mock_missions import FLOOR_Y, MissionParts, mission_init, representative_mission
 
 FRAME_BYTES = 32 * 24 * 3
 
@@ -179,6 +179,35 @@ def test_schema_invalid_mission_is_refused(mock):
     with Client(mock.port) as c:
         assert c.mission_init(mission_init(broken), "exp:0:1:1") == (0, b"")
     mock.wait_for_log("mission refused .*schema")
+
+
+def test_valid_and_invalid_missions_from_many_connections_at_once_are_all_answered(mock):
+    # One schema object serves every connection: its error log must not be read while another
+    # connection's validation is under way.
+    blocks = [(x, FLOOR_Y + 3, z, "stone") for x in range(-30, 30) for z in range(-15, 15)]
+    good = representative_mission(MissionParts(blocks=blocks))
+    bad = good.replace("<Name>Agent</Name>", "")
+    documents = {1: mission_init(good), 0: mission_init(bad)}
+    answers: list[tuple[int, int]] = []
+    failures: list[BaseException] = []
+
+    def client(k: int) -> None:
+        try:
+            with Client(mock.port) as c:
+                for i in range(16):
+                    expected = (i + k) % 2
+                    answers.append((expected, c.mission_init(documents[expected], f"many{k}:0:{i + 1}:1")[0]))
+        except BaseException as exc:        # noqa: BLE001 - reported below
+            failures.append(exc)
+
+    threads = [threading.Thread(target=client, args=(k,)) for k in range(8)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(120)
+    assert not failures and len(answers) == 8 * 16
+    assert all(expected == got for expected, got in answers)
+    assert "internal error" not in mock.log_text()
 
 
 @pytest.mark.parametrize("document", [b"<MissionInit><oops", b"<MissionInit xmlns='urn:other'/>"])
