@@ -19,6 +19,9 @@ def build_parser() -> argparse.ArgumentParser:
         prog="python -m mock_minecraft",
         description="A MalmoEnv (Malmo 0.37) server that runs missions in a simulated, stepped world.")
     add_arguments(parser)
+    parser.add_argument("--hello-timeout", type=float, default=30.0, metavar="S",
+                        help="close a connection that has not sent its hello within S seconds "
+                             "(default 30; 0 = wait for ever)")
     return parser
 
 
@@ -41,13 +44,14 @@ def add_arguments(parser: argparse.ArgumentParser, log_level_default: str | None
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    if args.ticks_per_step < 1 or args.lag < 0:
-        print("mock_minecraft: --ticks-per-step must be >= 1 and --lag >= 0", file=sys.stderr)
+    if args.ticks_per_step < 1 or args.lag < 0 or not args.hello_timeout >= 0:
+        print("mock_minecraft: --ticks-per-step must be >= 1, --lag >= 0 and --hello-timeout >= 0",
+              file=sys.stderr)
         return 2
     logging.basicConfig(level=args.log_level, stream=sys.stderr,
                         format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     options = RunOptions(ticks_per_step=args.ticks_per_step, lag=args.lag, realtime=args.realtime,
-                         spin_us=max(args.spin_us, 0))
+                         spin_us=max(args.spin_us, 0), hello_timeout=args.hello_timeout)
     received: list[str] = []
     server: MockServer | None = None
 

@@ -24,6 +24,10 @@ class ProtocolError(Exception):
     """The peer broke the protocol; the connection is closed."""
 
 
+class HelloTimeout(ProtocolError):
+    """No complete hello within the allowed time."""
+
+
 class PeerClosed(ProtocolError):
     """The peer went away (``mid_message`` if it left part of a message behind)."""
 
@@ -103,10 +107,30 @@ class MessageReader:
         self._pos = start + length
         return bytes(self._buf[start:self._pos])
 
-    def read_hello(self) -> bytes:
-        while len(self._buf) - self._pos < 4:
-            self._fill()
-        (length,) = _LENGTH.unpack_from(self._buf, self._pos)
-        if not 1 <= length <= MAX_HELLO:
-            raise ProtocolError(f"hello length {length} is not 1..{MAX_HELLO}")
+    def read_hello(self, timeout: float | None = None) -> bytes:
+        """The hello; HelloTimeout unless all of it arrives within ``timeout`` s (None: no limit)."""
+        deadline = None if timeout is None else time.monotonic() + timeout
+
+        def fill() -> None:
+            if deadline is not None:
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    raise HelloTimeout(f"no hello within {timeout:g} s")
+                self.sock.settimeout(left)
+            try:
+                self._fill()
+            except TimeoutError:
+                raise HelloTimeout(f"no hello within {timeout:g} s") from None
+
+        try:
+            while len(self._buf) - self._pos < 4:
+                fill()
+            (length,) = _LENGTH.unpack_from(self._buf, self._pos)
+            if not 1 <= length <= MAX_HELLO:
+                raise ProtocolError(f"hello length {length} is not 1..{MAX_HELLO}")
+            while len(self._buf) - self._pos < 4 + length:
+                fill()
+        finally:
+            if deadline is not None:
+                self.sock.settimeout(None)
         return self.read()

@@ -6,6 +6,7 @@ import itertools
 import logging
 import socket
 import threading
+import time
 
 from mock_minecraft.blocks import BlockRegistry
 from mock_minecraft.framing import tune
@@ -14,6 +15,9 @@ from mock_minecraft.simulation import RunOptions
 from mock_minecraft.tokens import TokenRegistry
 
 log = logging.getLogger("mock_minecraft.server")
+
+#: Pause after a failed ``accept`` before the next try.
+ACCEPT_RETRY_SECONDS = 0.1
 
 
 class MockServer:
@@ -30,19 +34,40 @@ class MockServer:
     def serve_forever(self) -> None:
         """Accept until ``request_stop``; every connection gets its own daemon thread."""
         log.log(max(logging.INFO, log.getEffectiveLevel()), "listening on %s:%d", self.host, self.port)
+        failures = 0
         while not self._stopping:
             try:
                 conn, address = self.listener.accept()
-            except OSError:
+            except OSError as exc:
                 if self._stopping:
                     break
-                raise
+                # Out of file descriptors (EMFILE), a connection reset while queued, ...: the
+                # server goes on; one line when accepting starts failing, one when it recovers.
+                if not failures:
+                    log.error("accept failed: %s; retrying every %.1f s", exc, ACCEPT_RETRY_SECONDS)
+                failures += 1
+                time.sleep(ACCEPT_RETRY_SECONDS)
+                continue
+            if failures:
+                log.warning("accepting connections again after %d failed attempts", failures)
+                failures = 0
+            self._start_session(conn, address)
+
+    def _start_session(self, conn: socket.socket, address: tuple) -> None:
+        session = None
+        try:
             tune(conn)
             session = Session(conn, f"{address[0]}:{address[1]}", next(self._numbers), self.context)
             thread = threading.Thread(target=self._run, args=(session,), name=session.name, daemon=True)
             with self._lock:
                 self._sessions[session] = thread
             thread.start()
+        except (OSError, RuntimeError) as exc:        # RuntimeError: no thread could be started
+            log.error("connection from %s:%s dropped: %s", address[0], address[1], exc)
+            if session is not None:
+                with self._lock:
+                    self._sessions.pop(session, None)
+            conn.close()
 
     def _run(self, session: Session) -> None:
         try:

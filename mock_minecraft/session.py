@@ -18,7 +18,7 @@ import struct
 from dataclasses import dataclass
 
 from mock_minecraft.blocks import BlockRegistry
-from mock_minecraft.framing import MessageReader, PeerClosed, ProtocolError, frame, int_message
+from mock_minecraft.framing import HelloTimeout, MessageReader, PeerClosed, ProtocolError, frame, int_message
 from mock_minecraft.mission import MissionRefused, NotAMission, parse_mission_init
 from mock_minecraft.simulation import Mission, RunOptions
 from mock_minecraft.tokens import TokenRegistry
@@ -94,6 +94,8 @@ class Session:
                 self._dispatch(self.reader.read())
         except CloseAfterReply as exc:
             reason = str(exc)
+        except HelloTimeout as exc:
+            reason, level = str(exc), logging.WARNING
         except PeerClosed as exc:
             reason = "the server is shutting down" if self.aborted else str(exc)
             level = logging.WARNING if exc.mid_message and not self.aborted else logging.INFO
@@ -121,7 +123,7 @@ class Session:
             pass
 
     def _check_hello(self) -> None:
-        hello = self.reader.read_hello()
+        hello = self.reader.read_hello(self.context.options.hello_timeout or None)
         if not hello.startswith(HELLO):
             raise ProtocolError(f"bad hello {hello[:17]!r}: expected {HELLO.decode()}...")
 

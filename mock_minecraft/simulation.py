@@ -39,6 +39,8 @@ class RunOptions:
     realtime: bool = False
     #: Microseconds a connection polls for the next request before it blocks (framing.py).
     spin_us: int = 200
+    #: Seconds a new connection has to send its hello before it is closed (0: wait for ever).
+    hello_timeout: float = 30.0
 
 
 class Mission:

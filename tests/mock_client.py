@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import resource
 import socket
 import struct
 import subprocess
@@ -24,11 +25,15 @@ LISTENING = re.compile(r"listening on ([\d.]+):(\d+)")
 
 
 class MockProcess:
-    def __init__(self, *options: str):
+    def __init__(self, *options: str, fd_limit: int | None = None):
         env = dict(os.environ, PYTHONUNBUFFERED="1")
+
+        def limit_fds() -> None:              # runs in the child, before the mock starts
+            resource.setrlimit(resource.RLIMIT_NOFILE, (fd_limit, fd_limit))
+
         self.proc = subprocess.Popen([sys.executable, "-m", "mock_minecraft", "--port", "0", *options],
                                      cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                                     text=True)
+                                     text=True, preexec_fn=limit_fds if fd_limit else None)
         self.lines: list[str] = []
         self._ready = threading.Event()
         self.port = 0

@@ -14,7 +14,7 @@ import time
 
 import pytest
 
-from mock_client import ROOT, Client, framed, start_mock
+from mock_client import ROOT, Client, MockProcess, framed, start_mock
 from mock_missions import FLOOR_Y, MissionParts, mission_init, representative_mission
 
 FRAME_BYTES = 32 * 24 * 3
@@ -81,6 +81,41 @@ def test_sigterm_while_the_listening_line_is_being_written_still_stops_the_serve
     text = output.decode(errors="replace")
     assert "listening on" in text and "SIGTERM received: shutting down" in text
     assert "Logging error" not in text
+
+
+def test_running_out_of_file_descriptors_does_not_stop_the_server():
+    process = MockProcess(fd_limit=40)
+    idle: list[socket.socket] = []
+    try:
+        idle = [socket.create_connection(("127.0.0.1", process.port), timeout=10) for _ in range(60)]
+        process.wait_for_log("accept failed: .*Too many open files")
+        for s in idle:
+            s.close()
+        process.wait_for_log("accepting connections again")
+        with Client(process.port) as c:
+            c.send("<Status/>")
+            assert c.recv() == b"{}"
+    finally:
+        for s in idle:
+            s.close()
+        assert process.stop() == 0
+
+
+@pytest.fixture()
+def impatient_mock():
+    yield from start_mock("--hello-timeout", "0.5")
+
+
+def test_a_connection_without_a_hello_is_closed_after_the_hello_timeout(impatient_mock):
+    with Client(impatient_mock.port, hello=b"") as silent, Client(impatient_mock.port, hello=b"") as slow:
+        slow.sock.sendall(framed("<MalmoEnv0.37.0/>")[:9])     # part of a hello, then nothing
+        assert silent.closed_by_server(timeout=20) and slow.closed_by_server(timeout=20)
+    impatient_mock.wait_for_log(r"connection 1 closed: no hello within 0\.5 s")
+    impatient_mock.wait_for_log(r"connection 2 closed: no hello within 0\.5 s")
+    with Client(impatient_mock.port) as c:
+        time.sleep(1.0)                    # after its hello a connection may be idle for as long as it likes
+        c.send("<Status/>")
+        assert c.recv() == b"{}"
 
 
 @pytest.mark.parametrize("hello", [b"<MalmoEnv0.36.0/>", b"<HelloThere/>", b"", b"<MalmoEnv0.37.0/>xx"])
