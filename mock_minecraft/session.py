@@ -32,10 +32,6 @@ _EMPTY = frame(b"")
 ENV_QUIT = "Env quit"          # the outcome MalmoEnvServer reports as a quit producer
 
 
-class CloseAfterReply(ProtocolError):
-    """The reply went out; now the connection closes (a Malmo behaviour, not a client error)."""
-
-
 @dataclass
 class ServerContext:
     """What every session shares: block data, the token table and the run options."""
@@ -92,8 +88,6 @@ class Session:
             self._check_hello()
             while True:
                 self._dispatch(self.reader.read())
-        except CloseAfterReply as exc:
-            reason = str(exc)
         except HelloTimeout as exc:
             reason, level = str(exc), logging.WARNING
         except PeerClosed as exc:
@@ -137,12 +131,12 @@ class Session:
         except UnicodeDecodeError:
             raise ProtocolError(f"message of {len(data)} bytes is not UTF-8 text") from None
         if text.startswith("<Init"):
+            # 0.37.0's dispatch is one else-if chain (<Step, <Peek, <Init, <Find, ...). The 0.36
+            # server's "if <Init> ...; if <Find> ... else unknown" fell through and dropped the
+            # connection after answering; 0.37 keeps serving it.
             self.context.tokens.reset()
             self._send(int_message(1))
-            # Malmo's dispatch has "if <Init> ... if <Find> ... else unknown", so after answering
-            # an <Init> it falls through to "unknown command" and drops the connection.
-            raise CloseAfterReply("closed after <Init>, as MalmoEnvServer 0.37 does")
-        if text.startswith("<Find"):
+        elif text.startswith("<Find"):
             self._find(text)
         elif text.startswith("<MissionInit"):
             self._mission_init(data)

@@ -147,12 +147,15 @@ def test_status_echo_exit_close(mock):
     mock.wait_for_log("<Exit> received")
 
 
-def test_init_replies_1_then_closes_as_malmo_does(mock):
-    with Client(mock.port) as c:
-        c.send("<Init>x:0:1</Init>")
+def test_init_replies_1_clears_the_tokens_and_keeps_serving(mock, xml):
+    with Client(mock.port) as head, Client(mock.port) as c:
+        head.start(xml, "reinit:0:1:2")                 # registers reinit:1:1 for role 1
+        c.send("<Init>reinit:0:1</Init>")
         assert c.recv_int() == 1
-        assert c.closed_by_server()
-    mock.wait_for_log("closed after <Init>")
+        c.send("<Status/>")                             # the connection stays open (0.37.0)
+        assert c.recv() == b"{}"
+        c.send("<Find>reinit:1:1</Find>")               # the token table was cleared: not found in 3 s
+        assert c.recv_int() == 0
 
 
 @pytest.mark.parametrize("size", [70_000, 100_000, 300_000])
