@@ -256,9 +256,6 @@ class CommandSet:
 
     def __init__(self, agent: AgentSpec):
         self.handlers = [HANDLERS[h.tag](h) for h in agent.handlers if h.tag in HANDLERS]
-        unsupported = [h.tag for h in agent.handlers if h.tag.endswith("Commands") and h.tag not in HANDLERS]
-        if unsupported:
-            log.debug("command handlers without effect in the mock: %s", ", ".join(unsupported))
 
     def execute(self, line: str, mission: "Mission") -> bool:
         """Run one command line; True if a handler took it."""

@@ -108,7 +108,8 @@ class MissionSpec:
     server_quits: tuple[Handler, ...]
     agent: AgentSpec
     agent_count: int
-    other_decorators: tuple[str, ...] = field(default=())
+    #: Every child of ServerHandlers, in document order.
+    server_handlers: tuple[Handler, ...] = field(default=())
 
 
 def _strip(tag: object) -> str:
@@ -185,7 +186,6 @@ def parse_mission_init(xml: bytes, role: int) -> MissionSpec:
         raise MissionRefused(f"FileWorldGenerator (src={generator.attrs.get('src', '')!r}): the mock cannot load saved worlds")
 
     drawing = tuple(obj for deco in server.all("DrawingDecorator") for obj in deco.children)
-    others = tuple(h.tag for h in server.children if h.tag.endswith("Decorator") and h.tag != "DrawingDecorator")
     quits = tuple(h for h in server.children if h.tag.startswith("ServerQuit"))
 
     mod = mission.child("ModSettings")
@@ -207,7 +207,7 @@ def parse_mission_init(xml: bytes, role: int) -> MissionSpec:
     return MissionSpec(summary=summary, experiment_uid=uid, role=role, ms_per_tick=ms_per_tick,
                        start_time=start_time, time_passes=time_passes, generator=generator,
                        drawing=drawing, server_quits=quits, agent=_agent(agents[role]),
-                       agent_count=len(agents), other_decorators=others)
+                       agent_count=len(agents), server_handlers=server.children)
 
 
 def _int_text(element: Handler) -> int:

@@ -8,7 +8,6 @@ the agent's own numbers.
 
 from __future__ import annotations
 
-import logging
 from math import floor, fmod
 from typing import TYPE_CHECKING
 
@@ -18,8 +17,6 @@ from mock_minecraft.world import WORLD_HEIGHT, x_key, z_key
 
 if TYPE_CHECKING:
     from mock_minecraft.simulation import Mission
-
-log = logging.getLogger("mock_minecraft.observations")
 
 
 class FullStats:
@@ -141,9 +138,6 @@ PRODUCERS = {
 
 
 def build_producers(agent: AgentSpec) -> list:
-    """The mission's producers in AgentHandlers order; unsupported ones are logged and skipped."""
-    producers = [PRODUCERS[h.tag](h, agent) for h in agent.handlers if h.tag in PRODUCERS]
-    missing = [h.tag for h in agent.handlers if h.tag.startswith("ObservationFrom") and h.tag not in PRODUCERS]
-    if missing:
-        log.debug("observation producers the mock does not write: %s", ", ".join(missing))
-    return producers
+    """The mission's producers in AgentHandlers order (the others are named in the mission's
+    "not simulated" log line)."""
+    return [PRODUCERS[h.tag](h, agent) for h in agent.handlers if h.tag in PRODUCERS]

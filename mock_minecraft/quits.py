@@ -66,6 +66,8 @@ class TouchingBlockType:
         return None
 
 
+SERVER_QUITS = {"ServerQuitFromTimeUp": TimeUp}
+
 AGENT_QUITS = {
     "AgentQuitFromTimeUp": TimeUp,
     "AgentQuitFromReachingPosition": ReachingPosition,
@@ -74,6 +76,6 @@ AGENT_QUITS = {
 
 
 def build_quits(spec: MissionSpec) -> list:
-    quits: list = [TimeUp(h) for h in spec.server_quits if h.tag == "ServerQuitFromTimeUp"]
+    quits: list = [SERVER_QUITS[h.tag](h) for h in spec.server_quits if h.tag in SERVER_QUITS]
     quits += [AGENT_QUITS[h.tag](h) for h in spec.agent.handlers if h.tag in AGENT_QUITS]
     return quits

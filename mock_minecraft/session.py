@@ -212,9 +212,9 @@ class Session:
                  "%d blocks drawn, %d items, token %s", self.name, spec.summary, spec.agent.name, role,
                  agent_count, p.x, p.y, p.z, spec.generator.tag, len(mission.world.edits),
                  mission.items.count, token)
-        if spec.other_decorators:
-            log.warning("%s: %s not simulated: the mock draws only DrawingDecorator objects",
-                        self.name, ", ".join(spec.other_decorators))
+        if mission.not_simulated:
+            log.warning("%s: not simulated by the mock (accepted, without effect): %s",
+                        self.name, ", ".join(mission.not_simulated))
         return True
 
     def _end_mission(self, why: str) -> None:

@@ -13,23 +13,49 @@ from __future__ import annotations
 import logging
 import math
 import time
-from collections import deque
+from collections import Counter, deque
 from dataclasses import dataclass
 
 from mock_minecraft.blocks import BlockRegistry
+from mock_minecraft.commands import HANDLERS as COMMAND_HANDLERS
 from mock_minecraft.commands import CommandSet
 from mock_minecraft.frames import BlackFrames
 from mock_minecraft.inventory import Stack
 from mock_minecraft.items import DROPPED_PICKUP_DELAY, ItemStore
 from mock_minecraft.jsonfmt import json_string
 from mock_minecraft.mission import MissionSpec
-from mock_minecraft.observations import build_producers
+from mock_minecraft.observations import PRODUCERS, build_producers
 from mock_minecraft.player import EYE_HEIGHT, Player
-from mock_minecraft.quits import build_quits
-from mock_minecraft.rewards import build_rewards
-from mock_minecraft.worldgen import WorldBuilder
+from mock_minecraft.quits import AGENT_QUITS, SERVER_QUITS, build_quits
+from mock_minecraft.rewards import REWARDS, build_rewards
+from mock_minecraft.worldgen import FLAT_GROUND_INSTEAD, WorldBuilder
 
 log = logging.getLogger("mock_minecraft.simulation")
+
+
+#: ServerHandlers the mock acts on (the world generator aside). ServerQuitWhenAnyAgentFinishes
+#: holds by construction: each connection's world has one agent, whose quit ends the mission.
+SERVER_HANDLERS = {"FlatWorldGenerator", "DrawingDecorator", "ServerQuitWhenAnyAgentFinishes", *SERVER_QUITS}
+#: AgentHandlers the mock acts on.
+AGENT_HANDLERS = {"VideoProducer", *PRODUCERS, *COMMAND_HANDLERS, *AGENT_QUITS, *REWARDS}
+
+
+def not_simulated(spec: MissionSpec) -> list[str]:
+    """The handlers and draw objects of a mission that the mock accepts but does not simulate,
+    in document order, each once (``DrawEntity x3`` for repeats)."""
+    names: Counter[str] = Counter()
+    for h in spec.server_handlers:
+        if h.tag in FLAT_GROUND_INSTEAD:
+            names[f"{h.tag} (flat ground instead)"] += 1
+        elif h.tag not in SERVER_HANDLERS:
+            names[h.tag] += 1
+    for obj in spec.drawing:
+        if not WorldBuilder.draws(obj.tag):
+            names[obj.tag] += 1
+    for h in spec.agent.handlers:
+        if h.tag not in AGENT_HANDLERS:
+            names[h.tag] += 1
+    return [name if n == 1 else f"{name} x{n}" for name, n in names.items()]
 
 
 @dataclass(frozen=True)
@@ -58,6 +84,7 @@ class Mission:
         self.quits = build_quits(spec)
         self.rewards = build_rewards(agent)
         self.frames = BlackFrames(*agent.video)
+        self.not_simulated = not_simulated(spec)
         self.tick = 0
         self.world_time = spec.start_time or 0
         self.total_time = 0

@@ -20,6 +20,8 @@ from mock_minecraft.world import WORLD_HEIGHT, VoxelWorld
 
 log = logging.getLogger("mock_minecraft.worldgen")
 
+#: Generators the mock has no terrain for: they give DEFAULT_GROUND.
+FLAT_GROUND_INSTEAD = ("DefaultWorldGenerator", "BiomeGenerator")
 FLAT_DEFAULT = "3;minecraft:bedrock,2*minecraft:dirt,minecraft:grass;1;village"
 DEFAULT_GROUND = "3;minecraft:bedrock,59*minecraft:stone,3*minecraft:dirt,minecraft:grass;1;"
 
@@ -75,16 +77,18 @@ class WorldBuilder:
         if generator.tag == "FlatWorldGenerator":
             layers = flat_layers(self.registry, generator.attrs.get("generatorString", "3;7,2*3,2;1;village"))
         else:
-            log.debug("%s: flat default ground (grass top at y=63)", generator.tag)
             layers = flat_layers(self.registry, DEFAULT_GROUND)
         world = VoxelWorld(self.registry, layers)
         for obj in drawing:
             draw = getattr(self, f"_draw_{obj.tag}", None)
-            if draw is None:
-                log.debug("%s is not drawn by the mock", obj.tag)
-                continue
-            draw(world, obj, items)
+            if draw is not None:               # the others are named in the mission's "not simulated" line
+                draw(world, obj, items)
         return world
+
+    @classmethod
+    def draws(cls, tag: str) -> bool:
+        """Whether the mock draws this DrawingDecorator object (DrawEntity, for one, it does not)."""
+        return hasattr(cls, f"_draw_{tag}")
 
     def _block(self, obj: Handler, attr: str = "type") -> int:
         name = obj.attrs.get(attr, "")
@@ -134,6 +138,3 @@ class WorldBuilder:
         stack = Stack(name, 1, obj.attrs.get("colour"), obj.attrs.get("variant"))
         x, y, z = obj.integer("x"), obj.integer("y"), obj.integer("z")
         items.spawn(stack, x + 0.5, y + 0.5, z + 0.5, tick=0)
-
-    def _draw_DrawEntity(self, world: VoxelWorld, obj: Handler, items: ItemStore) -> None:
-        log.debug("DrawEntity %s ignored: the mock has no mobs", obj.attrs.get("type"))

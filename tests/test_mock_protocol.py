@@ -199,8 +199,12 @@ def test_file_world_generator_is_refused_cleanly(mock):
     mock.wait_for_log("mission refused .*FileWorldGenerator")
 
 
-def test_a_decorator_the_mock_does_not_simulate_is_named_in_the_log(mock):
-    maze = representative_mission().replace(
+def test_every_handler_and_draw_object_the_mock_does_not_simulate_is_named_in_one_warning(mock):
+    extra = ('<ObservationFromRay/><ObservationFromHotBar/><SimpleCraftCommands/>'
+             '<RewardForCollectingItem><Item type="diamond" reward="1"/></RewardForCollectingItem>'
+             '<AgentQuitFromCollectingItem><Item type="diamond"/></AgentQuitFromCollectingItem>')
+    entities = '<DrawEntity x="1" y="4" z="1" type="Pig"/><DrawEntity x="2" y="4" z="1" type="Cow"/>'
+    maze = representative_mission(MissionParts(extra_handlers=extra, extra_drawing=entities)).replace(
         "<DrawingDecorator>",
         '<MazeDecorator><SizeAndPosition length="5" width="5" scale="1" yOrigin="3" zOrigin="0" height="2"/>'
         '<GapProbability variance="0.4">0.5</GapProbability><Seed>1</Seed><MaterialSeed>1</MaterialSeed>'
@@ -209,7 +213,25 @@ def test_a_decorator_the_mock_does_not_simulate_is_named_in_the_log(mock):
         '<FloorBlock type="glowstone"/><GapBlock type="stone" height="2"/></MazeDecorator><DrawingDecorator>', 1)
     with Client(mock.port) as c:
         assert c.mission_init(mission_init(maze), "exp:0:1:1") == (1, b"")
-    mock.wait_for_log("MazeDecorator not simulated")
+        assert c.step("craft stick").sent == 1
+    line = mock.wait_for_log("not simulated by the mock")
+    assert "WARNING" in line and line.rstrip().endswith(
+        ": MazeDecorator, DrawEntity x2, ObservationFromRay, ObservationFromHotBar, SimpleCraftCommands, "
+        "RewardForCollectingItem, AgentQuitFromCollectingItem")
+    assert mock.log_text().count("not simulated") == 1
+
+
+def test_a_fully_simulated_mission_has_no_such_warning_and_default_ground_is_named(mock, xml):
+    default_ground = representative_mission().replace(
+        '<FlatWorldGenerator generatorString="3;7,2*3,2;1;village" forceReset="true"/>',
+        '<DefaultWorldGenerator seed="1"/>').replace('y="4" z="0.5"', 'y="64" z="0.5"')
+    with Client(mock.port) as c:
+        c.start(xml, "full:0:1:1")
+        c.start(mission_init(default_ground), "full:0:2:1")
+    mock.wait_for_log("connection 1: mission started: .*DefaultWorldGenerator")
+    line = mock.wait_for_log("not simulated by the mock")
+    assert line.rstrip().endswith(": DefaultWorldGenerator (flat ground instead)")
+    assert mock.log_text().count("not simulated") == 1
 
 
 def test_schema_invalid_mission_is_refused(mock):
