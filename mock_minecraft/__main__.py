@@ -32,7 +32,8 @@ def add_arguments(parser: argparse.ArgumentParser, log_level_default: str | None
     parser.add_argument("--ticks-per-step", type=int, default=1, metavar="N",
                         help="game ticks each Step advances (default 1)")
     parser.add_argument("--lag", type=int, default=0, metavar="N",
-                        help="answer with observations N ticks old (default 0)")
+                        help="FullStats, Grid and FullInventory N ticks old, as Malmo's server-side "
+                             "observations lag (NearbyEntities stays current; default 0)")
     parser.add_argument("--realtime", action="store_true",
                         help="pace ticks at the mission's MsPerTick instead of running flat out")
     parser.add_argument("--spin-us", type=int, default=200, metavar="US",

@@ -21,6 +21,8 @@ if TYPE_CHECKING:
 
 class FullStats:
     """ObservationFromFullStats: all 20 keys; the counters the mock has no cause for are constant."""
+    #: Computed by Minecraft's server and relayed to the client: what ``--lag`` delays.
+    server_side = True
 
     def __init__(self, spec: Handler, agent: AgentSpec):
         self.name = json_string(agent.name)
@@ -41,7 +43,13 @@ class NearbyEntities:
 
     Keeps Malmo's key-name quirk: the k-th range that fires this tick is published under the
     k-th range's name, which differs only when update frequencies differ.
+
+    Firing follows Malmo's counter: its call number is the tick + 1 (the tick-0 JSON is its first
+    call) and range i fires when ``call - last_fired[i] >= update_frequency``, ``last_fired``
+    starting at 0; so a range of frequency N first fires on call N (frequency 1: the first JSON).
+    Computed on the client in Malmo, so ``--lag`` does not delay it.
     """
+    server_side = False
 
     def __init__(self, spec: Handler, agent: AgentSpec):
         self.ranges = [(r.attrs["name"], r.number("xrange"), r.number("yrange"), r.number("zrange"),
@@ -54,10 +62,11 @@ class NearbyEntities:
         px, py, pz = p.x, p.y, p.z
         agent = None
         fired = 0
+        call = m.tick + 1
         for i, (_, xr, yr, zr, every) in enumerate(self.ranges):
-            if m.tick - self.last_fired[i] < every:
+            if call - self.last_fired[i] < every:
                 continue
-            self.last_fired[i] = m.tick
+            self.last_fired[i] = call
             if agent is None:
                 agent = self._agent(m)
             found = [item for item in m.items.near(px - xr, px + xr, pz - zr, pz + zr)
@@ -78,6 +87,7 @@ class NearbyEntities:
 
 class Grid:
     """ObservationFromGrid: block names x fastest, then z, then y; bounds inclusive."""
+    server_side = True
 
     def __init__(self, spec: Handler, agent: AgentSpec):
         self.grids = []
@@ -121,6 +131,7 @@ class Grid:
 
 class FullInventory:
     """ObservationFromFullInventory (flat by default: 41 slots, empty ones as air/0)."""
+    server_side = True
 
     def __init__(self, spec: Handler, agent: AgentSpec):
         self.flat = spec.flag("flat", True)

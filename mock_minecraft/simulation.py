@@ -2,7 +2,8 @@
 
 The world stands still between Steps. A Step runs its commands, then advances
 ``ticks_per_step`` game ticks (20 per game second; real time passes only with ``realtime``),
-then the observation describes the world after those ticks, or the one ``lag`` ticks older.
+then the observation describes the world after those ticks (with ``lag``, the server-side
+producers' part of it ``lag`` ticks older).
 Per tick: the player moves, items fall, the player picks items up, expired items despawn, time
 advances, rewards accrue, then the quit producers are checked; the first that fires ends the
 mission and the rest of the Step's ticks are not run.
@@ -92,10 +93,11 @@ class Mission:
         self.ended: str | None = None
         self._quit_request: str | None = None
         self._touching: list | None = None
-        self._history: deque[str] = deque(maxlen=options.lag + 1)
+        #: With ``lag``: the server-side producers' fragments of the last lag + 1 ticks.
+        self._history: deque[list[str]] = deque(maxlen=options.lag + 1)
         self._next_tick_at = 0.0
         if options.lag:
-            self._history.append(self._observe())
+            self._history.append(self._server_fragments())
 
     # -- setup ------------------------------------------------------------------------------------
     def _place_player(self) -> Player:
@@ -181,7 +183,7 @@ class Mission:
         for producer in self.rewards:
             self.reward += producer.per_tick(self)
         if self.options.lag:
-            self._history.append(self._observe())
+            self._history.append(self._server_fragments())
         if self._quit_request is not None:
             self.end(self._quit_request)
             return
@@ -225,8 +227,29 @@ class Mission:
             producer.write(parts, self)
         return "{" + ",".join(parts) + "}" if parts else ""
 
+    def _server_fragments(self) -> list[str]:
+        """What each server-side producer (FullStats, Grid, FullInventory) writes now."""
+        fragments = []
+        for producer in self.producers:
+            if producer.server_side:
+                parts: list[str] = []
+                producer.write(parts, self)
+                fragments.append(",".join(parts))
+        return fragments
+
     def observation(self) -> str:
-        """The JSON the next reply carries: the current world's, or ``lag`` ticks older."""
-        if self.options.lag:
-            return self._history[0]
-        return self._observe()
+        """The JSON the next reply carries: the current world's; with ``lag``, the server-side
+        producers' keys are ``lag`` ticks old (the first tick's until then), as in Malmo, where
+        they come from the server a tick or more late, while NearbyEntities is the client's own."""
+        if not self.options.lag:
+            return self._observe()
+        lagged = iter(self._history[0])
+        parts: list[str] = []
+        for producer in self.producers:
+            if producer.server_side:
+                fragment = next(lagged)
+                if fragment:
+                    parts.append(fragment)
+            else:
+                producer.write(parts, self)
+        return "{" + ",".join(parts) + "}" if parts else ""

@@ -255,6 +255,19 @@ def test_lag_returns_observations_n_ticks_old(lagging_mock):
     assert times == [0, 0, 0, 1, 2, 3, 4, 5]
 
 
+def test_lag_delays_the_server_side_keys_only_nearby_entities_are_current(lagging_mock):
+    with play(lagging_mock, items=[(6, FLOOR_Y, 0, "apple")], walls=NO_WALLS) as c:
+        c.quit()
+        first = c.step("").obs                                     # the tick-0 JSON
+        assert list(first)[20:22] == ["item_obs", "block_obs"]
+    with play(lagging_mock, items=[(6, FLOOR_Y, 0, "apple")], walls=NO_WALLS) as c:
+        obs = positions(c, "tpx 5.5", 4)
+    assert [o["XPos"] for o in obs] == [0.5, 0.5, 0.5, 5.5]        # FullStats: 3 ticks late
+    assert [o["item_obs"][0]["x"] for o in obs] == [5.5] * 4       # NearbyEntities: now
+    assert [len(o["item_obs"]) for o in obs] == [2] * 4            # ... and sees the apple at once
+    assert obs[0]["block_obs"] == obs[2]["block_obs"] and obs[0]["InventorySlot_0_item"] == "air"
+
+
 @pytest.fixture()
 def coarse_mock():
     yield from start_mock("--ticks-per-step", "5")

@@ -366,6 +366,7 @@ def test_quit_before_the_first_step_leaves_the_first_frame_to_collect(mock, xml)
         first = c.step("")
         assert (len(first.frame), first.done, first.sent) == (FRAME_BYTES, 1, 0)
         assert first.obs["TotalTime"] == 0
+        assert list(first.obs)[20:22] == ["item_obs", "block_obs"]    # every producer, NearbyEntities too
         assert c.step("").frame == b""
 
 

@@ -153,12 +153,17 @@ def test_nearby_entities_update_frequency_and_malmos_key_name_quirk(registry):
     xml = representative_mission().replace(
         '<Range name="item_obs" xrange="3" yrange="1" zrange="3"/>', ranges)
     mission = Mission(parse_mission_init(mission_init(xml), 0), registry, RunOptions())
-    keys = [[k for k in json.loads(mission.step("")) if k in ("every", "slow")] for _ in range(6)]
-    assert keys == [["every"], ["every"], ["every", "slow"], ["every"], ["every"], ["every", "slow"]]
+    # The tick-0 JSON is Malmo's first call: frequency 1 fires on it, frequency 3 on calls 3, 6, ...
+    observations = [mission.observation()] + [mission.step("") for _ in range(6)]
+    keys = [[k for k in json.loads(o) if k in ("every", "slow")] for o in observations]
+    assert keys == [["every"], ["every"], ["every", "slow"], ["every"], ["every"], ["every", "slow"], ["every"]]
 
     swapped = representative_mission().replace('<Range name="item_obs" xrange="3" yrange="1" zrange="3"/>',
                                                '<Range name="slow" xrange="9" yrange="1" zrange="9" update_frequency="2"/>'
                                                '<Range name="every" xrange="3" yrange="1" zrange="3"/>')
     mission = Mission(parse_mission_init(mission_init(swapped), 0), registry, RunOptions())
-    first = json.loads(mission.step(""))
+    first = json.loads(mission.observation())
     assert "slow" in first and "every" not in first      # the firing 'every' list is published as 'slow'
+    assert len(first["slow"]) == 1                       # ... with 'every''s 3-block contents: the agent only
+    second = json.loads(mission.step(""))
+    assert "slow" in second and "every" in second
