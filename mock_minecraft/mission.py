@@ -118,7 +118,12 @@ def _strip(tag: object) -> str:
 
 def _tree(element: etree._Element) -> Handler:
     children = tuple(_tree(c) for c in element if isinstance(c.tag, str))
-    return Handler(_strip(element.tag), dict(element.attrib), children, (element.text or "").strip())
+    # A comment or processing instruction splits an element's text into several text nodes
+    # (element.text is only the first): join them, as an XML reader's string value does.
+    text = element.text or ""
+    if len(element) and not children:
+        text += "".join(c.tail or "" for c in element)
+    return Handler(_strip(element.tag), dict(element.attrib), children, text.strip())
 
 
 @lru_cache(maxsize=4)

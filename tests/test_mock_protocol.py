@@ -234,6 +234,19 @@ def test_a_fully_simulated_mission_has_no_such_warning_and_default_ground_is_nam
     assert mock.log_text().count("not simulated") == 1
 
 
+def test_comments_inside_text_elements_do_not_cut_their_text(mock):
+    commented = (representative_mission(MissionParts(ms_per_tick=20))
+                 .replace("<MsPerTick>20</MsPerTick>", "<MsPerTick><!-- fast -->20</MsPerTick>")
+                 .replace("<Width>32</Width>", "<Width>3<!--x-->2</Width>")
+                 .replace("<StartTime>6000</StartTime>", "<StartTime><!-- dawn -->6<?pi x?>000</StartTime>")
+                 .replace("<Name>Agent</Name>", "<Name><!--n-->Agent</Name>"))
+    with Client(mock.port) as c:
+        assert c.mission_init(mission_init(commented), "comments:0:1:1") == (1, b"")
+        reply = c.step("")
+    assert len(reply.frame) == 32 * 24 * 3
+    assert (reply.obs["Name"], reply.obs["item_obs"][0]["name"], reply.obs["WorldTime"]) == ("Agent", "Agent", 6000)
+
+
 def test_schema_invalid_mission_is_refused(mock):
     broken = representative_mission().replace("<Name>Agent</Name>", "")
     with Client(mock.port) as c:

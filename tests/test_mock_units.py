@@ -122,6 +122,15 @@ def test_mission_parsing_reads_the_representative_mission():
                                                         "ObservationFromGrid"]
 
 
+def test_mission_text_is_all_of_an_elements_text_nodes():
+    xml = (representative_mission(MissionParts(ms_per_tick=20))
+           .replace("<MsPerTick>20</MsPerTick>", "<MsPerTick>\n <!-- fast --> 2<!-- -->0 \n</MsPerTick>")
+           .replace("<Height>24</Height>", "<Height><!--h-->24<!--h--></Height>")
+           .replace("<Summary>representative test mission</Summary>", "<Summary>a <!--b--> c</Summary>"))
+    spec = parse_mission_init(mission_init(xml), 0)
+    assert (spec.ms_per_tick, spec.agent.video, spec.summary) == (20, (32, 24, 3), "a  c")
+
+
 def test_mission_parsing_refuses_or_rejects():
     with pytest.raises(NotAMission):
         parse_mission_init(b"<not xml", 0)
