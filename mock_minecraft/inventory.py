@@ -7,8 +7,10 @@ slot of 0..35. The observation fragment is cached and rebuilt only after a chang
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from functools import lru_cache
+from pathlib import Path
 
 import minecraft_data
 
@@ -18,6 +20,7 @@ from mock_minecraft.jsonfmt import json_string
 SLOTS = 41
 MAIN_SLOTS = 36
 HOTBAR = 9
+SUBTYPES_FILE = Path(__file__).with_name("data") / "item_subtypes.json"
 
 
 @lru_cache(maxsize=None)
@@ -32,15 +35,39 @@ def max_stack(name: str) -> int:
     return _stack_sizes().get(name, 64)
 
 
+@lru_cache(maxsize=None)
+def _subtypes() -> dict[str, tuple[str, list[tuple[str, str | None, str | None]]]]:
+    items = json.loads(SUBTYPES_FILE.read_text())["items"]
+    return {name: (entry["select"], [tuple(t) for t in entry["subtypes"]]) for name, entry in items.items()}
+
+
 @dataclass(slots=True)
 class Stack:
+    """Some items of one kind: name and metadata (``meta``); ``colour`` and ``variant`` are what
+    Malmo reports for that metadata (None: nothing)."""
     name: str
     count: int
     colour: str | None = None
     variant: str | None = None
+    meta: int = 0
 
     def same_kind(self, other: "Stack") -> bool:
-        return (self.name, self.colour, self.variant) == (other.name, other.colour, other.variant)
+        return self.name == other.name and self.meta == other.meta
+
+
+def item_stack(name: str, count: int = 1, colour: str | None = None, variant: str | None = None) -> Stack:
+    """The stack Malmo makes for a DrawItem or an AgentStart inventory object: the ``colour`` or
+    ``variant`` attribute picks the item's subtype (its metadata), and the metadata alone decides
+    the colour/variation Malmo reports (``data/item_subtypes.json``): a bare wool is WHITE, planks
+    are oak, and a diamond reports no colour whatever the XML says."""
+    entry = _subtypes().get(name)
+    if entry is None:
+        return Stack(name, count)
+    select, subtypes = entry
+    wanted = (colour if select == "colour" else variant) or ""
+    meta = next((i for i, (key, _, _) in enumerate(subtypes) if key.lower() == wanted.lower()), 0)
+    _, reported_colour, reported_variant = subtypes[meta]
+    return Stack(name, count, reported_colour, reported_variant, meta)
 
 
 class Inventory:
@@ -67,7 +94,7 @@ class Inventory:
         for i in range(MAIN_SLOTS):
             if left and self.slots[i] is None:
                 take = min(limit, left)
-                self.slots[i] = Stack(stack.name, take, stack.colour, stack.variant)
+                self.slots[i] = Stack(stack.name, take, stack.colour, stack.variant, stack.meta)
                 left -= take
         if left != stack.count:
             self.changed()

@@ -21,7 +21,7 @@ from mock_minecraft.blocks import BlockRegistry
 from mock_minecraft.commands import HANDLERS as COMMAND_HANDLERS
 from mock_minecraft.commands import CommandSet
 from mock_minecraft.frames import BlackFrames
-from mock_minecraft.inventory import Stack
+from mock_minecraft.inventory import item_stack
 from mock_minecraft.items import DROPPED_PICKUP_DELAY, ItemStore
 from mock_minecraft.jsonfmt import json_string
 from mock_minecraft.mission import MissionSpec
@@ -118,8 +118,8 @@ class Mission:
     def _fill_inventory(self) -> None:
         """AgentStart/Inventory: each object into its slot (or the first free one)."""
         for obj in self.spec.agent.inventory:
-            stack = Stack(obj.attrs.get("type", ""), obj.integer("quantity", 1),
-                          obj.attrs.get("colour"), obj.attrs.get("variant"))
+            stack = item_stack(obj.attrs.get("type", ""), obj.integer("quantity", 1),
+                               obj.attrs.get("colour"), obj.attrs.get("variant"))
             if "slot" in obj.attrs:
                 self.player.inventory.put(obj.integer("slot"), stack)
             else:

@@ -10,10 +10,9 @@ flat ground, bedrock at y=0, stone to y=59, dirt to y=62 and grass at y=63 (stan
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
 
 from mock_minecraft.blocks import BlockRegistry, UnknownBlock
-from mock_minecraft.inventory import Stack
+from mock_minecraft.inventory import item_stack
 from mock_minecraft.items import ItemStore
 from mock_minecraft.mission import Handler, MissionRefused
 from mock_minecraft.world import WORLD_HEIGHT, VoxelWorld
@@ -57,14 +56,6 @@ def flat_layers(registry: BlockRegistry, generator_string: str) -> list[int]:
         log.warning("flat generator string %r is unreadable (%s); using the default flat preset",
                     generator_string, exc)
         return flat_layers(registry, FLAT_DEFAULT)
-
-
-@dataclass(frozen=True)
-class DrawnItem:
-    stack: Stack
-    x: int
-    y: int
-    z: int
 
 
 class WorldBuilder:
@@ -135,6 +126,6 @@ class WorldBuilder:
     def _draw_DrawItem(self, world: VoxelWorld, obj: Handler, items: ItemStore) -> None:
         """Malmo's ``placeItem``: an item at the block's centre, motion 0, pickup delay 10 ticks."""
         name = obj.attrs.get("type", "")
-        stack = Stack(name, 1, obj.attrs.get("colour"), obj.attrs.get("variant"))
+        stack = item_stack(name, 1, obj.attrs.get("colour"), obj.attrs.get("variant"))
         x, y, z = obj.integer("x"), obj.integer("y"), obj.integer("z")
         items.spawn(stack, x + 0.5, y + 0.5, z + 0.5, tick=0)

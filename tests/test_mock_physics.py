@@ -139,6 +139,29 @@ def test_an_item_within_3_blocks_is_seen_and_one_4_blocks_away_is_not(mock):
     assert re.fullmatch(r"[0-9a-f]{8}-[0-9a-f]{4}-4[0-9a-f]{3}-[89ab][0-9a-f]{3}-[0-9a-f]{12}", diamond["id"])
 
 
+def test_item_colour_and_variation_come_from_the_items_metadata_as_malmo_reports_them(mock):
+    drawn = ('<DrawItem x="1" y="4" z="0" type="wool"/><DrawItem x="1" y="4" z="1" type="planks"/>'
+             '<DrawItem x="-1" y="4" z="0" type="wool" colour="RED"/><DrawItem x="-1" y="4" z="1" type="planks" variant="birch"/>'
+             '<DrawItem x="0" y="4" z="-1" type="diamond" colour="RED"/><DrawItem x="0" y="4" z="1" type="dye"/>')
+    inventory = ('<Inventory><InventoryObject slot="0" type="wool"/><InventoryObject slot="1" type="log" variant="birch"/>'
+                 '<InventoryObject slot="2" type="diamond" colour="RED"/></Inventory>')
+    xml = representative_mission(MissionParts(items=[], extra_drawing=drawn)).replace(
+        "</AgentStart>", inventory + "</AgentStart>")
+    with Client(mock.port) as c:
+        c.start(mission_init(xml))
+        reply = c.step("")
+    seen = {(e["x"], e["z"]): e for e in reply.obs["item_obs"][1:]}
+    assert [(k, seen[(1.5, 0.5)].get(k)) for k in ("colour", "variation")] == [("colour", "WHITE"), ("variation", None)]
+    assert (seen[(1.5, 1.5)].get("colour"), seen[(1.5, 1.5)]["variation"]) == (None, "oak")
+    assert (seen[(-0.5, 0.5)]["colour"], seen[(-0.5, 1.5)]["variation"]) == ("RED", "birch")
+    assert "colour" not in seen[(0.5, -0.5)] and seen[(0.5, 1.5)]["colour"] == "BLACK"
+    assert '"colour":"WHITE","quantity":1,"name":"wool"' in reply.info            # Malmo's key order
+    assert '"variation":"oak","quantity":1,"name":"planks"' in reply.info
+    obs = reply.obs
+    assert (obs["InventorySlot_0_colour"], obs["InventorySlot_1_variant"]) == ("WHITE", "birch")
+    assert "InventorySlot_2_colour" not in obs and obs["InventorySlot_2_item"] == "diamond"
+
+
 def test_a_drawn_item_falls_from_the_block_centre_to_the_floor(mock):
     with play(mock, items=[(1, FLOOR_Y, 0, "apple")]) as c:
         heights = [o["item_obs"][1]["y"] - FLOOR_Y for o in positions(c, "", 6)]

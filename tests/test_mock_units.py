@@ -10,7 +10,7 @@ import pytest
 
 from mock_minecraft.blocks import FULL_CUBE, BlockRegistry, UnknownBlock
 from mock_minecraft.commands import java_float as java_float_value
-from mock_minecraft.inventory import Inventory, Stack
+from mock_minecraft.inventory import Inventory, Stack, item_stack
 from mock_minecraft.jsonfmt import java_double, java_float, to_float32
 from mock_minecraft.mission import MissionRefused, NotAMission, parse_mission_init
 from mock_minecraft.physics import move
@@ -106,11 +106,33 @@ def test_inventory_stacks_then_uses_the_first_free_slot():
     assert inv.add(Stack("diamond", 1)) == 1
     assert inv.add(Stack("diamond", 70)) == 70
     assert [(s.name, s.count) for s in inv.slots[:2]] == [("diamond", 64), ("diamond", 7)]
-    assert inv.add(Stack("wool", 1, colour="RED")) == 1 and inv.slots[2].colour == "RED"
+    assert inv.add(item_stack("wool", 1, colour="RED")) == 1 and inv.slots[2].colour == "RED"
     fragment = inv.json_fragment(flat=True)
     assert fragment.startswith('"InventorySlot_0_size":64,"InventorySlot_0_item":"diamond"')
     assert '"InventorySlot_2_colour":"RED"' in fragment and '"InventorySlot_40_item":"air"' in fragment
     assert fragment.endswith('"inventoriesAvailable":[{"name":"inventory","size":41}],"currentItemIndex":0')
+
+
+@pytest.mark.parametrize("name, colour, variant, reported", [
+    ("wool", None, None, ("WHITE", None)), ("wool", "LIGHT_BLUE", None, ("LIGHT_BLUE", None)),
+    ("wool", None, "birch", ("WHITE", None)), ("dye", None, None, ("BLACK", None)), ("dye", "RED", None, ("RED", None)),
+    ("planks", None, None, (None, "oak")), ("planks", None, "dark_oak", (None, "dark_oak")),
+    ("planks", "RED", None, (None, "oak")), ("log2", None, None, (None, "acacia")), ("sapling", None, "birch", (None, "birch")),
+    ("stone", None, None, (None, "stone")), ("stone", None, "smooth_diorite", (None, "smooth_diorite")),
+    ("red_flower", None, "allium", (None, "allium")), ("wooden_slab", None, "birch", (None, "bottom")),
+    ("sand", None, None, (None, None)), ("dirt", None, None, (None, None)), ("diamond", "RED", "birch", (None, None)),
+])
+def test_colour_and_variant_come_from_the_items_metadata(name, colour, variant, reported):
+    stack = item_stack(name, 1, colour, variant)
+    assert (stack.colour, stack.variant) == reported
+
+
+def test_stacks_of_one_item_with_different_metadata_do_not_stack():
+    inv = Inventory()
+    inv.add(item_stack("wool", 3))
+    inv.add(item_stack("wool", 2, colour="RED"))
+    inv.add(item_stack("wool", 1, colour="WHITE"))
+    assert [(s.count, s.colour) for s in inv.slots[:2]] == [(4, "WHITE"), (2, "RED")] and inv.slots[2] is None
 
 
 def test_mission_parsing_reads_the_representative_mission():
