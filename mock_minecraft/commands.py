@@ -146,6 +146,7 @@ class DiscreteMovement(CommandHandler):
         elif verb == "look":
             if not parameter:
                 return False
+            # Malmo adds 45 to the client's pitch unclamped; the server (FullStats) clamps it.
             player.pitch = to_float32(player.pitch + 45.0 * sign(java_float(parameter)))
             return True
         dy = 1 if verb.startswith("jump") else 0
@@ -187,7 +188,9 @@ class AbsoluteMovement(CommandHandler):
         elif verb == "setyaw":
             player.yaw = values[0]
         else:
-            player.pitch = values[0]
+            # A teleport: the server's setPositionAndRotation clamps the pitch, and the client
+            # takes the server's value.
+            player.pitch = max(-90.0, min(90.0, values[0]))
         return True
 
 

@@ -33,7 +33,7 @@ class FullStats:
             f'"DistanceTravelled":{p.distance_travelled_cm},"TimeAlive":{p.time_alive},"MobsKilled":0,'
             f'"PlayersKilled":0,"DamageTaken":0,"DamageDealt":0,"Life":20.0,"Score":0,"Food":20,"XP":0,'
             f'"IsAlive":true,"Air":300,"Name":{self.name},"XPos":{java_double(p.x)},'
-            f'"YPos":{java_double(p.y)},"ZPos":{java_double(p.z)},"Pitch":{java_float(p.pitch)},'
+            f'"YPos":{java_double(p.y)},"ZPos":{java_double(p.z)},"Pitch":{java_float(p.server_pitch)},'
             f'"Yaw":{java_float(to_float32(fmod(p.yaw, 360.0)))},"WorldTime":{m.world_time},'
             f'"TotalTime":{m.total_time}')
 

@@ -73,6 +73,13 @@ class Player:
 
     # -- position ---------------------------------------------------------------------------------
     @property
+    def server_pitch(self) -> float:
+        """The pitch Minecraft's server holds (FullStats ``Pitch``): it clamps what the client
+        sends to [-90, 90], while a discrete ``look`` leaves the client's own pitch unclamped."""
+        pitch = self.pitch
+        return -90.0 if pitch < -90.0 else (90.0 if pitch > 90.0 else pitch)
+
+    @property
     def x(self) -> float:
         return (self.box[0] + self.box[3]) / 2.0
 

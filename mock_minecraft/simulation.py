@@ -141,7 +141,7 @@ class Mission:
         if stack is None:
             return
         p = self.player
-        yaw, pitch = math.radians(p.yaw), math.radians(p.pitch)
+        yaw, pitch = math.radians(p.yaw), math.radians(p.server_pitch)      # the server drops it
         motion = (-math.sin(yaw) * math.cos(pitch) * 0.3, -math.sin(pitch) * 0.3 + 0.1,
                   math.cos(yaw) * math.cos(pitch) * 0.3)
         self.items.spawn(stack, p.x, p.y + EYE_HEIGHT - 0.3, p.z, self.tick, DROPPED_PICKUP_DELAY, motion)

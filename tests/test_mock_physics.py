@@ -245,6 +245,23 @@ def test_non_finite_values_are_ignored_and_the_agent_carries_on(mock, command):
     assert "internal error" not in mock.log_text()
 
 
+def test_set_pitch_is_clamped_to_90_degrees(mock):
+    with play(mock) as c:
+        obs = c.step("setPitch 120").obs
+        assert (obs["Pitch"], obs["item_obs"][0]["pitch"]) == (90.0, 90.0)
+        obs = c.step("setPitch -1000").obs
+        assert (obs["Pitch"], obs["item_obs"][0]["pitch"]) == (-90.0, -90.0)
+        obs = c.step("setPitch 45.5").obs
+        assert (obs["Pitch"], obs["item_obs"][0]["pitch"]) == (45.5, 45.5)
+
+
+def test_discrete_look_beyond_90_degrees_is_clamped_by_the_server(mock):
+    with play(mock, movement="<DiscreteMovementCommands/>") as c:
+        pitches = [(o["Pitch"], o["item_obs"][0]["pitch"]) for o in positions(c, "look 1", 3, then="look 1")]
+        assert pitches == [(45.0, 45.0), (90.0, 90.0), (90.0, 135.0)]      # client: Malmo adds 45 unclamped
+        assert c.step("look -1\nlook -1\nlook -1\nlook -1\nlook -1\nlook -1").obs["Pitch"] == -90.0
+
+
 def test_discrete_moves(mock):
     with play(mock, movement="<DiscreteMovementCommands/>") as c:
         obs = c.step("movesouth 1").obs
