@@ -204,11 +204,14 @@ class ItemStore:
         self.count -= 1
 
     def near(self, minx: float, maxx: float, minz: float, maxz: float) -> list[ItemEntity]:
-        """Items whose column cell overlaps the x/z rectangle (callers filter exactly), unsorted."""
+        """Every item whose box may overlap the x/z rectangle (callers filter exactly), unsorted.
+        Items are filed by the cell of their centre, so the rectangle is padded by an item's
+        half-width: an item centred just across a cell border can still reach into it."""
         found: list[ItemEntity] = []
         cells = self.cells
-        for cx in range(floor(minx) // CELL, floor(maxx) // CELL + 1):
-            for cz in range(floor(minz) // CELL, floor(maxz) // CELL + 1):
+        pad = ITEM_HALF_WIDTH
+        for cx in range(floor(minx - pad) // CELL, floor(maxx + pad) // CELL + 1):
+            for cz in range(floor(minz - pad) // CELL, floor(maxz + pad) // CELL + 1):
                 cell = cells.get((cx, cz))
                 if cell:
                     found.extend(cell.values())

@@ -182,6 +182,28 @@ def test_an_item_touched_is_picked_up_and_leaves_the_world(mock):
     assert obs[taken - 1]["InventorySlot_0_item"] == "air"
 
 
+def test_an_item_centred_just_across_a_column_border_is_picked_up_by_a_box_reaching_it(mock):
+    # Items are filed in 8 x 8 columns by their centre; one thrown to x = 8.05 (column 1) reaches
+    # into column 0 by its half-width (box from 7.925), where a grown player box ending at 7.95 meets it.
+    def throw(x0: float) -> tuple[Client, float]:
+        xml = representative_mission(MissionParts(placement=(x0, FLOOR_Y, 0.5, -90.0, 0.0), walls=NO_WALLS,
+                                                  items=[], ranges=(30, 3, 30))).replace(
+            "</AgentStart>", '<Inventory><InventoryObject slot="0" type="diamond"/></Inventory></AgentStart>')
+        client = Client(mock.port)
+        client.start(mission_init(xml), f"border:0:{round(x0 * 1000)}:1")
+        client.step("discardCurrentItem\ntpx -10")              # thrown towards +x; the agent steps away
+        landed = positions(client, "", 60)[-1]["item_obs"][1]
+        return client, landed["x"]
+
+    first, x = throw(0.5)
+    first.close()
+    second, x = throw(8.05 - (x - 0.5))                          # the same throw, landing at x = 8.05
+    with second:
+        assert 8.0 < x < 8.0 + 0.125
+        reach = 7.95 - 1.3                                        # player box + 1.0 grown: max x = 7.95
+        assert second.step(f"tpx {reach}").obs["InventorySlot_0_item"] == "diamond"
+
+
 def test_items_wait_out_their_pickup_delay_creative_too(mock):
     with play(mock, items=[(0, FLOOR_Y, 0, "book")], mode="Creative") as c:
         obs = positions(c, "", 11)
