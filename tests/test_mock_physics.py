@@ -48,12 +48,32 @@ def test_walking_ramps_over_6_ticks_and_reaches_4_317_blocks_per_second(mock):
     assert steps[-1] * 20 == pytest.approx(4.317, abs=0.002)        # steady walk, blocks per second
 
 
+def test_continuous_pitch_stops_at_90_degrees(mock):
+    with play(mock) as c:
+        down = [o["Pitch"] for o in positions(c, "pitch 1", 5, then="pitch 1")]
+        up = [o["Pitch"] for o in positions(c, "pitch -1", 9, then="pitch -1")]
+    assert down == [24.0, 48.0, 72.0, 90.0, 90.0] and up[-2:] == [-90.0, -90.0]
+
+
 def test_turning_at_480_degrees_per_second_turns_24_degrees_a_tick(mock):
     with play(mock) as c:
         yaws = [o["Yaw"] for o in positions(c, "turn 1", 5)]
         assert yaws == [24.0, 48.0, 72.0, 96.0, 120.0]
         assert c.step("turn -0.5").obs["Yaw"] == 108.0
         assert c.step("turn 0").obs["Yaw"] == 108.0
+
+
+def test_numbers_are_written_as_gson_writes_ints_floats_and_doubles(mock):
+    with play(mock, items=[(1, FLOOR_Y, 0, "apple")]) as c:
+        for _ in range(4):
+            c.step("")
+        info = c.step("").info
+    for raw in ('"DistanceTravelled":0,', '"TimeAlive":5,', '"MobsKilled":0,', '"Life":20.0,', '"Score":0,',
+                '"Food":20,', '"Air":300,', '"XPos":0.5,', '"YPos":4.0,', '"ZPos":0.5,', '"Pitch":0.0,',
+                '"Yaw":0.0,', '"WorldTime":6000,', '"TotalTime":5', '"life":20.0,', '"motionX":0.0,',
+                '"quantity":1,', '"x":1.5,', '"InventorySlot_0_size":0,', '"currentItemIndex":0'):
+        assert raw in info, raw
+    assert '"IsAlive":true,' in info and '"motionY":-0.0784000015258789,' in info
 
 
 def test_full_stats_report_all_20_keys_in_malmo_order(mock):
@@ -91,6 +111,40 @@ def test_distance_travelled_is_the_path_walked_in_centimetres(mock):
     assert obs[-1]["DistanceTravelled"] == pytest.approx((z[-1] - z[0]) * 100, abs=0.5 * len(obs))
 
 
+def _walked_cm(obs: list[dict], start: tuple[float, float], counts) -> int:
+    """Sum of Java's round(100 * horizontal distance) over the ticks ``counts(obs)`` accepts."""
+    total, (x0, z0) = 0, start
+    for o in obs:
+        if counts(o):
+            total += int(math.hypot(o["XPos"] - x0, o["ZPos"] - z0) * 100.0 + 0.5)
+        x0, z0 = o["XPos"], o["ZPos"]
+    return total
+
+
+def test_distance_travelled_counts_no_airborne_ticks(mock):
+    with play(mock, walls=NO_WALLS) as c:
+        obs = positions(c, "move 1\njump 1", 40, then="")
+    assert sum(o["YPos"] > FLOOR_Y for o in obs) > 20                     # mostly in the air
+    on_ground = _walked_cm(obs, (0.5, 0.5), lambda o: o["YPos"] == FLOOR_Y)
+    assert obs[-1]["DistanceTravelled"] == on_ground
+    assert on_ground < _walked_cm(obs, (0.5, 0.5), lambda o: True) - 100
+
+
+def test_distance_travelled_is_horizontal_a_step_up_adds_no_height(mock):
+    with play(mock, walls=[(-2, FLOOR_Y, 2, 2, FLOOR_Y, 40, "stone_slab")]) as c:
+        obs = positions(c, "move 1", 30)
+    assert obs[-1]["YPos"] == FLOOR_Y + 0.5                                # stepped up on the way
+    assert obs[-1]["DistanceTravelled"] == _walked_cm(obs, (0.5, 0.5), lambda o: True)
+
+
+def test_distance_travelled_does_not_count_walking_crouched(mock):
+    with play(mock, walls=NO_WALLS) as c:
+        obs = positions(c, "crouch 1\nmove 1", 40)
+        assert obs[-1]["ZPos"] > 2.0 and obs[-1]["DistanceTravelled"] == 0       # vanilla counts it as CROUCH_ONE_CM
+        walked = positions(c, "crouch 0", 20)
+    assert walked[-1]["DistanceTravelled"] == _walked_cm(walked, (obs[-1]["XPos"], obs[-1]["ZPos"]), lambda o: True) > 0
+
+
 def test_a_jump_rises_1_2522_and_lands_after_12_ticks(mock):
     with play(mock) as c:
         heights = [o["YPos"] - FLOOR_Y for o in positions(c, "jump 1", 13, then="jump 0")]
@@ -115,6 +169,55 @@ def test_a_half_slab_is_stepped_up_without_jumping(mock):
     assert last["ZPos"] > 3.5 and last["YPos"] == FLOOR_Y + 0.5
 
 
+def test_a_bed_is_stepped_up_without_jumping(mock):
+    with play(mock, walls=[(-2, FLOOR_Y, 3, 2, FLOOR_Y, 40, "bed")]) as c:
+        last = positions(c, "move 1", 30)[-1]
+    assert last["ZPos"] > 3.5 and last["YPos"] == FLOOR_Y + 0.5625
+
+
+@pytest.mark.parametrize("generator, walls, height", [
+    ("3;7,2*3,2;1;", [(-2, FLOOR_Y, 3, 2, FLOOR_Y, 40, "enchanting_table")], 0.75),
+    # a whole layer of 6-layer snow (0.625 high, metadata 5) with the start area dug out
+    ("3;7,2*3,2,78:5;1;", [(-20, FLOOR_Y, -20, 20, FLOOR_Y, 2, "air")], 0.625)])
+def test_a_block_higher_than_0_6_is_not_stepped_up(mock, generator, walls, height):
+    with play(mock, generator=generator, walls=walls) as c:
+        last = positions(c, "move 1", 40)[-1]
+    assert (last["YPos"], last["ZPos"]) == (FLOOR_Y, pytest.approx(2.7, abs=1e-9))
+    with play(mock, generator=generator, walls=walls, placement=(0.5, FLOOR_Y + 1, 3.5, 0.0, 0.0)) as c:
+        assert positions(c, "", 10)[-1]["YPos"] == FLOOR_Y + height        # it is that high
+
+
+def test_a_move_resolves_y_before_x_falling_past_a_ledge_edge(mock):
+    # 0.05 above a 1-high ledge and 0.005 short of its face, the agent walks at it: on the second
+    # tick it drops 0.0784 and moves 0.0117. y first: it drops beside the ledge, then x is stopped
+    # by the ledge's face, and it falls to the floor. (x first would put it over the ledge, landing on it.)
+    ledge = [(1, FLOOR_Y, -3, 3, FLOOR_Y, 3, "stone")]
+    with play(mock, walls=ledge, blocks=[], placement=(0.695, FLOOR_Y + 1.05, 0.5, -90.0, 0.0)) as c:
+        obs = positions(c, "move 1", 12)
+    assert obs[1]["XPos"] == pytest.approx(0.7, abs=1e-9) and obs[1]["YPos"] < FLOOR_Y + 1
+    assert (obs[-1]["XPos"], obs[-1]["YPos"]) == (pytest.approx(0.7, abs=1e-9), FLOOR_Y)
+
+
+def test_a_diagonal_walk_into_an_outside_corner_resolves_x_before_z(mock):
+    # Facing yaw -45 the agent moves +x and +z equally; its box corner heads straight for the
+    # pillar's corner (both 0.2 away), so one tick crosses both faces. x is resolved first: it goes
+    # past the pillar's x face and is stopped by its z face, so it slides along that (-z) face.
+    pillar = [(1, FLOOR_Y, 1, 1, FLOOR_Y + 1, 1, "stone")]
+    with play(mock, walls=pillar, blocks=[], placement=(0.5, FLOOR_Y, 0.5, -45.0, 0.0)) as c:
+        obs = positions(c, "move 1", 30)
+    assert obs[-1]["XPos"] > 2.5 and obs[-1]["ZPos"] > 1.5                   # round the corner, then on
+    beside = [o for o in obs if 0.7 < o["XPos"] < 2.3]
+    assert beside and all(o["ZPos"] == pytest.approx(0.7, abs=1e-9) for o in beside)
+
+
+def test_strafe_1_moves_right(mock):
+    with play(mock, walls=NO_WALLS) as c:
+        right = positions(c, "strafe 1", 10)[-1]                            # facing south (+z): right is -x
+        assert right["XPos"] < -0.5 and right["ZPos"] == 0.5
+    with play(mock, walls=NO_WALLS, placement=(0.5, FLOOR_Y, 0.5, 90.0, 0.0)) as c:
+        assert positions(c, "strafe 1", 10)[-1]["ZPos"] < -0.5             # facing west (-x): right is -z
+
+
 def test_grid_lists_names_x_fastest_then_z_then_y(mock):
     blocks = [(1, FLOOR_Y, 0, "gold_block"), (0, FLOOR_Y, 1, "diamond_block"), (0, FLOOR_Y + 1, 0, "glass")]
     with play(mock, blocks=blocks, grid=(-1, -1, -1, 1, 1, 1)) as c:
@@ -123,6 +226,25 @@ def test_grid_lists_names_x_fastest_then_z_then_y(mock):
     layer = grid[9:18]                                   # y = feet level, index (z+1)*3 + (x+1)
     assert layer[1 * 3 + 2] == "gold_block" and layer[2 * 3 + 1] == "diamond_block" and layer[4] == "air"
     assert grid[18 + 4] == "glass"
+
+
+def test_an_absolute_grid_does_not_move_with_the_agent(mock):
+    blocks = [(0, FLOOR_Y, 0, "gold_block")]
+    grid = '<Grid name="fixed" absoluteCoords="true"><min x="0" y="4" z="0"/><max x="0" y="4" z="1"/></Grid>'
+    xml = representative_mission(MissionParts(blocks=blocks, placement=(5.5, FLOOR_Y, 5.5, 0.0, 0.0))).replace(
+        '</Grid></ObservationFromGrid>', '</Grid>' + grid + '</ObservationFromGrid>')
+    with Client(mock.port) as c:
+        c.start(mission_init(xml))
+        assert c.step("").obs["fixed"] == ["gold_block", "air"]
+        assert c.step("tp -7.5 4 12.5").obs["fixed"] == ["gold_block", "air"]
+
+
+def test_grid_origin_is_the_floor_of_the_position_at_negative_coordinates(mock):
+    blocks = [(0, FLOOR_Y, -1, "gold_block"), (-2, FLOOR_Y, -1, "diamond_block")]
+    with play(mock, blocks=blocks, grid=(-1, 0, -1, 1, 0, 1), placement=(-0.5, FLOOR_Y, -0.5, 0.0, 0.0)) as c:
+        grid = c.step("").obs["block_obs"]                         # origin (-1, 4, -1), not (0, 4, 0)
+    assert grid[1 * 3 + 2] == "gold_block" and grid[1 * 3 + 0] == "diamond_block"
+    assert grid.count("air") == 7
 
 
 def test_an_item_within_3_blocks_is_seen_and_one_4_blocks_away_is_not(mock):
@@ -137,6 +259,16 @@ def test_an_item_within_3_blocks_is_seen_and_one_4_blocks_away_is_not(mock):
     assert list(agent)[-2:] == ["life", "name"] and agent["life"] == 20.0
     assert (diamond["x"], diamond["y"], diamond["z"], diamond["quantity"]) == (2.5, float(FLOOR_Y), 0.5, 1)
     assert re.fullmatch(r"[0-9a-f]{8}-[0-9a-f]{4}-4[0-9a-f]{3}-[89ab][0-9a-f]{3}-[0-9a-f]{12}", diamond["id"])
+
+
+def test_nearby_entities_range_is_strict_an_item_exactly_at_the_range_is_not_listed(mock):
+    items = [(3, FLOOR_Y, 0, "apple"), (-3, FLOOR_Y, 0, "book"), (0, FLOOR_Y, 3, "bread"), (0, FLOOR_Y, -3, "egg"),
+             (2, FLOOR_Y, 2, "diamond")]
+    with play(mock, items=items, walls=NO_WALLS, ranges=(3, 1, 3)) as c:
+        seen = positions(c, "", 6)[-1]["item_obs"]                 # items landed: |dx| or |dz| is exactly 3.0
+        assert [e["name"] for e in seen] == ["Agent", "diamond"]
+        seen = c.step("tpy 5").obs["item_obs"]                     # |dy| == 1 == yrange: not listed either
+        assert [e["name"] for e in seen] == ["Agent"]
 
 
 def test_item_colour_and_variation_come_from_the_items_metadata_as_malmo_reports_them(mock):
@@ -178,8 +310,10 @@ def test_an_item_touched_is_picked_up_and_leaves_the_world(mock):
     assert seen < taken
     at_pickup = obs[taken]
     assert at_pickup["InventorySlot_0_size"] == 1 and len(at_pickup["item_obs"]) == 1
-    assert 4.5 - 0.125 - (at_pickup["ZPos"] + 0.3 + 1.0) < 0.25                # within the grown box
-    assert obs[taken - 1]["InventorySlot_0_item"] == "air"
+    assert obs[taken - 1]["InventorySlot_0_item"] == "air" and taken > 10       # the pickup delay is long over
+    # Taken on the very tick the player's box grown by 1.0 first reaches the item's box (z from 4.375).
+    grown_front = [o["ZPos"] + 0.3 + 1.0 for o in obs]
+    assert grown_front[taken] > 4.375 >= grown_front[taken - 1]
 
 
 def test_an_item_centred_just_across_a_column_border_is_picked_up_by_a_box_reaching_it(mock):
@@ -204,6 +338,20 @@ def test_an_item_centred_just_across_a_column_border_is_picked_up_by_a_box_reach
         assert second.step(f"tpx {reach}").obs["InventorySlot_0_item"] == "diamond"
 
 
+@pytest.mark.parametrize("mode, left", [("Creative", ["Agent", "apple"]), ("Survival", ["Agent", "book", "apple"])])
+def test_an_item_that_does_not_fit_is_left_in_survival_and_vanishes_in_creative(mock, mode, left):
+    full = "".join(f'<InventoryObject slot="{i}" type="stone" quantity="64"/>' for i in range(36))
+    xml = representative_mission(MissionParts(mode=mode, items=[(0, FLOOR_Y, 2, "book"), (3, FLOOR_Y, 0, "apple")],
+                                              ranges=(5, 2, 5))).replace(
+        "</AgentStart>", f"<Inventory>{full}</Inventory></AgentStart>")
+    with Client(mock.port) as c:
+        c.start(mission_init(xml))
+        obs = positions(c, "", 11, then="")[-1]
+        assert [e["name"] for e in obs["item_obs"]] == ["Agent", "book", "apple"]
+        obs = positions(c, "tpz 2.5", 2)[-1]                       # the book is touched; nothing fits
+    assert [e["name"] for e in obs["item_obs"]] == left and obs["InventorySlot_0_item"] == "stone"
+
+
 def test_items_wait_out_their_pickup_delay_creative_too(mock):
     with play(mock, items=[(0, FLOOR_Y, 0, "book")], mode="Creative") as c:
         obs = positions(c, "", 11)
@@ -223,6 +371,27 @@ def test_server_quit_from_time_up_after_ceil_ms_over_50_ticks(mock):
         done = [c.step("").done for _ in range(21)]
     assert done == [0] * 20 + [1]
     mock.wait_for_log("mission ended after 21 ticks: time up")
+
+
+def test_server_quit_from_time_up_counts_50_ms_ticks_whatever_ms_per_tick_is(mock):
+    with play(mock, time_limit_ms=1025, ms_per_tick=10) as c:
+        done = [c.step("").done for _ in range(21)]
+    assert done == [0] * 20 + [1]
+
+
+def test_a_reward_is_handed_over_once_then_zeroed(mock):
+    extra = '<RewardForSendingCommand reward="-1.5"/>'
+    with play(mock, extra_handlers=extra) as c:
+        rewards = [c.step(cmd).reward for cmd in ("move 1", "move 1", "", "turn 1\nturn 0", "")]
+    assert rewards == [-1.5, -1.5, 0.0, -3.0, 0.0]
+
+
+def test_full_inventory_without_the_flat_attribute_is_flat(mock):
+    xml = representative_mission().replace('<ObservationFromFullInventory flat="true"/>', "<ObservationFromFullInventory/>")
+    with Client(mock.port) as c:
+        c.start(mission_init(xml))
+        obs = c.step("").obs
+    assert obs["InventorySlot_0_item"] == "air" and obs["InventorySlot_40_size"] == 0 and "inventory" not in obs
 
 
 def test_agent_quit_from_reaching_position_uses_3d_distance(mock):
