@@ -13,6 +13,7 @@ import warnings
 from pathlib import Path
 
 import pytest
+from lxml import etree
 
 from mock_client import start_mock
 from mock_missions import representative_mission
@@ -42,6 +43,30 @@ MISSIONS = {
 }
 
 
+FULL_STATS = ["DistanceTravelled", "TimeAlive", "MobsKilled", "PlayersKilled", "DamageTaken", "DamageDealt", "Life",
+              "Score", "Food", "XP", "IsAlive", "Air", "Name", "XPos", "YPos", "ZPos", "Pitch", "Yaw", "WorldTime",
+              "TotalTime"]
+
+
+def expected_keys(mission_xml: str) -> set[str]:
+    """The JSON keys role 0's observation producers write on every tick."""
+    q = "{http://ProjectMalmo.microsoft.com}"
+    handlers = etree.fromstring(mission_xml.encode()).find(f"{q}AgentSection/{q}AgentHandlers")
+    keys: set[str] = set()
+    for producer in handlers:
+        tag = producer.tag[len(q):] if isinstance(producer.tag, str) else ""
+        if tag == "ObservationFromFullStats":
+            keys.update(FULL_STATS)
+        elif tag == "ObservationFromNearbyEntities":
+            keys.update(r.get("name") for r in producer.iter(f"{q}Range") if r.get("update_frequency", "1") == "1")
+        elif tag == "ObservationFromGrid":
+            keys.update(g.get("name") for g in producer.iter(f"{q}Grid"))
+        elif tag == "ObservationFromFullInventory":
+            flat = producer.get("flat", "true") in ("true", "1")
+            keys.update({"InventorySlot_0_item" if flat else "inventory", "inventoriesAvailable", "currentItemIndex"})
+    return keys
+
+
 @pytest.fixture()
 def mock():
     yield from start_mock()
@@ -50,8 +75,11 @@ def mock():
 @pytest.mark.parametrize("name", sorted(MISSIONS))
 def test_malmoenv_runs_the_mission(mock, name):
     random.seed(0)
+    xml = MISSIONS[name]()
+    wanted = expected_keys(xml)
+    assert "XPos" in wanted
     env = malmoenv.make()
-    env.init(MISSIONS[name](), mock.port, exp_uid=f"conformance-{name}")
+    env.init(xml, mock.port, exp_uid=f"conformance-{name}")
     frame_size = env.width * env.height * env.depth
     try:
         for _ in range(2):                                   # a second reset quits the first episode
@@ -60,8 +88,9 @@ def test_malmoenv_runs_the_mission(mock, name):
             for _ in range(25):
                 obs, reward, done, info = env.step(env.action_space.sample())
                 assert obs.shape == (frame_size,) and isinstance(reward, float)
-                if info:
-                    assert "XPos" in json.loads(info)
+                assert info, "a step of a running mission answered without its observation JSON"
+                missing = wanted - set(json.loads(info))
+                assert not missing, f"the JSON lacks {sorted(missing)}"
                 if done:
                     break
     finally:
