@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import json
 import math
+import socket
+import threading
+import time
 
 import pytest
 
@@ -14,6 +17,7 @@ from mock_minecraft.inventory import Inventory, Stack, item_stack
 from mock_minecraft.jsonfmt import java_double, java_float, to_float32
 from mock_minecraft.mission import MissionRefused, NotAMission, parse_mission_init
 from mock_minecraft.physics import move
+from mock_minecraft.server import MockServer
 from mock_minecraft.simulation import Mission, RunOptions
 from mock_minecraft.world import VoxelWorld
 from mock_minecraft.worldgen import flat_layers
@@ -198,3 +202,22 @@ def test_nearby_entities_update_frequency_and_malmos_key_name_quirk(registry):
     assert len(first["slow"]) == 1                       # ... with 'every''s 3-block contents: the agent only
     second = json.loads(mission.step(""))
     assert "slow" in second and "every" in second
+
+
+def test_accepted_connections_have_nagle_off():
+    server = MockServer("127.0.0.1", 0, RunOptions())
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        with socket.create_connection(("127.0.0.1", server.port), timeout=10):
+            deadline = time.monotonic() + 10
+            while not server._sessions:
+                assert time.monotonic() < deadline, "the connection was never accepted"
+                time.sleep(0.01)
+            (session,) = list(server._sessions)
+            assert session.sock.getsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY) != 0
+    finally:
+        server.request_stop()
+        thread.join(10)
+        server.stop()
+    assert not thread.is_alive()
