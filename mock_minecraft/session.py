@@ -124,26 +124,25 @@ class Session:
     def _send(self, data: bytes) -> None:
         self.sock.sendall(data)
 
-    # -- dispatch (the order of MalmoEnvServer's if-chain) ------------------------------------------
+    # -- dispatch (the order of MalmoEnvServer 0.37.0's else-if chain) --------------------------------
     def _dispatch(self, data: bytes) -> None:
         try:
             text = data.decode("utf-8")
         except UnicodeDecodeError:
             raise ProtocolError(f"message of {len(data)} bytes is not UTF-8 text") from None
-        if text.startswith("<Init"):
-            # 0.37.0's dispatch is one else-if chain (<Step, <Peek, <Init, <Find, ...). The 0.36
-            # server's "if <Init> ...; if <Find> ... else unknown" fell through and dropped the
-            # connection after answering; 0.37 keeps serving it.
+        if text.startswith("<Step"):
+            self._step(text)
+        elif text.startswith("<Peek"):
+            self._peek()
+        elif text.startswith("<Init"):
+            # One else-if chain in 0.37.0, so the connection goes on after the reply. (The 0.36
+            # server's "if <Init> ...; if <Find> ... else unknown" fell through and dropped it.)
             self.context.tokens.reset()
             self._send(int_message(1))
         elif text.startswith("<Find"):
             self._find(text)
         elif text.startswith("<MissionInit"):
             self._mission_init(data)
-        elif text.startswith("<Step"):
-            self._step(text)
-        elif text.startswith("<Peek"):
-            self._peek()
         elif text.startswith("<Quit"):
             self._quit()
         elif text.startswith("<Exit"):
