@@ -13,7 +13,9 @@ When ``MALMO_XSD_PATH`` names Malmo's schema folder, the document is also valida
 from __future__ import annotations
 
 import logging
+import math
 import os
+import threading
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -54,9 +56,12 @@ class Handler:
                 raise MissionRefused(f"<{self.tag}> needs attribute {name}")
             return default
         try:
-            return float(value)
+            number = float(value)
         except ValueError:
-            raise MissionRefused(f"<{self.tag} {name}={value!r}> is not a number") from None
+            number = math.nan
+        if not math.isfinite(number):            # xs:decimal has no NaN or INF
+            raise MissionRefused(f"<{self.tag} {name}={value!r}> is not a number")
+        return number
 
     def integer(self, name: str, default: int | None = None) -> int:
         return int(self.number(name, None if default is None else float(default)))
@@ -103,7 +108,8 @@ class MissionSpec:
     server_quits: tuple[Handler, ...]
     agent: AgentSpec
     agent_count: int
-    other_decorators: tuple[str, ...] = field(default=())
+    #: Every child of ServerHandlers, in document order.
+    server_handlers: tuple[Handler, ...] = field(default=())
 
 
 def _strip(tag: object) -> str:
@@ -112,7 +118,12 @@ def _strip(tag: object) -> str:
 
 def _tree(element: etree._Element) -> Handler:
     children = tuple(_tree(c) for c in element if isinstance(c.tag, str))
-    return Handler(_strip(element.tag), dict(element.attrib), children, (element.text or "").strip())
+    # A comment or processing instruction splits an element's text into several text nodes
+    # (element.text is only the first): join them, as an XML reader's string value does.
+    text = element.text or ""
+    if len(element) and not children:
+        text += "".join(c.tail or "" for c in element)
+    return Handler(_strip(element.tag), dict(element.attrib), children, text.strip())
 
 
 @lru_cache(maxsize=4)
@@ -124,14 +135,24 @@ def _schema(directory: str) -> etree.XMLSchema | None:
     return etree.XMLSchema(etree.parse(str(path)))
 
 
+#: One XMLSchema serves every connection, and its error_log belongs to the schema, not to a call:
+#: validating and reading the error must not interleave with another thread's validation.
+_SCHEMA_LOCK = threading.Lock()
+
+
 def _validate_schema(root: etree._Element) -> None:
     directory = os.environ.get("MALMO_XSD_PATH")
     if not directory:
         return
     schema = _schema(directory)
-    if schema is not None and not schema.validate(root):
+    if schema is None:
+        return
+    with _SCHEMA_LOCK:
+        if schema.validate(root):
+            return
         error = schema.error_log.last_error
-        raise MissionRefused(f"the mission does not validate against Malmo's schema: line {error.line}: {error.message}")
+        where = f"line {error.line}: {error.message}" if error is not None else "no details given"
+    raise MissionRefused(f"the mission does not validate against Malmo's schema: {where}")
 
 
 def _need(parent: Handler, tag: str) -> Handler:
@@ -170,7 +191,6 @@ def parse_mission_init(xml: bytes, role: int) -> MissionSpec:
         raise MissionRefused(f"FileWorldGenerator (src={generator.attrs.get('src', '')!r}): the mock cannot load saved worlds")
 
     drawing = tuple(obj for deco in server.all("DrawingDecorator") for obj in deco.children)
-    others = tuple(h.tag for h in server.children if h.tag.endswith("Decorator") and h.tag != "DrawingDecorator")
     quits = tuple(h for h in server.children if h.tag.startswith("ServerQuit"))
 
     mod = mission.child("ModSettings")
@@ -192,7 +212,7 @@ def parse_mission_init(xml: bytes, role: int) -> MissionSpec:
     return MissionSpec(summary=summary, experiment_uid=uid, role=role, ms_per_tick=ms_per_tick,
                        start_time=start_time, time_passes=time_passes, generator=generator,
                        drawing=drawing, server_quits=quits, agent=_agent(agents[role]),
-                       agent_count=len(agents), other_decorators=others)
+                       agent_count=len(agents), server_handlers=server.children)
 
 
 def _int_text(element: Handler) -> int:

@@ -8,7 +8,6 @@ the agent's own numbers.
 
 from __future__ import annotations
 
-import logging
 from math import floor, fmod
 from typing import TYPE_CHECKING
 
@@ -19,11 +18,11 @@ from mock_minecraft.world import WORLD_HEIGHT, x_key, z_key
 if TYPE_CHECKING:
     from mock_minecraft.simulation import Mission
 
-log = logging.getLogger("mock_minecraft.observations")
-
 
 class FullStats:
     """ObservationFromFullStats: all 20 keys; the counters the mock has no cause for are constant."""
+    #: Computed by Minecraft's server and relayed to the client: what ``--lag`` delays.
+    server_side = True
 
     def __init__(self, spec: Handler, agent: AgentSpec):
         self.name = json_string(agent.name)
@@ -34,7 +33,7 @@ class FullStats:
             f'"DistanceTravelled":{p.distance_travelled_cm},"TimeAlive":{p.time_alive},"MobsKilled":0,'
             f'"PlayersKilled":0,"DamageTaken":0,"DamageDealt":0,"Life":20.0,"Score":0,"Food":20,"XP":0,'
             f'"IsAlive":true,"Air":300,"Name":{self.name},"XPos":{java_double(p.x)},'
-            f'"YPos":{java_double(p.y)},"ZPos":{java_double(p.z)},"Pitch":{java_float(p.pitch)},'
+            f'"YPos":{java_double(p.y)},"ZPos":{java_double(p.z)},"Pitch":{java_float(p.server_pitch)},'
             f'"Yaw":{java_float(to_float32(fmod(p.yaw, 360.0)))},"WorldTime":{m.world_time},'
             f'"TotalTime":{m.total_time}')
 
@@ -44,7 +43,13 @@ class NearbyEntities:
 
     Keeps Malmo's key-name quirk: the k-th range that fires this tick is published under the
     k-th range's name, which differs only when update frequencies differ.
+
+    Firing follows Malmo's counter: its call number is the tick + 1 (the tick-0 JSON is its first
+    call) and range i fires when ``call - last_fired[i] >= update_frequency``, ``last_fired``
+    starting at 0; so a range of frequency N first fires on call N (frequency 1: the first JSON).
+    Computed on the client in Malmo, so ``--lag`` does not delay it.
     """
+    server_side = False
 
     def __init__(self, spec: Handler, agent: AgentSpec):
         self.ranges = [(r.attrs["name"], r.number("xrange"), r.number("yrange"), r.number("zrange"),
@@ -57,10 +62,11 @@ class NearbyEntities:
         px, py, pz = p.x, p.y, p.z
         agent = None
         fired = 0
+        call = m.tick + 1
         for i, (_, xr, yr, zr, every) in enumerate(self.ranges):
-            if m.tick - self.last_fired[i] < every:
+            if call - self.last_fired[i] < every:
                 continue
-            self.last_fired[i] = m.tick
+            self.last_fired[i] = call
             if agent is None:
                 agent = self._agent(m)
             found = [item for item in m.items.near(px - xr, px + xr, pz - zr, pz + zr)
@@ -81,6 +87,7 @@ class NearbyEntities:
 
 class Grid:
     """ObservationFromGrid: block names x fastest, then z, then y; bounds inclusive."""
+    server_side = True
 
     def __init__(self, spec: Handler, agent: AgentSpec):
         self.grids = []
@@ -124,6 +131,7 @@ class Grid:
 
 class FullInventory:
     """ObservationFromFullInventory (flat by default: 41 slots, empty ones as air/0)."""
+    server_side = True
 
     def __init__(self, spec: Handler, agent: AgentSpec):
         self.flat = spec.flag("flat", True)
@@ -141,9 +149,6 @@ PRODUCERS = {
 
 
 def build_producers(agent: AgentSpec) -> list:
-    """The mission's producers in AgentHandlers order; unsupported ones are logged and skipped."""
-    producers = [PRODUCERS[h.tag](h, agent) for h in agent.handlers if h.tag in PRODUCERS]
-    missing = [h.tag for h in agent.handlers if h.tag.startswith("ObservationFrom") and h.tag not in PRODUCERS]
-    if missing:
-        log.debug("observation producers the mock does not write: %s", ", ".join(missing))
-    return producers
+    """The mission's producers in AgentHandlers order (the others are named in the mission's
+    "not simulated" log line)."""
+    return [PRODUCERS[h.tag](h, agent) for h in agent.handlers if h.tag in PRODUCERS]

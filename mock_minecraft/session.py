@@ -18,7 +18,7 @@ import struct
 from dataclasses import dataclass
 
 from mock_minecraft.blocks import BlockRegistry
-from mock_minecraft.framing import MessageReader, PeerClosed, ProtocolError, frame, int_message
+from mock_minecraft.framing import HelloTimeout, MessageReader, PeerClosed, ProtocolError, frame, int_message
 from mock_minecraft.mission import MissionRefused, NotAMission, parse_mission_init
 from mock_minecraft.simulation import Mission, RunOptions
 from mock_minecraft.tokens import TokenRegistry
@@ -30,10 +30,6 @@ STEP_HEAD = len("<Step_>")
 _STEP_REPLY = struct.Struct("!Idbb")
 _EMPTY = frame(b"")
 ENV_QUIT = "Env quit"          # the outcome MalmoEnvServer reports as a quit producer
-
-
-class CloseAfterReply(ProtocolError):
-    """The reply went out; now the connection closes (a Malmo behaviour, not a client error)."""
 
 
 @dataclass
@@ -92,8 +88,8 @@ class Session:
             self._check_hello()
             while True:
                 self._dispatch(self.reader.read())
-        except CloseAfterReply as exc:
-            reason = str(exc)
+        except HelloTimeout as exc:
+            reason, level = str(exc), logging.WARNING
         except PeerClosed as exc:
             reason = "the server is shutting down" if self.aborted else str(exc)
             level = logging.WARNING if exc.mid_message and not self.aborted else logging.INFO
@@ -121,33 +117,32 @@ class Session:
             pass
 
     def _check_hello(self) -> None:
-        hello = self.reader.read_hello()
+        hello = self.reader.read_hello(self.context.options.hello_timeout or None)
         if not hello.startswith(HELLO):
             raise ProtocolError(f"bad hello {hello[:17]!r}: expected {HELLO.decode()}...")
 
     def _send(self, data: bytes) -> None:
         self.sock.sendall(data)
 
-    # -- dispatch (the order of MalmoEnvServer's if-chain) ------------------------------------------
+    # -- dispatch (the order of MalmoEnvServer 0.37.0's else-if chain) --------------------------------
     def _dispatch(self, data: bytes) -> None:
         try:
             text = data.decode("utf-8")
         except UnicodeDecodeError:
             raise ProtocolError(f"message of {len(data)} bytes is not UTF-8 text") from None
-        if text.startswith("<Init"):
-            self.context.tokens.reset()
-            self._send(int_message(1))
-            # Malmo's dispatch has "if <Init> ... if <Find> ... else unknown", so after answering
-            # an <Init> it falls through to "unknown command" and drops the connection.
-            raise CloseAfterReply("closed after <Init>, as MalmoEnvServer 0.37 does")
-        if text.startswith("<Find"):
-            self._find(text)
-        elif text.startswith("<MissionInit"):
-            self._mission_init(data)
-        elif text.startswith("<Step"):
+        if text.startswith("<Step"):
             self._step(text)
         elif text.startswith("<Peek"):
             self._peek()
+        elif text.startswith("<Init"):
+            # One else-if chain in 0.37.0, so the connection goes on after the reply. (The 0.36
+            # server's "if <Init> ...; if <Find> ... else unknown" fell through and dropped it.)
+            self.context.tokens.reset()
+            self._send(int_message(1))
+        elif text.startswith("<Find"):
+            self._find(text)
+        elif text.startswith("<MissionInit"):
+            self._mission_init(data)
         elif text.startswith("<Quit"):
             self._quit()
         elif text.startswith("<Exit"):
@@ -216,9 +211,9 @@ class Session:
                  "%d blocks drawn, %d items, token %s", self.name, spec.summary, spec.agent.name, role,
                  agent_count, p.x, p.y, p.z, spec.generator.tag, len(mission.world.edits),
                  mission.items.count, token)
-        if spec.other_decorators:
-            log.warning("%s: %s not simulated: the mock draws only DrawingDecorator objects",
-                        self.name, ", ".join(spec.other_decorators))
+        if mission.not_simulated:
+            log.warning("%s: not simulated by the mock (accepted, without effect): %s",
+                        self.name, ", ".join(mission.not_simulated))
         return True
 
     def _end_mission(self, why: str) -> None:

@@ -2,7 +2,8 @@
 
 The world stands still between Steps. A Step runs its commands, then advances
 ``ticks_per_step`` game ticks (20 per game second; real time passes only with ``realtime``),
-then the observation describes the world after those ticks, or the one ``lag`` ticks older.
+then the observation describes the world after those ticks (with ``lag``, the server-side
+producers' part of it ``lag`` ticks older).
 Per tick: the player moves, items fall, the player picks items up, expired items despawn, time
 advances, rewards accrue, then the quit producers are checked; the first that fires ends the
 mission and the rest of the Step's ticks are not run.
@@ -13,23 +14,49 @@ from __future__ import annotations
 import logging
 import math
 import time
-from collections import deque
+from collections import Counter, deque
 from dataclasses import dataclass
 
 from mock_minecraft.blocks import BlockRegistry
+from mock_minecraft.commands import HANDLERS as COMMAND_HANDLERS
 from mock_minecraft.commands import CommandSet
 from mock_minecraft.frames import BlackFrames
-from mock_minecraft.inventory import Stack
+from mock_minecraft.inventory import item_stack
 from mock_minecraft.items import DROPPED_PICKUP_DELAY, ItemStore
 from mock_minecraft.jsonfmt import json_string
 from mock_minecraft.mission import MissionSpec
-from mock_minecraft.observations import build_producers
+from mock_minecraft.observations import PRODUCERS, build_producers
 from mock_minecraft.player import EYE_HEIGHT, Player
-from mock_minecraft.quits import build_quits
-from mock_minecraft.rewards import build_rewards
-from mock_minecraft.worldgen import WorldBuilder
+from mock_minecraft.quits import AGENT_QUITS, SERVER_QUITS, build_quits
+from mock_minecraft.rewards import REWARDS, build_rewards
+from mock_minecraft.worldgen import FLAT_GROUND_INSTEAD, WorldBuilder
 
 log = logging.getLogger("mock_minecraft.simulation")
+
+
+#: ServerHandlers the mock acts on (the world generator aside). ServerQuitWhenAnyAgentFinishes
+#: holds by construction: each connection's world has one agent, whose quit ends the mission.
+SERVER_HANDLERS = {"FlatWorldGenerator", "DrawingDecorator", "ServerQuitWhenAnyAgentFinishes", *SERVER_QUITS}
+#: AgentHandlers the mock acts on.
+AGENT_HANDLERS = {"VideoProducer", *PRODUCERS, *COMMAND_HANDLERS, *AGENT_QUITS, *REWARDS}
+
+
+def not_simulated(spec: MissionSpec) -> list[str]:
+    """The handlers and draw objects of a mission that the mock accepts but does not simulate,
+    in document order, each once (``DrawEntity x3`` for repeats)."""
+    names: Counter[str] = Counter()
+    for h in spec.server_handlers:
+        if h.tag in FLAT_GROUND_INSTEAD:
+            names[f"{h.tag} (flat ground instead)"] += 1
+        elif h.tag not in SERVER_HANDLERS:
+            names[h.tag] += 1
+    for obj in spec.drawing:
+        if not WorldBuilder.draws(obj.tag):
+            names[obj.tag] += 1
+    for h in spec.agent.handlers:
+        if h.tag not in AGENT_HANDLERS:
+            names[h.tag] += 1
+    return [name if n == 1 else f"{name} x{n}" for name, n in names.items()]
 
 
 @dataclass(frozen=True)
@@ -39,6 +66,8 @@ class RunOptions:
     realtime: bool = False
     #: Microseconds a connection polls for the next request before it blocks (framing.py).
     spin_us: int = 200
+    #: Seconds a new connection has to send its hello before it is closed (0: wait for ever).
+    hello_timeout: float = 30.0
 
 
 class Mission:
@@ -56,6 +85,7 @@ class Mission:
         self.quits = build_quits(spec)
         self.rewards = build_rewards(agent)
         self.frames = BlackFrames(*agent.video)
+        self.not_simulated = not_simulated(spec)
         self.tick = 0
         self.world_time = spec.start_time or 0
         self.total_time = 0
@@ -63,10 +93,11 @@ class Mission:
         self.ended: str | None = None
         self._quit_request: str | None = None
         self._touching: list | None = None
-        self._history: deque[str] = deque(maxlen=options.lag + 1)
+        #: With ``lag``: the server-side producers' fragments of the last lag + 1 ticks.
+        self._history: deque[list[str]] = deque(maxlen=options.lag + 1)
         self._next_tick_at = 0.0
         if options.lag:
-            self._history.append(self._observe())
+            self._history.append(self._server_fragments())
 
     # -- setup ------------------------------------------------------------------------------------
     def _place_player(self) -> Player:
@@ -87,8 +118,8 @@ class Mission:
     def _fill_inventory(self) -> None:
         """AgentStart/Inventory: each object into its slot (or the first free one)."""
         for obj in self.spec.agent.inventory:
-            stack = Stack(obj.attrs.get("type", ""), obj.integer("quantity", 1),
-                          obj.attrs.get("colour"), obj.attrs.get("variant"))
+            stack = item_stack(obj.attrs.get("type", ""), obj.integer("quantity", 1),
+                               obj.attrs.get("colour"), obj.attrs.get("variant"))
             if "slot" in obj.attrs:
                 self.player.inventory.put(obj.integer("slot"), stack)
             else:
@@ -110,7 +141,7 @@ class Mission:
         if stack is None:
             return
         p = self.player
-        yaw, pitch = math.radians(p.yaw), math.radians(p.pitch)
+        yaw, pitch = math.radians(p.yaw), math.radians(p.server_pitch)      # the server drops it
         motion = (-math.sin(yaw) * math.cos(pitch) * 0.3, -math.sin(pitch) * 0.3 + 0.1,
                   math.cos(yaw) * math.cos(pitch) * 0.3)
         self.items.spawn(stack, p.x, p.y + EYE_HEIGHT - 0.3, p.z, self.tick, DROPPED_PICKUP_DELAY, motion)
@@ -152,7 +183,7 @@ class Mission:
         for producer in self.rewards:
             self.reward += producer.per_tick(self)
         if self.options.lag:
-            self._history.append(self._observe())
+            self._history.append(self._server_fragments())
         if self._quit_request is not None:
             self.end(self._quit_request)
             return
@@ -196,8 +227,29 @@ class Mission:
             producer.write(parts, self)
         return "{" + ",".join(parts) + "}" if parts else ""
 
+    def _server_fragments(self) -> list[str]:
+        """What each server-side producer (FullStats, Grid, FullInventory) writes now."""
+        fragments = []
+        for producer in self.producers:
+            if producer.server_side:
+                parts: list[str] = []
+                producer.write(parts, self)
+                fragments.append(",".join(parts))
+        return fragments
+
     def observation(self) -> str:
-        """The JSON the next reply carries: the current world's, or ``lag`` ticks older."""
-        if self.options.lag:
-            return self._history[0]
-        return self._observe()
+        """The JSON the next reply carries: the current world's; with ``lag``, the server-side
+        producers' keys are ``lag`` ticks old (the first tick's until then), as in Malmo, where
+        they come from the server a tick or more late, while NearbyEntities is the client's own."""
+        if not self.options.lag:
+            return self._observe()
+        lagged = iter(self._history[0])
+        parts: list[str] = []
+        for producer in self.producers:
+            if producer.server_side:
+                fragment = next(lagged)
+                if fragment:
+                    parts.append(fragment)
+            else:
+                producer.write(parts, self)
+        return "{" + ",".join(parts) + "}" if parts else ""

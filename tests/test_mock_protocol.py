@@ -2,14 +2,20 @@
 
 from __future__ import annotations
 
+import fcntl
+import os
+import signal
 import socket
 import struct
+import subprocess
+import sys
 import threading
+import time
 
 import pytest
 
-from mock_client import Client, framed, start_mock
-from mock_missions import MissionParts, mission_init, representative_mission
+from mock_client import ROOT, Client, MockProcess, framed, start_mock
+from mock_missions import FLOOR_Y, MissionParts, mission_init, representative_mission
 
 FRAME_BYTES = 32 * 24 * 3
 
@@ -30,6 +36,86 @@ def test_startup_line_and_shutdown_on_sigterm(mock):
     assert "SIGTERM received" in mock.log_text()
     with pytest.raises(OSError):
         socket.create_connection(("127.0.0.1", mock.port), timeout=2)
+
+
+def _blocked_writing_to_a_pipe(pid: int) -> bool:
+    with open(f"/proc/{pid}/wchan") as f:
+        return "pipe_write" in f.read()
+
+
+def test_sigterm_while_the_listening_line_is_being_written_still_stops_the_server():
+    # The mock's stderr is a pipe we filled ourselves, so its first log line ("listening on")
+    # blocks in write(); SIGTERM arrives right there, inside logging, which swallows exceptions.
+    read_end, write_end = os.pipe()
+    fcntl.fcntl(write_end, 1031, 4096)                   # F_SETPIPE_SZ: one page
+    os.set_blocking(write_end, False)
+    try:
+        while True:
+            os.write(write_end, b"#" * 512)
+    except BlockingIOError:
+        pass
+    os.set_blocking(write_end, True)
+    proc = subprocess.Popen([sys.executable, "-m", "mock_minecraft", "--port", "0"], cwd=ROOT,
+                            env=dict(os.environ, PYTHONUNBUFFERED="1"), stderr=write_end)
+    os.close(write_end)
+    output = bytearray()
+    try:
+        deadline = time.monotonic() + 30
+        while not _blocked_writing_to_a_pipe(proc.pid):
+            assert proc.poll() is None and time.monotonic() < deadline, "the mock never wrote its first line"
+            time.sleep(0.01)
+        proc.send_signal(signal.SIGTERM)
+        def drain() -> None:
+            while chunk := os.read(read_end, 65536):
+                output.extend(chunk)
+
+        reader = threading.Thread(target=drain)
+        reader.start()
+        assert proc.wait(10) == 0
+        reader.join(10)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        os.close(read_end)
+    text = output.decode(errors="replace")
+    assert "listening on" in text and "SIGTERM received: shutting down" in text
+    assert "Logging error" not in text
+
+
+def test_running_out_of_file_descriptors_does_not_stop_the_server():
+    process = MockProcess(fd_limit=40)
+    idle: list[socket.socket] = []
+    try:
+        idle = [socket.create_connection(("127.0.0.1", process.port), timeout=10) for _ in range(60)]
+        process.wait_for_log("accept failed: .*Too many open files")
+        for s in idle:
+            s.close()
+        process.wait_for_log("accepting connections again")
+        with Client(process.port) as c:
+            c.send("<Status/>")
+            assert c.recv() == b"{}"
+    finally:
+        for s in idle:
+            s.close()
+        assert process.stop() == 0
+
+
+@pytest.fixture()
+def impatient_mock():
+    yield from start_mock("--hello-timeout", "0.5")
+
+
+def test_a_connection_without_a_hello_is_closed_after_the_hello_timeout(impatient_mock):
+    with Client(impatient_mock.port, hello=b"") as silent, Client(impatient_mock.port, hello=b"") as slow:
+        slow.sock.sendall(framed("<MalmoEnv0.37.0/>")[:9])     # part of a hello, then nothing
+        assert silent.closed_by_server(timeout=20) and slow.closed_by_server(timeout=20)
+    impatient_mock.wait_for_log(r"connection 1 closed: no hello within 0\.5 s")
+    impatient_mock.wait_for_log(r"connection 2 closed: no hello within 0\.5 s")
+    with Client(impatient_mock.port) as c:
+        time.sleep(1.0)                    # after its hello a connection may be idle for as long as it likes
+        c.send("<Status/>")
+        assert c.recv() == b"{}"
 
 
 @pytest.mark.parametrize("hello", [b"<MalmoEnv0.36.0/>", b"<HelloThere/>", b"", b"<MalmoEnv0.37.0/>xx"])
@@ -61,12 +147,32 @@ def test_status_echo_exit_close(mock):
     mock.wait_for_log("<Exit> received")
 
 
-def test_init_replies_1_then_closes_as_malmo_does(mock):
-    with Client(mock.port) as c:
-        c.send("<Init>x:0:1</Init>")
+def test_init_replies_1_clears_the_tokens_and_keeps_serving(mock, xml):
+    with Client(mock.port) as head, Client(mock.port) as c:
+        head.start(xml, "reinit:0:1:2")                 # registers reinit:1:1 for role 1
+        c.send("<Init>reinit:0:1</Init>")
         assert c.recv_int() == 1
-        assert c.closed_by_server()
-    mock.wait_for_log("closed after <Init>")
+        c.send("<Status/>")                             # the connection stays open (0.37.0)
+        assert c.recv() == b"{}"
+        c.send("<Find>reinit:1:1</Find>")               # the token table was cleared: not found in 3 s
+        assert c.recv_int() == 0
+
+
+@pytest.mark.parametrize("size", [70_000, 100_000, 300_000])
+def test_a_message_split_right_after_a_large_one_is_read_whole(mock, size):
+    # The reader drops the consumed part of its buffer once that is over 64 KiB. Here the next
+    # message's header (and 2 bytes of it) arrive with a large message, the rest only after the
+    # large one was answered, i.e. while the server waits for it.
+    with Client(mock.port) as c:
+        echo = "<Echo>" + "x" * size + "</Echo>"
+        status = framed("<Status/>")
+        c.sock.sendall(framed(echo) + status[:6])
+        assert c.recv() == ("<Echo>" + echo + "</Echo>").encode()
+        c.sock.sendall(status[6:])
+        c.sock.settimeout(10)
+        assert c.recv() == b"{}"
+        c.send("<Echo>after</Echo>")
+        assert c.recv() == b"<Echo><Echo>after</Echo></Echo>"
 
 
 def test_find_returns_the_port_for_another_role_of_a_started_mission(mock, xml):
@@ -93,8 +199,12 @@ def test_file_world_generator_is_refused_cleanly(mock):
     mock.wait_for_log("mission refused .*FileWorldGenerator")
 
 
-def test_a_decorator_the_mock_does_not_simulate_is_named_in_the_log(mock):
-    maze = representative_mission().replace(
+def test_every_handler_and_draw_object_the_mock_does_not_simulate_is_named_in_one_warning(mock):
+    extra = ('<ObservationFromRay/><ObservationFromHotBar/><SimpleCraftCommands/>'
+             '<RewardForCollectingItem><Item type="diamond" reward="1"/></RewardForCollectingItem>'
+             '<AgentQuitFromCollectingItem><Item type="diamond"/></AgentQuitFromCollectingItem>')
+    entities = '<DrawEntity x="1" y="4" z="1" type="Pig"/><DrawEntity x="2" y="4" z="1" type="Cow"/>'
+    maze = representative_mission(MissionParts(extra_handlers=extra, extra_drawing=entities)).replace(
         "<DrawingDecorator>",
         '<MazeDecorator><SizeAndPosition length="5" width="5" scale="1" yOrigin="3" zOrigin="0" height="2"/>'
         '<GapProbability variance="0.4">0.5</GapProbability><Seed>1</Seed><MaterialSeed>1</MaterialSeed>'
@@ -103,7 +213,38 @@ def test_a_decorator_the_mock_does_not_simulate_is_named_in_the_log(mock):
         '<FloorBlock type="glowstone"/><GapBlock type="stone" height="2"/></MazeDecorator><DrawingDecorator>', 1)
     with Client(mock.port) as c:
         assert c.mission_init(mission_init(maze), "exp:0:1:1") == (1, b"")
-    mock.wait_for_log("MazeDecorator not simulated")
+        assert c.step("craft stick").sent == 1
+    line = mock.wait_for_log("not simulated by the mock")
+    assert "WARNING" in line and line.rstrip().endswith(
+        ": MazeDecorator, DrawEntity x2, ObservationFromRay, ObservationFromHotBar, SimpleCraftCommands, "
+        "RewardForCollectingItem, AgentQuitFromCollectingItem")
+    assert mock.log_text().count("not simulated") == 1
+
+
+def test_a_fully_simulated_mission_has_no_such_warning_and_default_ground_is_named(mock, xml):
+    default_ground = representative_mission().replace(
+        '<FlatWorldGenerator generatorString="3;7,2*3,2;1;village" forceReset="true"/>',
+        '<DefaultWorldGenerator seed="1"/>').replace('y="4" z="0.5"', 'y="64" z="0.5"')
+    with Client(mock.port) as c:
+        c.start(xml, "full:0:1:1")
+        c.start(mission_init(default_ground), "full:0:2:1")
+    mock.wait_for_log("connection 1: mission started: .*DefaultWorldGenerator")
+    line = mock.wait_for_log("not simulated by the mock")
+    assert line.rstrip().endswith(": DefaultWorldGenerator (flat ground instead)")
+    assert mock.log_text().count("not simulated") == 1
+
+
+def test_comments_inside_text_elements_do_not_cut_their_text(mock):
+    commented = (representative_mission(MissionParts(ms_per_tick=20))
+                 .replace("<MsPerTick>20</MsPerTick>", "<MsPerTick><!-- fast -->20</MsPerTick>")
+                 .replace("<Width>32</Width>", "<Width>3<!--x-->2</Width>")
+                 .replace("<StartTime>6000</StartTime>", "<StartTime><!-- dawn -->6<?pi x?>000</StartTime>")
+                 .replace("<Name>Agent</Name>", "<Name><!--n-->Agent</Name>"))
+    with Client(mock.port) as c:
+        assert c.mission_init(mission_init(commented), "comments:0:1:1") == (1, b"")
+        reply = c.step("")
+    assert len(reply.frame) == 32 * 24 * 3
+    assert (reply.obs["Name"], reply.obs["item_obs"][0]["name"], reply.obs["WorldTime"]) == ("Agent", "Agent", 6000)
 
 
 def test_schema_invalid_mission_is_refused(mock):
@@ -111,6 +252,35 @@ def test_schema_invalid_mission_is_refused(mock):
     with Client(mock.port) as c:
         assert c.mission_init(mission_init(broken), "exp:0:1:1") == (0, b"")
     mock.wait_for_log("mission refused .*schema")
+
+
+def test_valid_and_invalid_missions_from_many_connections_at_once_are_all_answered(mock):
+    # One schema object serves every connection: its error log must not be read while another
+    # connection's validation is under way.
+    blocks = [(x, FLOOR_Y + 3, z, "stone") for x in range(-30, 30) for z in range(-15, 15)]
+    good = representative_mission(MissionParts(blocks=blocks))
+    bad = good.replace("<Name>Agent</Name>", "")
+    documents = {1: mission_init(good), 0: mission_init(bad)}
+    answers: list[tuple[int, int]] = []
+    failures: list[BaseException] = []
+
+    def client(k: int) -> None:
+        try:
+            with Client(mock.port) as c:
+                for i in range(16):
+                    expected = (i + k) % 2
+                    answers.append((expected, c.mission_init(documents[expected], f"many{k}:0:{i + 1}:1")[0]))
+        except BaseException as exc:        # noqa: BLE001 - reported below
+            failures.append(exc)
+
+    threads = [threading.Thread(target=client, args=(k,)) for k in range(8)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(120)
+    assert not failures and len(answers) == 8 * 16
+    assert all(expected == got for expected, got in answers)
+    assert "internal error" not in mock.log_text()
 
 
 @pytest.mark.parametrize("document", [b"<MissionInit><oops", b"<MissionInit xmlns='urn:other'/>"])
@@ -209,6 +379,7 @@ def test_quit_before_the_first_step_leaves_the_first_frame_to_collect(mock, xml)
         first = c.step("")
         assert (len(first.frame), first.done, first.sent) == (FRAME_BYTES, 1, 0)
         assert first.obs["TotalTime"] == 0
+        assert list(first.obs)[20:22] == ["item_obs", "block_obs"]    # every producer, NearbyEntities too
         assert c.step("").frame == b""
 
 

@@ -4,14 +4,20 @@ generation, mission parsing and collision."""
 from __future__ import annotations
 
 import json
+import math
+import socket
+import threading
+import time
 
 import pytest
 
 from mock_minecraft.blocks import FULL_CUBE, BlockRegistry, UnknownBlock
-from mock_minecraft.inventory import Inventory, Stack
+from mock_minecraft.commands import java_float as java_float_value
+from mock_minecraft.inventory import Inventory, Stack, item_stack
 from mock_minecraft.jsonfmt import java_double, java_float, to_float32
 from mock_minecraft.mission import MissionRefused, NotAMission, parse_mission_init
 from mock_minecraft.physics import move
+from mock_minecraft.server import MockServer
 from mock_minecraft.simulation import Mission, RunOptions
 from mock_minecraft.world import VoxelWorld
 from mock_minecraft.worldgen import flat_layers
@@ -34,6 +40,25 @@ def test_doubles_print_as_java_does(value, text):
                                          (12345678.0, "1.2345678E7"), (-90.0, "-90.0")])
 def test_floats_print_as_java_does(value, text):
     assert java_float(to_float32(value)) == text
+
+
+@pytest.mark.parametrize("text, value", [("1", 1.0), (" 0.5f ", 0.5), ("-2e3D", -2000.0), ("0x1p3", 8.0), (".5", 0.5),
+                                         ("1e39", math.inf), ("-1e39", -math.inf), ("-Infinity", -math.inf),
+                                         ("0.1", 0.10000000149011612), ("1e-50", 0.0)])
+def test_command_numbers_are_read_as_java_floats(text, value):
+    assert java_float_value(text) == value
+
+
+@pytest.mark.parametrize("text", ["inf", "nan", "1_0", "Infinityf", "", "1 2", "0x10"])
+def test_command_numbers_java_would_not_read_are_refused(text):
+    with pytest.raises(ValueError):
+        java_float_value(text)
+
+
+def test_float32_rounding_overflows_to_infinity_as_java_does():
+    assert to_float32(1e39) == math.inf and to_float32(-1e39) == -math.inf
+    assert to_float32(3.4028235e38) == 3.4028234663852886e38
+    assert math.isnan(to_float32(math.nan)) and math.isnan(java_float_value("NaN"))
 
 
 def test_collision_shapes_come_from_minecraft_data(registry):
@@ -85,11 +110,33 @@ def test_inventory_stacks_then_uses_the_first_free_slot():
     assert inv.add(Stack("diamond", 1)) == 1
     assert inv.add(Stack("diamond", 70)) == 70
     assert [(s.name, s.count) for s in inv.slots[:2]] == [("diamond", 64), ("diamond", 7)]
-    assert inv.add(Stack("wool", 1, colour="RED")) == 1 and inv.slots[2].colour == "RED"
+    assert inv.add(item_stack("wool", 1, colour="RED")) == 1 and inv.slots[2].colour == "RED"
     fragment = inv.json_fragment(flat=True)
     assert fragment.startswith('"InventorySlot_0_size":64,"InventorySlot_0_item":"diamond"')
     assert '"InventorySlot_2_colour":"RED"' in fragment and '"InventorySlot_40_item":"air"' in fragment
     assert fragment.endswith('"inventoriesAvailable":[{"name":"inventory","size":41}],"currentItemIndex":0')
+
+
+@pytest.mark.parametrize("name, colour, variant, reported", [
+    ("wool", None, None, ("WHITE", None)), ("wool", "LIGHT_BLUE", None, ("LIGHT_BLUE", None)),
+    ("wool", None, "birch", ("WHITE", None)), ("dye", None, None, ("BLACK", None)), ("dye", "RED", None, ("RED", None)),
+    ("planks", None, None, (None, "oak")), ("planks", None, "dark_oak", (None, "dark_oak")),
+    ("planks", "RED", None, (None, "oak")), ("log2", None, None, (None, "acacia")), ("sapling", None, "birch", (None, "birch")),
+    ("stone", None, None, (None, "stone")), ("stone", None, "smooth_diorite", (None, "smooth_diorite")),
+    ("red_flower", None, "allium", (None, "allium")), ("wooden_slab", None, "birch", (None, "bottom")),
+    ("sand", None, None, (None, None)), ("dirt", None, None, (None, None)), ("diamond", "RED", "birch", (None, None)),
+])
+def test_colour_and_variant_come_from_the_items_metadata(name, colour, variant, reported):
+    stack = item_stack(name, 1, colour, variant)
+    assert (stack.colour, stack.variant) == reported
+
+
+def test_stacks_of_one_item_with_different_metadata_do_not_stack():
+    inv = Inventory()
+    inv.add(item_stack("wool", 3))
+    inv.add(item_stack("wool", 2, colour="RED"))
+    inv.add(item_stack("wool", 1, colour="WHITE"))
+    assert [(s.count, s.colour) for s in inv.slots[:2]] == [(4, "WHITE"), (2, "RED")] and inv.slots[2] is None
 
 
 def test_mission_parsing_reads_the_representative_mission():
@@ -99,6 +146,15 @@ def test_mission_parsing_reads_the_representative_mission():
     assert [h.tag for h in spec.drawing][:1] == ["DrawCuboid"]
     assert [h.tag for h in spec.agent.handlers][:3] == ["ObservationFromFullStats", "ObservationFromNearbyEntities",
                                                         "ObservationFromGrid"]
+
+
+def test_mission_text_is_all_of_an_elements_text_nodes():
+    xml = (representative_mission(MissionParts(ms_per_tick=20))
+           .replace("<MsPerTick>20</MsPerTick>", "<MsPerTick>\n <!-- fast --> 2<!-- -->0 \n</MsPerTick>")
+           .replace("<Height>24</Height>", "<Height><!--h-->24<!--h--></Height>")
+           .replace("<Summary>representative test mission</Summary>", "<Summary>a <!--b--> c</Summary>"))
+    spec = parse_mission_init(mission_init(xml), 0)
+    assert (spec.ms_per_tick, spec.agent.video, spec.summary) == (20, (32, 24, 3), "a  c")
 
 
 def test_mission_parsing_refuses_or_rejects():
@@ -118,18 +174,50 @@ def test_mission_parsing_refuses_or_rejects():
         parse_mission_init(mission_init(representative_mission(MissionParts())), 1)
 
 
+@pytest.mark.parametrize("value", ["NaN", "inf", "-Infinity"])
+def test_without_schemas_a_non_finite_attribute_is_refused(registry, monkeypatch, value):
+    monkeypatch.delenv("MALMO_XSD_PATH", raising=False)
+    xml = representative_mission(MissionParts(turn_speed=value))
+    with pytest.raises(MissionRefused, match="turnSpeedDegs"):
+        Mission(parse_mission_init(mission_init(xml), 0), registry, RunOptions())
+
+
 def test_nearby_entities_update_frequency_and_malmos_key_name_quirk(registry):
     ranges = ('<Range name="every" xrange="3" yrange="1" zrange="3"/>'
               '<Range name="slow" xrange="9" yrange="1" zrange="9" update_frequency="3"/>')
     xml = representative_mission().replace(
         '<Range name="item_obs" xrange="3" yrange="1" zrange="3"/>', ranges)
     mission = Mission(parse_mission_init(mission_init(xml), 0), registry, RunOptions())
-    keys = [[k for k in json.loads(mission.step("")) if k in ("every", "slow")] for _ in range(6)]
-    assert keys == [["every"], ["every"], ["every", "slow"], ["every"], ["every"], ["every", "slow"]]
+    # The tick-0 JSON is Malmo's first call: frequency 1 fires on it, frequency 3 on calls 3, 6, ...
+    observations = [mission.observation()] + [mission.step("") for _ in range(6)]
+    keys = [[k for k in json.loads(o) if k in ("every", "slow")] for o in observations]
+    assert keys == [["every"], ["every"], ["every", "slow"], ["every"], ["every"], ["every", "slow"], ["every"]]
 
     swapped = representative_mission().replace('<Range name="item_obs" xrange="3" yrange="1" zrange="3"/>',
                                                '<Range name="slow" xrange="9" yrange="1" zrange="9" update_frequency="2"/>'
                                                '<Range name="every" xrange="3" yrange="1" zrange="3"/>')
     mission = Mission(parse_mission_init(mission_init(swapped), 0), registry, RunOptions())
-    first = json.loads(mission.step(""))
+    first = json.loads(mission.observation())
     assert "slow" in first and "every" not in first      # the firing 'every' list is published as 'slow'
+    assert len(first["slow"]) == 1                       # ... with 'every''s 3-block contents: the agent only
+    second = json.loads(mission.step(""))
+    assert "slow" in second and "every" in second
+
+
+def test_accepted_connections_have_nagle_off():
+    server = MockServer("127.0.0.1", 0, RunOptions())
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        with socket.create_connection(("127.0.0.1", server.port), timeout=10):
+            deadline = time.monotonic() + 10
+            while not server._sessions:
+                assert time.monotonic() < deadline, "the connection was never accepted"
+                time.sleep(0.01)
+            (session,) = list(server._sessions)
+            assert session.sock.getsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY) != 0
+    finally:
+        server.request_stop()
+        thread.join(10)
+        server.stop()
+    assert not thread.is_alive()
