@@ -19,9 +19,6 @@ def build_parser() -> argparse.ArgumentParser:
         prog="python -m mock_minecraft",
         description="A MalmoEnv (Malmo 0.37) server that runs missions in a simulated, stepped world.")
     add_arguments(parser)
-    parser.add_argument("--hello-timeout", type=float, default=30.0, metavar="S",
-                        help="close a connection that has not sent its hello within S seconds "
-                             "(default 30; 0 = wait for ever)")
     return parser
 
 
@@ -39,6 +36,9 @@ def add_arguments(parser: argparse.ArgumentParser, log_level_default: str | None
     parser.add_argument("--spin-us", type=int, default=200, metavar="US",
                         help="poll this long for a client's next request before sleeping, which saves "
                              "the wake-up of an idle CPU (default 200; 0 = never poll)")
+    parser.add_argument("--hello-timeout", type=float, default=30.0, metavar="S",
+                        help="close a connection that has not sent its hello within S seconds "
+                             "(default 30; 0 = wait for ever)")
     parser.add_argument("--log-level", default=log_level_default if log_level_default else argparse.SUPPRESS,
                         choices=("DEBUG", "INFO", "WARNING", "ERROR"), help="logging threshold (default INFO)")
 

@@ -33,7 +33,9 @@ class MockServer:
 
     def serve_forever(self) -> None:
         """Accept until ``request_stop``; every connection gets its own daemon thread."""
-        log.log(max(logging.INFO, log.getEffectiveLevel()), "listening on %s:%d", self.host, self.port)
+        o = self.context.options
+        log.log(max(logging.INFO, log.getEffectiveLevel()), "listening on %s:%d (%d tick(s) per step, lag %d%s)",
+                self.host, self.port, o.ticks_per_step, o.lag, ", realtime" if o.realtime else "")
         failures = 0
         while not self._stopping:
             try:

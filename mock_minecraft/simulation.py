@@ -71,9 +71,11 @@ class RunOptions:
 
 
 class Mission:
-    def __init__(self, spec: MissionSpec, registry: BlockRegistry, options: RunOptions, seed: str = ""):
+    def __init__(self, spec: MissionSpec, registry: BlockRegistry, options: RunOptions, seed: str = "",
+                 clock: Callable[[], float] = time.monotonic, sleep: Callable[[float], None] = time.sleep):
         self.spec = spec
         self.options = options
+        self._clock, self._sleep = clock, sleep   # real time, for --realtime pacing only
         self.items = ItemStore(seed)
         self.world = WorldBuilder(registry).build(spec.generator, spec.drawing, self.items)
         agent = spec.agent
@@ -163,11 +165,11 @@ class Mission:
     def _pace(self) -> None:
         if not self.options.realtime:
             return
-        now = time.monotonic()
+        now = self._clock()
         self._next_tick_at = max(self._next_tick_at, now) + self.spec.ms_per_tick / 1000.0
         delay = self._next_tick_at - now
         if delay > 0:
-            time.sleep(delay)
+            self._sleep(delay)
 
     def _tick(self) -> None:
         self.tick += 1

@@ -14,11 +14,12 @@ from mock_client import ROOT, Client
 
 def test_clt_mock_passes_its_options_through():
     args = build_parser().parse_args(["--log-level", "WARNING", "mock", "--port", "0", "--lag", "2", "--realtime",
-                                      "--spin-us", "0"])
+                                      "--spin-us", "0", "--hello-timeout", "5"])
     argv = command_line(args)
     assert argv[1:3] == ["-m", "mock_minecraft"]
     assert argv[argv.index("--lag") + 1] == "2" and "--realtime" in argv
     assert argv[argv.index("--spin-us") + 1] == "0"
+    assert argv[argv.index("--hello-timeout") + 1] == "5.0"
     assert argv[argv.index("--log-level") + 1] == "WARNING"
 
 

@@ -221,3 +221,25 @@ def test_accepted_connections_have_nagle_off():
         thread.join(10)
         server.stop()
     assert not thread.is_alive()
+
+
+def test_realtime_paces_each_tick_at_ms_per_tick(registry):
+    now = [100.0]
+    slept: list[float] = []
+
+    def sleep(seconds: float) -> None:
+        slept.append(seconds)
+        now[0] += seconds
+
+    xml = representative_mission(MissionParts(ms_per_tick=20))
+    mission = Mission(parse_mission_init(mission_init(xml), 0), registry, RunOptions(ticks_per_step=5, realtime=True),
+                      clock=lambda: now[0], sleep=sleep)
+    mission.step("")
+    assert slept == pytest.approx([0.02] * 5)          # one MsPerTick per tick, from the clock it was given
+    now[0] += 1.0                                      # the client took a second to answer
+    mission.step("")
+    assert slept[5:] == pytest.approx([0.02] * 5)      # no catching up on time the world stood still
+    plain = Mission(parse_mission_init(mission_init(xml), 0), registry, RunOptions(ticks_per_step=5),
+                    clock=lambda: now[0], sleep=sleep)
+    plain.step("")
+    assert len(slept) == 10                            # without --realtime nothing sleeps

@@ -23,7 +23,8 @@ def command_line(args: argparse.Namespace) -> list[str]:
     """The ``python -m mock_minecraft`` command line for these options."""
     argv = [sys.executable, "-m", "mock_minecraft", "--port", str(args.port), "--host", args.host,
             "--ticks-per-step", str(args.ticks_per_step), "--lag", str(args.lag),
-            "--spin-us", str(args.spin_us), "--log-level", args.log_level]
+            "--spin-us", str(args.spin_us), "--hello-timeout", str(args.hello_timeout),
+            "--log-level", args.log_level]
     if args.realtime:
         argv.append("--realtime")
     return argv
