@@ -31,14 +31,16 @@ def main() -> None:
     base = load_config(args.config)
     world = load_world(base.clt_dir)
     placed = mission_xml.item_placements(world, "low", args.seed, base.mission.placement)
-    # at each of the six locations one item really placed there whose Malmo type stands for it
-    # alone and is drawn nowhere else (so it is seen only where it lies): every search can succeed
-    plan, seen = [], set()
-    for p in placed:
-        unique = len(world.items.names_of_type(p.malmo_type)) == 1 and p.malmo_type != "air"
-        if p.location not in seen and unique:
-            seen.add(p.location)
-            plan.append(PlanVisit(p.location, (p.name,)))
+    # at each of the six locations the item nearest its middle (which the search passes) among
+    # those whose Malmo type stands for them alone, so it is seen only where it lies
+    plan = []
+    for loc in world.town.locations("low"):
+        mx, mz = loc.middle
+        mine = [p for p in placed if p.location == loc.name and p.malmo_type != "air"
+                and len(world.items.names_of_type(p.malmo_type)) == 1]
+        if mine:
+            best = min(mine, key=lambda p: (p.x + 0.5 - mx) ** 2 + (p.z + 0.5 - mz) ** 2)
+            plan.append(PlanVisit(loc.name, (best.name,)))
     print(f"plan: {', '.join(f'{v.location}: {v.items[0]}' for v in plan)}")
     with mock_servers(1, lag_ticks=args.lag) as (address,):
         for motion in ("continuous", "teleport"):

@@ -285,5 +285,5 @@ def test_a_centroid_whose_members_cancel_out_breaks_nothing():
     params = ConstrualParams(clustering_thresholds=(2.0,), clustering_keeps_beliefs=False)
     with np.errstate(all="raise"):
         out = construe("clustering", b, Facts(), 0, k, params)
-    # a and b (distance 2) join into a zero sum; at threshold 2 every vector is within reach anyway
-    assert out.to_dict() == {"a": ("X",), "b": ("X",), "c": ("X",)}
+    # a and b (distance 2) join into a zero sum: a centroid with no direction, near nothing
+    assert out.to_dict() == {}

@@ -48,21 +48,23 @@ def cluster(groups: VectorGroups, members: np.ndarray, threshold: float,
     used = 0
     for pos, v in enumerate(members):
         if used:
-            # a centroid whose members cancel out (v and -v, possible at threshold 2) has no direction
-            scaled = np.divide(dots[:used, v], length[:used], out=np.full(used, -np.inf), where=length[:used] > 0)
+            scaled = dots[:used, v] / length[:used]
             j = int(scaled.argmax())         # the nearest centroid (first of equals)
             best = scaled[j]
             if best > bound * groups.norms[v] if strict_join else best >= bound * groups.norms[v]:
                 sq[j] += 2.0 * dots[j, v] + groups.gram[v, v]
-                length[j] = np.sqrt(sq[j])
                 dots[j] += groups.gram[v]
+                length[j] = np.sqrt(sq[j])
+                if length[j] <= 1e-12 * groups.norms[v]:
+                    # its members cancel out (v and -v, at threshold 2): a centroid with no
+                    # direction, within reach of nothing from now on
+                    dots[j], length[j] = -np.inf, 1.0
                 assignment[pos] = j
                 continue
         dots[used], sq[used], assignment[pos] = groups.gram[v], groups.gram[v, v], used
         length[used] = groups.norms[v]
         used += 1
-    scale = length[:used, None] * groups.norms[None, :]
-    similarity = np.divide(dots[:used], scale, out=np.full(dots[:used].shape, -1.0), where=scale > 0)
+    similarity = dots[:used] / (length[:used, None] * groups.norms[None, :])
     return LocationClusters(assignment, similarity)
 
 
