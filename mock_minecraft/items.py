@@ -21,7 +21,7 @@ from math import floor
 
 from mock_minecraft.inventory import Stack, max_stack
 from mock_minecraft.jsonfmt import java_double, java_float, json_string, to_float32
-from mock_minecraft.physics import move
+from mock_minecraft.physics import FeetPosition, move
 from mock_minecraft.world import VoxelWorld
 
 ITEM_HALF_WIDTH = 0.125
@@ -35,7 +35,7 @@ MERGE_REACH = 0.5
 CELL = 8
 
 
-class ItemEntity:
+class ItemEntity(FeetPosition):
     """One ``EntityItem``: a stack lying (or falling) in the world."""
     __slots__ = ("seq", "uuid", "stack", "box", "motion", "on_ground", "yaw", "pickable_at",
                  "despawn_at", "spawned_at", "cell", "_json", "removed", "merge_scheduled")
@@ -57,18 +57,6 @@ class ItemEntity:
         self.cell = (0, 0)
         self._json: str | None = None
         self.removed = False
-
-    @property
-    def x(self) -> float:
-        return (self.box[0] + self.box[3]) / 2.0
-
-    @property
-    def y(self) -> float:
-        return self.box[1]
-
-    @property
-    def z(self) -> float:
-        return (self.box[2] + self.box[5]) / 2.0
 
     @property
     def asleep(self) -> bool:

@@ -18,6 +18,25 @@ GRAVITY = 0.08
 VERTICAL_DRAG = 0.9800000190734863
 
 
+class FeetPosition:
+    """The position Minecraft reports for an entity box: x and z at its centre, y at its bottom."""
+
+    __slots__ = ()
+    box: list[float]
+
+    @property
+    def x(self) -> float:
+        return (self.box[0] + self.box[3]) / 2.0
+
+    @property
+    def y(self) -> float:
+        return self.box[1]
+
+    @property
+    def z(self) -> float:
+        return (self.box[2] + self.box[5]) / 2.0
+
+
 @dataclass(slots=True)
 class MoveResult:
     """What ``move`` did: the distances actually moved and which axes were stopped."""

@@ -15,7 +15,7 @@ from math import floor, sqrt
 
 from mock_minecraft.inventory import Inventory
 from mock_minecraft.jsonfmt import to_float32
-from mock_minecraft.physics import GRAVITY, VERTICAL_DRAG, move
+from mock_minecraft.physics import GRAVITY, VERTICAL_DRAG, FeetPosition, move
 from mock_minecraft.world import VoxelWorld
 
 HALF_WIDTH = 0.3
@@ -39,7 +39,7 @@ def offline_uuid(name: str) -> str:
     return str(uuid.UUID(bytes=bytes(digest)))
 
 
-class Player:
+class Player(FeetPosition):
     """Position, motion, inputs and stats of the one agent of a mission."""
 
     def __init__(self, name: str, x: float, y: float, z: float, yaw: float, pitch: float,
@@ -78,18 +78,6 @@ class Player:
         sends to [-90, 90], while a discrete ``look`` leaves the client's own pitch unclamped."""
         pitch = self.pitch
         return -90.0 if pitch < -90.0 else (90.0 if pitch > 90.0 else pitch)
-
-    @property
-    def x(self) -> float:
-        return (self.box[0] + self.box[3]) / 2.0
-
-    @property
-    def y(self) -> float:
-        return self.box[1]
-
-    @property
-    def z(self) -> float:
-        return (self.box[2] + self.box[5]) / 2.0
 
     def set_position(self, x: float, y: float, z: float) -> None:
         self.box[:] = [x - HALF_WIDTH, y, z - HALF_WIDTH, x + HALF_WIDTH, y + HEIGHT, z + HALF_WIDTH]
