@@ -38,7 +38,7 @@ class PlanRunResult:
     searches: tuple[SearchResult, ...]
     sightings: tuple[tuple[str, str], ...]         # every (item, location) seen in this run
     failed_searches: tuple[tuple[str, str], ...]   # (item, location) looked for and not seen
-    start: Point
+    start: Point                                   # where the agent stood at the mission's start
     end: Point                                     # where the search ended: the next run starts here
     end_reason: str                                # exited | time_up | quit
     ticks: int                                     # game ticks of the mission
@@ -81,6 +81,7 @@ def run_plan(client: MalmoEnvClient, world: World, nav: Navigator, *, map_name: 
     phase = "search"
     try:
         body.wait_for_position()
+        start = end = body.position
         order = order_route(plan, body.position, world, nav, route_mode)
         for name in order:
             result = search_location(nav, body, sightings, world.town.location(name), visits[name], search_ticks)
