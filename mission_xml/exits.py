@@ -6,7 +6,7 @@ from functools import lru_cache
 from typing import NamedTuple
 
 from harness.world import DataError
-from mission_xml.datafiles import load_data
+from harness.world.files import load_data
 
 EXITS_FILE = "exit_markers.yaml"
 

@@ -15,7 +15,7 @@ from types import MappingProxyType
 from typing import Any
 
 from harness.world import DataError
-from mission_xml.datafiles import load_data
+from harness.world.files import load_data
 from mission_xml.geometry import FLOOR_Y
 
 PALETTE_FILE = "town_palette.yaml"

@@ -12,7 +12,7 @@ from functools import lru_cache
 
 from harness.world import DataError, ItemTable
 from harness.world.malmo_types import rejected_types
-from mission_xml.datafiles import load_data
+from harness.world.files import load_data
 
 HAZARDS_FILE = "mission_hazards.yaml"
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 from harness.world import DataError, World
-from mission_xml.datafiles import load_data
+from harness.world.files import load_data
 from mission_xml.drawing import Cuboid
 
 TERRAIN_FILE = "authors_terrain.yaml"

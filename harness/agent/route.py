@@ -8,7 +8,7 @@
   (Held-Karp) for up to ``EXACT_LIMIT`` locations; above that, nearest-neighbour construction
   improved by 2-opt, a heuristic (plans rarely need more than a handful of locations).
 
-Pure: distances come in as a function.
+Pure apart from reading the route order data file once: distances come in as a function.
 """
 
 from __future__ import annotations
@@ -16,21 +16,19 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from functools import lru_cache
-from pathlib import Path
 
-import yaml
-
-from harness import PROJECT_ROOT
+from harness.world.files import load_data
 
 EXACT_LIMIT = 10
-ROUTE_FILE = PROJECT_ROOT / "data" / "route_order.yaml"
+ROUTE_FILE = "route_order.yaml"
 
 Point = tuple[float, float]
 
 
-@lru_cache(maxsize=2)
-def clockwise_order(path: Path = ROUTE_FILE) -> tuple[str, ...]:
-    return tuple(yaml.safe_load(path.read_text(encoding="utf-8"))["clockwise"])
+@lru_cache(maxsize=1)
+def clockwise_order() -> tuple[str, ...]:
+    data, _ = load_data(ROUTE_FILE, ("clockwise",))
+    return tuple(data["clockwise"])
 
 
 def listed_route(names: Sequence[str], entrances: dict[str, Point], here: Point,

@@ -15,10 +15,14 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+import yaml
+
 from harness import PROJECT_ROOT
 
 DATA_FILES = ("truth.xlsx", "map.xlsx", "maze.xlsx", "conceptnet.xlsx")
-KNOWN_DIGESTS = PROJECT_ROOT / "data" / "clt-planning.sha256"
+#: The project's own data files (palette, hazards, exits, item variants, route order...).
+PROJECT_DATA = PROJECT_ROOT / "data"
+KNOWN_DIGESTS = PROJECT_DATA / "clt-planning.sha256"
 
 
 class DataError(RuntimeError):
@@ -130,3 +134,21 @@ def header_rows(path: Path, required: tuple[str, ...], sheet: int = 0) -> list[d
     if missing:
         raise DataError(f"{path}: missing column(s) {', '.join(missing)} in the header row")
     return [dict(zip(header, row)) for row in rows[1:]]
+
+
+def load_data(name: str, required: tuple[str, ...] = ()) -> tuple[dict[str, Any], Path]:
+    """The mapping in the project's ``data/<name>`` (and its path), with ``required`` top-level
+    keys checked; every problem is a :class:`DataError` naming the file."""
+    path = PROJECT_DATA / name
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise DataError(f"{path}: missing (part of the project's data)") from None
+    except yaml.YAMLError as exc:
+        raise DataError(f"{path}: not valid YAML: {exc}") from None
+    if not isinstance(data, dict):
+        raise DataError(f"{path}: should hold a mapping of keys")
+    missing = [k for k in required if k not in data]
+    if missing:
+        raise DataError(f"{path}: missing key(s) {', '.join(missing)}")
+    return data, path

@@ -15,13 +15,10 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Literal
 
-import yaml
-
-from harness import PROJECT_ROOT
-from harness.world.files import DataError, data_file, header_rows
+from harness.world.files import DataError, data_file, header_rows, load_data
 
 METHODS = ("craft", "smelt", "brew", "drop", "spawn", "gather", "empty")
-VARIANTS_FILE = PROJECT_ROOT / "data" / "item_variants.yaml"
+VARIANTS_FILE = "item_variants.yaml"
 _COLUMNS = ("type", "id_item", "id_block", "name", "s0_loc", "s1_loc", "s2_loc", "method",
             "c0", "c1", "c2", "c3", "c4", "n0", "n1", "n2", "n3", "n4", "nC")
 
@@ -114,16 +111,16 @@ def _count(value: object, where: str) -> int:
         raise DataError(f"{where}: {value!r} is not a count") from None
 
 
-def load_variants(path: Path = VARIANTS_FILE) -> tuple[dict[str, str], dict[str, str]]:
+def load_variants() -> tuple[dict[str, str], dict[str, str], Path]:
     """The project's table of display-name colours and variants (``data/item_variants.yaml``)."""
-    data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
-    return dict(data.get("colour") or {}), dict(data.get("variant") or {})
+    data, path = load_data(VARIANTS_FILE, ("colour", "variant"))
+    return dict(data["colour"] or {}), dict(data["variant"] or {}), path
 
 
 def load_items(clt_dir: Path, verify: bool = True) -> ItemTable:
     """Read truth.xlsx from the authors' data directory."""
     path = data_file(Path(clt_dir), "truth.xlsx", verify)
-    colours, variants = load_variants()
+    colours, variants, variants_path = load_variants()
     items = []
     for i, row in enumerate(header_rows(path, _COLUMNS)):
         where = f"{path}: row {i + 2}"
@@ -152,5 +149,5 @@ def load_items(clt_dir: Path, verify: bool = True) -> ItemTable:
     names = {it.name for it in items}
     unknown = sorted(n for n in (*colours, *variants) if n not in names)
     if unknown:
-        raise DataError(f"{VARIANTS_FILE}: names not in truth.xlsx: {', '.join(unknown[:5])}")
+        raise DataError(f"{variants_path}: names not in truth.xlsx: {', '.join(unknown[:5])}")
     return ItemTable(items, source=str(path))
