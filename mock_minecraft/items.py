@@ -90,12 +90,7 @@ class ItemEntity(FeetPosition):
         m = self.motion
         m[1] -= ITEM_GRAVITY
         result = move(world, self.box, m[0], m[1], m[2])
-        if result.hit_x:
-            m[0] = 0.0
-        if result.hit_z:
-            m[2] = 0.0
-        if result.hit_y:
-            m[1] = 0.0
+        result.stop_clipped(m)
         self.on_ground = result.on_ground
         friction = 0.98
         if self.on_ground:

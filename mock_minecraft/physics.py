@@ -50,7 +50,18 @@ class MoveResult:
     #: The vertical clip that vanilla feeds to fall damage (the drop after a step, else dy).
     fall_dy: float
 
+    def stop_clipped(self, motion: list[float]) -> None:
+        """Zero the motion along every axis the move was stopped on (vanilla ``Entity.move``)."""
+        if self.hit_x:
+            motion[0] = 0.0
+        if self.hit_z:
+            motion[2] = 0.0
+        if self.hit_y:
+            motion[1] = 0.0
 
+
+# clip_y, clip_x and clip_z are vanilla's calculate{Y,X,Z}Offset, written out per axis on purpose:
+# they run for every nearby box on every tick, and an axis-generic version costs a fifth more.
 def clip_y(boxes: list[Box], box: list[float], dy: float) -> float:
     ex0, ey0, ez0, ex1, ey1, ez1 = box
     for x0, y0, z0, x1, y1, z1 in boxes:

@@ -141,12 +141,7 @@ class Player(FeetPosition):
         x0, z0 = self.x, self.z
         result = move(world, self.box, motion[0], motion[1], motion[2], STEP_HEIGHT,
                       self.on_ground, self.sneaking)
-        if result.hit_x:
-            motion[0] = 0.0
-        if result.hit_z:
-            motion[2] = 0.0
-        if result.hit_y:
-            motion[1] = 0.0
+        result.stop_clipped(motion)
         self.on_ground = result.on_ground
         self._fall(result.fall_dy)
         motion[1] = (motion[1] - GRAVITY) * VERTICAL_DRAG
