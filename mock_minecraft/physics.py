@@ -61,7 +61,7 @@ class MoveResult:
 
 
 # clip_y, clip_x and clip_z are vanilla's calculate{Y,X,Z}Offset, written out per axis on purpose:
-# they run for every nearby box on every tick, and an axis-generic version costs a fifth more.
+# they are the innermost loop of a tick (every nearby box, every move), kept free of indexing.
 def clip_y(boxes: list[Box], box: list[float], dy: float) -> float:
     ex0, ey0, ez0, ex1, ey1, ez1 = box
     for x0, y0, z0, x1, y1, z1 in boxes:

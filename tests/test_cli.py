@@ -62,3 +62,9 @@ def test_walk_against_no_malmo_is_one_clear_line(tmp_path, clt_dir):
     assert out.stderr.strip().startswith(
         f"clt: error: no Malmo at 127.0.0.1:{port} — start Minecraft with launchClient.sh -port {port} -env, "
         "or use --backend mock")
+
+
+def test_walk_refuses_a_bad_start_naming_the_flag():
+    out = clt("walk", "--config", "configs/demo.yaml", "--map", "low", "--to", "house", "--from", "1,north")
+    assert out.returncode == 2
+    assert out.stderr.strip() == "clt: error: --from: '1,north' should be X,Z (two numbers, e.g. 42.5,700)"

@@ -17,10 +17,10 @@ from collections.abc import Sequence
 import numpy as np
 
 from harness.world.blocks import collision_top
+from mission_xml.geometry import BLOCK_OBS_MAX, BLOCK_OBS_MIN
 
 STEP_HEIGHT = 0.6       # a player walks up this much without jumping
-GRID_MIN = (-3, -1, -3)
-GRID_MAX = (3, 1, 3)
+GRID_MIN, GRID_MAX = BLOCK_OBS_MIN, BLOCK_OBS_MAX   # the missions' block_obs grid
 
 Point = tuple[float, float]
 

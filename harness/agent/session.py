@@ -17,11 +17,12 @@ from harness.world import World
 
 def navigation_settings(cfg: Config) -> NavigationSettings:
     import mission_xml
+    from mission_xml.handlers import TURN_SPEED_DEGS
 
     return NavigationSettings(
         motion=cfg.agent.motion, waypoint_tolerance=cfg.agent.waypoint_tolerance,
         leg_ticks=search_ticks(cfg), ground_y=float(mission_xml.GROUND_Y),
-        gains=ControlGains(turn_speed_degs=480.0))
+        gains=ControlGains(turn_speed_degs=float(TURN_SPEED_DEGS)))
 
 
 def search_ticks(cfg: Config) -> int:

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import math
 import sys
 from pathlib import Path
 
+from harness.commands.arguments import point
 from harness.config import Config, ConfigError, check_tasks, load_config, with_overrides
 from harness.world import MAP_SETS
 
@@ -41,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
     seed = _integer(_required(args.seed, "--seed"), "--seed")
     plan = None if args.plan is None else _integer(args.plan, "--plan")
     task = _required(args.task, "--task")
-    agent_at = _point(args.at)
+    agent_at = None if args.at is None else point(args.at, "--at")
     world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
     check_tasks(dataclasses.replace(with_overrides(cfg, grid={"tasks": [task]}), source="--task"), list(world.items))
     try:
@@ -87,16 +87,3 @@ def _integer(text: str, flag: str) -> int:
         return int(text)
     except ValueError:
         raise ConfigError(f"{flag}: {text!r} is not an integer") from None
-
-
-def _point(text: str | None) -> tuple[float, float] | None:
-    if text is None:
-        return None
-    parts = text.split(",")
-    try:
-        x, z = (float(p) for p in parts)
-    except ValueError:
-        raise ConfigError(f"--at: {text!r} should be X,Z (two numbers, e.g. 42.5,700)") from None
-    if not (math.isfinite(x) and math.isfinite(z)):
-        raise ConfigError(f"--at: {text!r} should be two finite numbers")
-    return (x, z)

@@ -20,17 +20,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def parse_point(text: str, flag: str) -> tuple[float, float]:
-    try:
-        x, z = (float(v) for v in text.split(","))
-    except ValueError:
-        raise SystemExit(f"clt walk: error: {flag} {text!r} is not X,Z") from None
-    return (x, z)
-
-
 def run(args: argparse.Namespace) -> int:
     import mission_xml
     from harness.agent.body import Body, MissionOver
+    from harness.commands.arguments import point
     from harness.agent.session import client_for, mission_factory, navigator
     from harness.config import load_config, with_overrides
     from harness.malmo.backends import services
@@ -47,7 +40,7 @@ def run(args: argparse.Namespace) -> int:
     except KeyError as exc:
         raise SystemExit(f"clt walk: error: --to: {exc.args[0]}") from None
     nav = navigator(world, cfg)
-    start = parse_point(args.start, "--from") if args.start else mission_xml.agent_start(world, args.seed)
+    start = point(args.start, "--from") if args.start else mission_xml.agent_start(world, args.seed)
     start = nav.safe_point(*start)
     build = mission_factory(world, cfg, map_name=args.map, seed=args.seed, summary=f"clt walk to {location.name}")
 
