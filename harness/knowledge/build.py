@@ -23,8 +23,9 @@ from harness.knowledge.distances import ConceptVectors
 from harness.knowledge.uri import known_concept
 from harness.knowledge.vectors import (
     GLOVE_LABEL, MINI_H5_LABEL, VectorSourceError, WordVectors, combined_checksum, glove_files, load_glove,
-    load_mini_h5, load_numberbatch_text, needed_terms, sha256_file, text_label)
+    load_mini_h5, load_numberbatch_text, needed_terms, text_label)
 from harness.world import World
+from harness.world.files import sha256_of
 
 log = logging.getLogger(__name__)
 
@@ -50,7 +51,7 @@ def source_identity(cfg: KnowledgeConfig) -> tuple[str, str]:
     if cfg.vectors == "glove":
         return GLOVE_LABEL, combined_checksum(glove_files())
     path = _numberbatch_path(cfg)
-    return (MINI_H5_LABEL if path.suffix == ".h5" else text_label(path)), sha256_file(path)
+    return (MINI_H5_LABEL if path.suffix == ".h5" else text_label(path)), sha256_of(path)
 
 
 def _numberbatch_path(cfg: KnowledgeConfig) -> Path:

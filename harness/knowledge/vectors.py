@@ -113,23 +113,8 @@ def needed_terms(uris: Iterable[str], key_style: KeyStyle) -> set[str]:
 
 # --------------------------------------------------------------------------- checksums
 
-def sha256_file(path: Path) -> str:
-    """SHA-256 of a file, hashed once per process while its size and mtime stay the same."""
-    return _sha256_file(Path(path).resolve(), *_stamp(path))
-
-
-def _stamp(path: Path) -> tuple[int, int]:
-    st = Path(path).stat()
-    return st.st_size, st.st_mtime_ns
-
-
-@lru_cache(maxsize=16)
-def _sha256_file(path: Path, _size: int, _mtime: int) -> str:
-    return sha256_of(path)
-
-
 def combined_checksum(paths: Iterable[Path]) -> str:
-    return hashlib.sha256("\n".join(sha256_file(p) for p in paths).encode()).hexdigest()
+    return hashlib.sha256("\n".join(sha256_of(p) for p in paths).encode()).hexdigest()
 
 
 # --------------------------------------------------------------------------- Numberbatch text
@@ -178,7 +163,7 @@ def load_numberbatch_text(path: Path, wanted: Collection[str] | None = None,
         raise VectorSourceError(f"{path}: not a readable word2vec text file ({exc})") from None
     log.info("%s: %d terms of %d read (%d dimensions)", path, len(rows), count, dim)
     matrix = np.vstack(rows) if rows else np.zeros((0, dim), dtype=np.float32)
-    return WordVectors(label or text_label(path), sha256_file(path), "numberbatch", keys, matrix,
+    return WordVectors(label or text_label(path), sha256_of(path), "numberbatch", keys, matrix,
                        frozenset(vocabulary))
 
 
@@ -217,7 +202,7 @@ def load_mini_h5(path: Path, wanted: Collection[str] | None = None) -> WordVecto
         frame = pd.read_hdf(path, "mat")
     except (OSError, KeyError, ValueError) as exc:
         raise VectorSourceError(f"{path}: not a Numberbatch HDF5 frame with key 'mat' ({exc})") from None
-    return frame_vectors(frame, MINI_H5_LABEL, sha256_file(path), wanted)
+    return frame_vectors(frame, MINI_H5_LABEL, sha256_of(path), wanted)
 
 
 def frame_vectors(frame, label: str, checksum: str, wanted: Collection[str] | None = None) -> WordVectors:

@@ -44,6 +44,14 @@ def parse_sums(path: Path) -> dict[str, str]:
 
 
 def sha256_of(path: Path) -> str:
+    """SHA-256 of a file, hashed once per process while its size and mtime stay the same."""
+    path = Path(path).resolve()
+    st = path.stat()
+    return _sha256(path, st.st_size, st.st_mtime_ns)
+
+
+@lru_cache(maxsize=64)
+def _sha256(path: Path, _size: int, _mtime: int) -> str:
     digest = hashlib.sha256()
     with path.open("rb") as fh:
         for chunk in iter(lambda: fh.read(1 << 20), b""):
