@@ -215,12 +215,25 @@ def test_stalls_are_recovered(world, mock, obstacle, expect_recovery):
 
 
 def test_legs_keep_away_from_the_exit_markers(world, mock):
-    # from the north-west corner to the hospital: the west street passes the exits at (0, 620) and (0, 710)
+    # along the north street to the landfill: the plain shortest path runs through the exit at
+    # (50, 595), which would end the mission; the agent's leg goes round it and the mission runs on
+    start, target = (20.0, 592.0), world.town.location("landfill").entrance
+    exits = [(m.x, m.z, m.tolerance) for m in mission_xml.exit_markers()]
+
+    def closest(points):
+        return min(np.hypot(x - ex, z - ez) - tol for x, z in points for ex, ez, tol in exits)
+
+    assert closest(world.paths.path(start, target)) < 0               # the plain path would quit
     cfg = config("continuous")
-    leg, body = walk(world, mock, cfg, world.town.location("hospital").entrance, start=(2.0, 592.0))
-    assert leg.outcome == "reached" and not body.done       # the mission is still running
-    for ex, _y, ez, tol in mission_xml.exit_markers():
-        assert np.hypot(body.position[0] - ex, body.position[1] - ez) > tol
+    trace = []
+    nav = navigator(world, cfg)
+    build = mission_factory(world, cfg, map_name="high", seed=SEED)
+    with client_for(mock, cfg) as client:
+        body = Body(client, client.start_mission(build(nav.safe_point(*start))), trace.append)
+        body.wait_for_position()
+        leg = nav.walk_to(body, target)
+    assert leg.outcome == "reached" and not body.done                  # the mission is still running
+    assert closest([(o.x, o.z) for o in trace if o.has_position]) > 0   # never within an exit's reach
 
 
 def test_search_time_limit_ends_the_search(world, mock):
