@@ -15,6 +15,7 @@ import pytest
 import mission_xml
 from harness.agent.body import Body
 from harness.agent.plan_run import PlanVisit, run_plan
+from harness.agent.route import listed_route
 from harness.agent.session import client_for, mission_factory, navigator, search_ticks
 from harness.config import config_from_mapping
 from harness.malmo.backends import MockServer, mock_servers
@@ -265,6 +266,8 @@ def test_shortest_route_is_recorded_and_shortest(world, mock):
     import itertools
     best = min(itertools.permutations(names), key=length)
     assert length(result.route) == pytest.approx(length(best))
+    listed = listed_route(names, ent, start)
+    assert length(listed) > length(best) + 1       # so the listed order would not pass for it
 
 
 def test_client_runs_missions_back_to_back_on_one_connection(world, mock):
