@@ -195,6 +195,11 @@ class ExperimentConfig:
     """Where results go and how many trials run at once."""
     out: Path = _spec(PROJECT_ROOT / "results", doc="results directory (SQLite store, report)")
     workers: int = _spec(1, ge=1)
+    record: Literal["none", "trials", "failures"] | None = _spec(
+        None, doc="records of each trial's game traffic (records/<key>.jsonl.gz, for clt show and clt replay): "
+                  "none; trials: every trial; failures: every trial while it runs, kept only if it failed; "
+                  "null (default): trials on the malmo backend, none on the mock")
+    record_frames: bool = _spec(False, doc="records hold the video frames too (base64; large)")
 
 
 @dataclass(frozen=True)

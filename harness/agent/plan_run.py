@@ -4,10 +4,13 @@ As the authors did, every plan run is its own mission, with the agent placed whe
 run's search ended. The locations are visited in the configured route order; the run fails at the
 first location where an item is not found. Afterwards the agent walks to the nearest exit marker,
 which ends the mission (``AgentQuitFromReachingPosition``). Everything seen on the way counts.
+When the client has a recorder, the run is annotated in the record: a ``plan_run_start`` note (the
+plan, the start, route mode, motion) and a ``plan_run_end`` note (the whole result).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import time
 from collections.abc import Callable, Sequence
@@ -71,6 +74,9 @@ def run_plan(client: MalmoEnvClient, world: World, nav: Navigator, *, map_name: 
     t0 = time.perf_counter()
     wait0 = client.wait_seconds
     start = nav.safe_point(*start)
+    if client.recorder is not None:
+        client.recorder.note("plan_run_start", map=map_name, visits=list(plan), start=start,
+                             route_mode=route_mode, motion=nav.settings.motion)
     sightings = SightingLog(world.items, world.town, map_name)
     body = Body(client, client.start_mission(mission_for(start)), sightings)
     visits = {v.location: v.items for v in plan}
@@ -104,9 +110,12 @@ def run_plan(client: MalmoEnvClient, world: World, nav: Navigator, *, map_name: 
             client.quit_mission()
     complete = len(searches) == len(order) and all(s.success for s in searches)
     failed = tuple((item, s.location) for s in searches for item in s.not_found)
-    return PlanRunResult(
+    result = PlanRunResult(
         success=complete, route=tuple(order), searches=tuple(searches), sightings=sightings.pairs(),
         failed_searches=failed, start=start, end=end, end_reason=end_reason, ticks=body.stats.ticks,
         distance_cm=body.stats.distance_cm, path_blocks=round(body.stats.path_blocks, 3),
         steps=body.stats.steps, wall_s=time.perf_counter() - t0, server_s=client.wait_seconds - wait0,
         motion=nav.settings.motion, route_mode=route_mode)
+    if client.recorder is not None:
+        client.recorder.note("plan_run_end", **dataclasses.asdict(result))
+    return result

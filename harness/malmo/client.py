@@ -9,6 +9,8 @@
 - ``step`` sends commands (one message, ``\\n``-separated) and returns the observation JSON that
   came back, re-sending while the server says the command was not accepted (``sent`` 0), as
   Malmo's client does.
+- ``recorder``: when set (a :class:`harness.malmo.record.Recorder`), every mission start, step
+  and mission end is written to it; when None (the default) nothing is recorded.
 """
 
 from __future__ import annotations
@@ -18,12 +20,16 @@ import time
 import uuid
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from lxml import etree
 from tenacity import RetryError, Retrying, retry_if_exception_type, stop_after_delay, wait_exponential
 
 from harness.malmo.observation import Observation, parse_observation
-from harness.malmo.protocol import MALMO_VERSION, Connection, ProtocolError
+from harness.malmo.protocol import MALMO_VERSION, Connection, ProtocolError, StepReply
+
+if TYPE_CHECKING:
+    from harness.malmo.record import Recorder
 
 log = logging.getLogger(__name__)
 NS = "http://ProjectMalmo.microsoft.com"
@@ -65,7 +71,7 @@ def mission_init_document(mission_xml: str, experiment_uid: str, role: int = 0) 
     return etree.tostring(root)
 
 
-def _producer_names(mission_xml: str) -> tuple[tuple[str, ...], tuple[str, ...]]:
+def producer_names(mission_xml: str) -> tuple[tuple[str, ...], tuple[str, ...]]:
     """(grid names, NearbyEntities range names) of a mission, to parse its observations by name."""
     start = mission_xml.find("<Mission")
     tree = etree.fromstring(mission_xml[start:].encode("utf-8"))
@@ -89,6 +95,7 @@ class MalmoEnvClient:
         self._conn: Connection | None = None
         self._last = Observation()
         self._names: tuple[tuple[str, ...], tuple[str, ...]] = ((), ())
+        self.recorder: Recorder | None = None
 
     @property
     def address(self) -> str:
@@ -123,7 +130,7 @@ class MalmoEnvClient:
         self.resets += 1
         token = f"{self.experiment_uid}:0:{self.resets}"
         document = mission_init_document(mission_xml, self.experiment_uid)
-        self._names = _producer_names(mission_xml)
+        self._names = producer_names(mission_xml)
         deadline = time.monotonic() + self.start_timeout
         while True:
             started, _turn_key = conn.mission_init(document, f"{token}:1")
@@ -142,7 +149,11 @@ class MalmoEnvClient:
                 raise MissionError(f"{self.address}: no first frame within {self.start_timeout:g} s")
             time.sleep(0.1)
         self._last = Observation()
-        result = self.step(())
+        result, reply = self._exchange(())
+        if self.recorder is not None:
+            self.recorder.mission(mission_xml, f"{token}:1", self.address, result.observation.raw, reply.frame)
+            if reply.done:
+                self.recorder.mission_end("done")
         log.debug("mission %d started on %s", self.resets, self.address)
         return result.observation
 
@@ -150,6 +161,15 @@ class MalmoEnvClient:
         """Send commands for this step and return the observation that came back."""
         if self.done:
             return StepResult(self._last, False, True, 0.0)
+        result, reply = self._exchange(commands)
+        if self.recorder is not None:
+            self.recorder.step(commands, result.observation.raw if result.fresh else None, reply.reward,
+                               reply.done, reply.sent, reply.frame)
+            if reply.done:
+                self.recorder.mission_end("done")
+        return result
+
+    def _exchange(self, commands: Sequence[str]) -> tuple[StepResult, StepReply]:
         conn = self._connection()
         text = "\n".join(commands)
         deadline = time.monotonic() + self.read_timeout
@@ -168,7 +188,7 @@ class MalmoEnvClient:
         if fresh:
             grids, ranges = self._names
             self._last = parse_observation(reply.info, grids, ranges)
-        return StepResult(self._last, fresh, reply.done, reply.reward)
+        return StepResult(self._last, fresh, reply.done, reply.reward), reply
 
     def quit_mission(self, timeout: float = 30.0) -> None:
         """End the running mission (Malmo's ``<Quit/>`` until it reports done)."""
@@ -183,6 +203,8 @@ class MalmoEnvClient:
             if self._conn.step("", option=2).done:
                 break
         self.done = True
+        if self.recorder is not None:
+            self.recorder.mission_end("quit")
 
     def close(self) -> None:
         """Quit any running mission, release the token and close the connection."""

@@ -4,29 +4,51 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from harness.world import World
 
 Point = tuple[float, float]
 
 
-def plot_path(world: World, path: Sequence[Point], waypoints: Sequence[Point], out: Path, *,
-              title: str = "", map_name: str = "high") -> None:
+def town_axes(world: World, map_name: str, title: str = "", highlight: dict[str, str] | None = None) -> tuple[Any, Any]:
+    """A figure with the maze and every location's rectangle (those on ``map_name`` in blue,
+    ``highlight``'s in its colour, drawn thicker); returns (figure, axes)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.patches import Rectangle
 
+    highlight = highlight or {}
     e = world.town.extent
     fig, ax = plt.subplots(figsize=(9, 8))
     ax.imshow(world.maze.blocked, cmap="Greys", extent=(e.xmin, e.xmax, e.zmax, e.zmin), alpha=0.6)
     on_map = {loc.name for loc in world.town.locations(map_name)}
     for loc in world.town.all_locations:
         r = loc.rect
-        colour = "tab:blue" if loc.name in on_map else "tab:gray"
-        ax.add_patch(Rectangle((r.xmin, r.zmin), r.xmax - r.xmin, r.zmax - r.zmin, fill=False, color=colour))
+        colour = highlight.get(loc.name, "tab:blue" if loc.name in on_map else "tab:gray")
+        ax.add_patch(Rectangle((r.xmin, r.zmin), r.xmax - r.xmin, r.zmax - r.zmin, fill=False, color=colour,
+                               lw=2.0 if loc.name in highlight else 1.0))
         ax.text(r.xmin, r.zmin - 1, loc.name, fontsize=7, color=colour)
+    ax.set_xlabel("x (east)")
+    ax.set_ylabel("z (south)")
+    ax.set_title(title)
+    return fig, ax
+
+
+def save(fig: Any, ax: Any, out: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    ax.legend(loc="lower right", fontsize=7)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+
+
+def plot_path(world: World, path: Sequence[Point], waypoints: Sequence[Point], out: Path, *,
+              title: str = "", map_name: str = "high") -> None:
+    fig, ax = town_axes(world, map_name, title)
     if waypoints:
         wx, wz = zip(*waypoints)
         ax.plot(wx, wz, "o--", color="tab:orange", ms=3, lw=0.8, label="A* waypoints")
@@ -35,10 +57,4 @@ def plot_path(world: World, path: Sequence[Point], waypoints: Sequence[Point], o
         ax.plot(px, pz, "-", color="tab:red", lw=1.2, label="observed path")
         ax.plot(px[0], pz[0], "g^", ms=8, label="start")
         ax.plot(px[-1], pz[-1], "rs", ms=6, label="end")
-    ax.set_xlabel("x (east)")
-    ax.set_ylabel("z (south)")
-    ax.set_title(title)
-    ax.legend(loc="lower right", fontsize=7)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=110, bbox_inches="tight")
-    plt.close(fig)
+    save(fig, ax, out)

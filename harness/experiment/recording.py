@@ -1,0 +1,64 @@
+"""Which trials are recorded, where their records go, and what happens to a record at the end.
+
+A trial's record is written while it runs under a temporary name (``<key>.jsonl.gz.part`` in the
+results directory's ``records/``), so a crash leaves a partial record that says what it is. At the
+end :func:`finish_record` closes it and renames it to ``<key>.jsonl.gz``, or, under ``failures``,
+deletes it when the trial succeeded. Re-running a trial (a resumed sweep) rewrites its record whole.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+from typing import Any
+from urllib.parse import quote_plus
+
+from harness.config import Config
+from harness.malmo.record import Recorder
+
+log = logging.getLogger(__name__)
+RECORDS_DIR = "records"
+SUFFIX = ".jsonl.gz"
+PART = ".part"
+
+
+def record_mode(cfg: Config) -> str:
+    """``experiment.record``, resolved: unset means ``trials`` on the malmo backend, ``none`` on the mock."""
+    if cfg.experiment.record is not None:
+        return cfg.experiment.record
+    return "trials" if cfg.backend.kind == "malmo" else "none"
+
+
+def record_path(out_dir: Path, key: str) -> Path:
+    """Where the finished record of trial ``key`` lives (the key quoted into a file name, reversibly)."""
+    return Path(out_dir) / RECORDS_DIR / f"{quote_plus(key, safe='-_.=,@:')}{SUFFIX}"
+
+
+def open_trial_record(cfg: Config, out_dir: Path, key: str, **meta: Any) -> Recorder | None:
+    """A recorder for one trial, or None when ``record_mode(cfg)`` is ``none``. ``meta`` (task, map,
+    construal, seed...) goes into the header beside the config's name and backend."""
+    if record_mode(cfg) == "none":
+        return None
+    final = record_path(out_dir, key)
+    b = cfg.backend
+    header = {"config": cfg.name, "source": cfg.source,
+              "backend": {"kind": b.kind, "ticks_per_step": b.ticks_per_step, "lag_ticks": b.lag_ticks}, **meta}
+    return Recorder(final.with_name(final.name + PART), trial=key, frames=cfg.experiment.record_frames, meta=header)
+
+
+def finish_record(rec: Recorder | None, success: bool, mode: str, **summary: Any) -> Path | None:
+    """Close a trial's record (its ``end`` event holds ``success`` and ``summary``) and keep it under
+    its final name, or delete it under ``failures`` when the trial succeeded. Returns the kept path."""
+    if rec is None:
+        return None
+    rec.close(success=success, **summary)
+    part = rec.path
+    final = part.with_name(part.name[:-len(PART)]) if part.name.endswith(PART) else part
+    if mode == "failures" and success:
+        part.unlink(missing_ok=True)
+        final.unlink(missing_ok=True)    # an older run's record of the same trial
+        log.debug("trial succeeded: record %s deleted", part)
+        return None
+    if final != part:
+        part.replace(final)
+    return final
