@@ -16,9 +16,24 @@ import mission_xml
 from harness import PROJECT_ROOT
 from harness.agent.plan_run import PlanVisit, run_plan
 from harness.agent.session import client_for, mission_factory, navigator, search_ticks
-from harness.config import load_config, with_overrides
+from harness.config import Config, load_config, with_overrides
 from harness.malmo.backends import mock_servers
-from harness.world import load_world
+from harness.world import World, load_world
+
+
+def benchmark_plan(world: World, cfg: Config, seed: int) -> list[PlanVisit]:
+    """At each of the six locations of the low map the item nearest its middle (which the search
+    passes) among those whose Malmo type stands for them alone, so it is seen only where it lies."""
+    placed = mission_xml.item_placements(world, "low", seed, cfg.mission.placement)
+    plan = []
+    for loc in world.town.locations("low"):
+        mx, mz = loc.middle
+        mine = [p for p in placed if p.location == loc.name and p.malmo_type != "air"
+                and len(world.items.names_of_type(p.malmo_type)) == 1]
+        if mine:
+            best = min(mine, key=lambda p: (p.x + 0.5 - mx) ** 2 + (p.z + 0.5 - mz) ** 2)
+            plan.append(PlanVisit(loc.name, (best.name,)))
+    return plan
 
 
 def main() -> None:
@@ -30,17 +45,7 @@ def main() -> None:
 
     base = load_config(args.config)
     world = load_world(base.clt_dir)
-    placed = mission_xml.item_placements(world, "low", args.seed, base.mission.placement)
-    # at each of the six locations the item nearest its middle (which the search passes) among
-    # those whose Malmo type stands for them alone, so it is seen only where it lies
-    plan = []
-    for loc in world.town.locations("low"):
-        mx, mz = loc.middle
-        mine = [p for p in placed if p.location == loc.name and p.malmo_type != "air"
-                and len(world.items.names_of_type(p.malmo_type)) == 1]
-        if mine:
-            best = min(mine, key=lambda p: (p.x + 0.5 - mx) ** 2 + (p.z + 0.5 - mz) ** 2)
-            plan.append(PlanVisit(loc.name, (best.name,)))
+    plan = benchmark_plan(world, base, args.seed)
     print(f"plan: {', '.join(f'{v.location}: {v.items[0]}' for v in plan)}")
     with mock_servers(1, lag_ticks=args.lag) as (address,):
         for motion in ("continuous", "teleport"):

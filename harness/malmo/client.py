@@ -151,7 +151,7 @@ class MalmoEnvClient:
         self._last = Observation()
         result, reply = self._exchange(())
         if self.recorder is not None:
-            self.recorder.mission(mission_xml, f"{token}:1", self.address, result.observation.raw, reply.frame)
+            self.recorder.mission(mission_xml, f"{token}:1", self.address, reply.info, reply.frame)
             if reply.done:
                 self.recorder.mission_end("done")
         log.debug("mission %d started on %s", self.resets, self.address)
@@ -163,8 +163,7 @@ class MalmoEnvClient:
             return StepResult(self._last, False, True, 0.0)
         result, reply = self._exchange(commands)
         if self.recorder is not None:
-            self.recorder.step(commands, result.observation.raw if result.fresh else None, reply.reward,
-                               reply.done, reply.sent, reply.frame)
+            self.recorder.step(commands, reply.info, reply.reward, reply.done, reply.sent, reply.frame)
             if reply.done:
                 self.recorder.mission_end("done")
         return result

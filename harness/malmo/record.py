@@ -31,6 +31,7 @@ import dataclasses
 import gzip
 import io
 import json
+import logging
 import time
 import zlib
 from collections.abc import Iterator, Sequence
@@ -42,6 +43,7 @@ from typing import Any
 from harness import __version__
 from harness.world.files import DataError
 
+log = logging.getLogger(__name__)
 FORMAT = "clt-record"
 VERSION = 1
 FLUSH_SECONDS = 1.0
@@ -60,6 +62,10 @@ class RecordIncomplete(RecordError):
     def __init__(self, message: str, complete_lines: int):
         super().__init__(message)
         self.complete_lines = complete_lines
+
+
+def _dumps(event: dict[str, Any]) -> str:
+    return json.dumps(event, separators=(",", ":"), ensure_ascii=False, default=_jsonable)
 
 
 def _jsonable(value: Any) -> Any:
@@ -83,6 +89,7 @@ class Recorder:
         self.steps = 0            # in the current mission
         self.lines = 0
         self.closed = False
+        self._warned = False
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._gzip = gzip.GzipFile(self.path, "wb", compresslevel=6, mtime=0)
         self._out = io.BufferedWriter(self._gzip, buffer_size=1 << 16)
@@ -92,18 +99,21 @@ class Recorder:
                      "frames": frames, "meta": meta or {}}, flush=True)
 
     # -- what the client calls -----------------------------------------------------------------
-    def mission(self, xml: str, token: str, address: str, first: dict[str, Any], frame: bytes = b"") -> None:
+    # The observation JSON goes in as the text the game sent (with any line breaks, which valid
+    # JSON has only as whitespace, made spaces): serialising it again would cost more than all the rest.
+    def mission(self, xml: str, token: str, address: str, first: str, frame: bytes = b"") -> None:
         self.missions += 1
         self.steps = 0
-        event = {"event": "mission", "n": self.missions, "address": address, "token": token, "xml": xml,
-                 "first": first}
-        self._write(self._with_frame(event, frame), flush=True)
+        head = {"event": "mission", "n": self.missions, "address": address, "token": token, "xml": xml}
+        self._write_line(self._spliced(head, "first", first, self._frame({}, frame)), flush=True)
 
-    def step(self, commands: Sequence[str], obs: dict[str, Any] | None, reward: float, done: bool, sent: bool,
+    def step(self, commands: Sequence[str], info: str, reward: float, done: bool, sent: bool,
              frame: bytes = b"") -> None:
+        """One step: the commands and the observation JSON text that came back ("" when none)."""
         self.steps += 1
-        event = {"event": "step", "cmd": list(commands), "obs": obs, "reward": reward, "done": done, "sent": sent}
-        self._write(self._with_frame(event, frame), flush=time.monotonic() - self._flushed_at >= FLUSH_SECONDS)
+        tail = self._frame({"reward": reward, "done": done, "sent": sent}, frame)
+        self._write_line(self._spliced({"event": "step", "cmd": list(commands)}, "obs", info, tail),
+                         flush=time.monotonic() - self._flushed_at >= FLUSH_SECONDS)
 
     def mission_end(self, reason: str) -> None:
         self._write({"event": "mission_end", "n": self.missions, "reason": reason, "steps": self.steps}, flush=True)
@@ -130,15 +140,27 @@ class Recorder:
         self.close()
 
     # -- writing -------------------------------------------------------------------------------
-    def _with_frame(self, event: dict[str, Any], frame: bytes) -> dict[str, Any]:
+    def _frame(self, event: dict[str, Any], frame: bytes) -> dict[str, Any]:
         if self.frames and frame:
             event["frame"] = base64.b64encode(frame).decode("ascii")
         return event
 
+    @staticmethod
+    def _spliced(head: dict[str, Any], key: str, json_text: str, tail: dict[str, Any]) -> str:
+        """``head`` + ``key: <json_text>`` + ``tail`` as one JSON object line, ``json_text`` as it is."""
+        value = json_text.replace("\r", " ").replace("\n", " ") if json_text else "null"
+        rest = "," + _dumps(tail)[1:] if tail else "}"
+        return f'{_dumps(head)[:-1]},"{key}":{value}{rest}'
+
     def _write(self, event: dict[str, Any], flush: bool = False) -> None:
-        if self.closed:
-            raise ValueError(f"{self.path}: the record is closed")
-        line = json.dumps(event, separators=(",", ":"), ensure_ascii=False, default=_jsonable)
+        self._write_line(_dumps(event), flush)
+
+    def _write_line(self, line: str, flush: bool) -> None:
+        if self.closed:   # e.g. a client still attached after the trial finished its record
+            if not self._warned:
+                log.warning("%s: the record is closed; later events are not recorded", self.path)
+                self._warned = True
+            return
         self._out.write(line.encode("utf-8") + b"\n")
         self.lines += 1
         if flush:
