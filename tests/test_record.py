@@ -298,3 +298,26 @@ def test_replay_says_when_the_game_refuses_the_mission_or_is_not_there(recorded,
     conf.write_text("backend: {connect_timeout_s: 1}\n")
     out = clt("replay", str(path), "--backend", "malmo", "--malmo", f"127.0.0.1:{port}", "--config", str(conf))
     assert out.returncode == 3 and f"no Malmo at 127.0.0.1:{port}" in out.stderr
+
+
+def test_record_keys_load_from_yaml_and_bad_values_name_the_key(tmp_path):
+    from harness.config import ConfigError
+
+    conf = tmp_path / "c.yaml"
+    conf.write_text("experiment: {record: failures, record_frames: true}\n")
+    cfg = load_config(conf)
+    assert (cfg.experiment.record, cfg.experiment.record_frames) == ("failures", True)
+    conf.write_text("experiment: {record: sometimes}\n")
+    with pytest.raises(ConfigError, match=r"experiment\.record: 'sometimes' is not one of none, trials, failures"):
+        load_config(conf)
+
+
+def test_a_closed_record_ignores_what_comes_after(tmp_path):
+    path = tmp_path / "closed.jsonl.gz"
+    rec = Recorder(path, trial="t")
+    rec.note("before")
+    rec.close(success=True)
+    rec.note("after")           # e.g. a client still attached once the trial has finished its record
+    rec.mission_end("quit")
+    record = read_record(path)
+    assert [n.kind for n in record.notes] == ["before"] and record.end["success"] is True
