@@ -255,6 +255,9 @@ def test_failures_mode_keeps_only_the_records_of_failed_trials(world, cfg, mock,
     record = read_record(kept["demo/lake/0"])
     assert record.header["meta"]["task"] == "demo/lake/0" and record.header["meta"]["backend"]["kind"] == "mock"
     assert record.end["success"] is False
+    again = open_trial_record(failures, tmp_path, "demo/lake/0")
+    assert not kept["demo/lake/0"].exists()           # a re-run trial's record is rewritten whole
+    assert finish_record(again, True, "failures") is None and not any((tmp_path / "records").iterdir())
 
 
 def test_clt_show_prints_the_timeline_and_draws_the_runs(recorded, tmp_path):

@@ -40,6 +40,7 @@ def open_trial_record(cfg: Config, out_dir: Path, key: str, **meta: Any) -> Reco
     if record_mode(cfg) == "none":
         return None
     final = record_path(out_dir, key)
+    final.unlink(missing_ok=True)    # a re-run trial's record is rewritten whole, never mixed with an old one
     b = cfg.backend
     header = {"config": cfg.name, "source": cfg.source,
               "backend": {"kind": b.kind, "ticks_per_step": b.ticks_per_step, "lag_ticks": b.lag_ticks}, **meta}

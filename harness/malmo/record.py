@@ -90,8 +90,11 @@ class Recorder:
         self.lines = 0
         self.closed = False
         self._warned = False
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._gzip = gzip.GzipFile(self.path, "wb", compresslevel=6, mtime=0)
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._gzip = gzip.GzipFile(self.path, "wb", compresslevel=6, mtime=0)
+        except OSError as exc:
+            raise RecordError(f"{self.path}: cannot write the record: {exc.strerror or exc}") from None
         self._out = io.BufferedWriter(self._gzip, buffer_size=1 << 16)
         self._flushed_at = time.monotonic()
         self._write({"event": "header", "format": FORMAT, "version": VERSION, "trial": trial,
