@@ -131,6 +131,9 @@ def test_clt_replay_starts_its_own_mock_and_finds_no_divergence(recorded):
     assert "on mock (ticks per step 1, lag 0)" in out.stdout
     assert f"run 1, mission 1: identical over {results[0].steps}/{results[0].steps} steps" in out.stdout
     assert "summary: 2 mission(s) replayed, 2 identical, 0 diverged" in out.stdout
+    lagged = clt("replay", str(path), "--lag", "3")       # the same commands on a mock whose observations lag
+    assert lagged.returncode == 1 and "on mock (ticks per step 1, lag 3)" in lagged.stdout
+    assert "run 1, mission 1: DIVERGES at step" in lagged.stdout
 
 
 def test_a_changed_command_is_reported_at_its_step(recorded, tmp_path):

@@ -15,6 +15,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--backend", choices=("mock", "malmo"), default="mock",
                    help="mock: a mock_minecraft started for the replay (with the recorded mock options); "
                         "malmo: a running Malmo client (default mock)")
+    p.add_argument("--lag", type=int, metavar="TICKS", help="mock: observations this many ticks old "
+                                                             "(default: as recorded on a mock, else 0)")
+    p.add_argument("--ticks-per-step", type=int, metavar="N",
+                   help="mock: game ticks per step (default: as recorded on a mock, else 1)")
     p.add_argument("--malmo", metavar="HOST:PORT", help="the Malmo client (default: the config's backend.malmo[0])")
     p.add_argument("--config", type=Path, help="config for backend.malmo and timeouts (default: built-in)")
     p.add_argument("--tolerance", type=float, default=0.01, metavar="BLOCKS",
@@ -44,6 +48,10 @@ def run(args: argparse.Namespace) -> int:
     if args.backend == "mock":
         same = recorded.get("kind") == "mock"
         ticks, lag = (int(recorded.get("ticks_per_step", 1)), int(recorded.get("lag_ticks", 0))) if same else (1, 0)
+        ticks = ticks if args.ticks_per_step is None else args.ticks_per_step
+        lag = lag if args.lag is None else args.lag
+        if ticks < 1 or lag < 0:
+            raise ConfigError(f"--ticks-per-step {ticks} / --lag {lag}: need ticks per step >= 1 and lag >= 0")
         backend = mock_servers(1, ticks, lag)
         how = f"mock (ticks per step {ticks}, lag {lag})"
     else:
