@@ -93,6 +93,12 @@ class TrialConfig:
     location_weight: float = _spec(1.0, ge=0.0, doc="W_L of equation (2)")
     abstraction_weight: float = _spec(1.0, ge=0.0, doc="W_A of equation (2)")
     make_penalty: bool = _spec(True, doc="authors' quirk when false: the make penalty is 0 at every depth")
+    expansion: Literal["paper", "authors"] = _spec(
+        "paper", doc="paper: an item with no predicted location is replaced by its ingredients, depth by depth, "
+                     "and items found earlier are in possession; authors: depth d+1 is planned only while depth d "
+                     "has a plan, and found items are sought again")
+    plan_cap: int = _spec(2000, ge=1, doc="plans enumerated per depth and level (fewest locations first); a trial "
+                                          "row counts the depths that hit it")
 
 
 @dataclass(frozen=True)
@@ -177,6 +183,14 @@ class AgentConfig:
     route: Literal["listed", "shortest"] = _spec("listed", doc="listed: the authors' clockwise order")
     search_seconds: float = _spec(60.0, gt=0.0, doc="game seconds of searching per location")
     waypoint_tolerance: float = _spec(1.0, gt=0.0, doc="blocks")
+    identification: Literal["narrowed", "type"] = _spec(
+        "narrowed", doc="narrowed: what is seen is the display names of its Malmo type narrowed by the colour or "
+                        "variation it reports; type (the authors' process()): one seen type counts for every row of "
+                        "that type and satisfies a search for any of them")
+    negative_facts: Literal["search", "observation"] = _spec(
+        "search", doc="search: a failed search is recorded when a location's search ends without the item; "
+                      "observation (the authors'): at every observation inside the location while the item is not "
+                      "yet seen there, and it outlasts a later sighting")
 
 
 @dataclass(frozen=True)
@@ -291,6 +305,46 @@ def _check_together(cfg: Config, loader: "_Loader") -> None:
     for i, address in enumerate(cfg.backend.malmo):
         if not _HOST_PORT.match(address):
             loader.fail(f"backend.malmo[{i}]", f"{address!r} is not host:port")
+
+
+#: Keys that do not change what a trial does (where files are, how many trials run at once, time-outs,
+#: labels), left out of :func:`config_hash` so one condition hashes alike on every machine. The grid is
+#: left out too: a trial's own task, construal, map and seed key it beside the hash.
+RESULT_NEUTRAL_KEYS = frozenset({
+    "name", "grid", "experiment", "data.clt_dir", "data.verify_checksums", "knowledge.cache",
+    "knowledge.vectors_cache", "knowledge.vectors_path", "knowledge.dump", "knowledge.requests_per_hour",
+    "knowledge.requests_per_minute", "knowledge.timeout_s", "knowledge.max_attempts", "knowledge.max_wait_s",
+    "knowledge.offline", "backend.malmo", "backend.connect_timeout_s", "backend.read_timeout_s"})
+
+
+def resolved_settings(cfg: Config) -> dict[str, Any]:
+    """The config as plain data (paths as strings), every key included."""
+    def plain(value: Any) -> Any:
+        if dataclasses.is_dataclass(value):
+            return {f.name: plain(getattr(value, f.name)) for f in dataclasses.fields(value)
+                    if not f.metadata.get("internal")}
+        if isinstance(value, tuple):
+            return [plain(v) for v in value]
+        if isinstance(value, Path):
+            return str(value)
+        return value
+    return plain(cfg)
+
+
+def config_hash(cfg: Config) -> str:
+    """SHA-256 (hex) of the settings that decide a trial's outcome (see :data:`RESULT_NEUTRAL_KEYS`)."""
+    import hashlib
+    import json
+
+    settings = resolved_settings(cfg)
+    for key in RESULT_NEUTRAL_KEYS:
+        section, _, name = key.partition(".")
+        if name:
+            settings[section].pop(name, None)
+        else:
+            settings.pop(section, None)
+    text = json.dumps(settings, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
 def check_tasks(cfg: Config, item_names: Sequence[str]) -> None:

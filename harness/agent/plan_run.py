@@ -49,6 +49,7 @@ class PlanRunResult:
     server_s: float                                # of wall_s, waiting on the MalmoEnv server
     motion: str                                    # continuous | teleport
     route_mode: str                                # listed | shortest
+    path: tuple[Point, ...] = ()                   # observed positions, when asked for (pictures)
 
     def found(self) -> dict[str, bool]:
         return {item: item in s.found for s in self.searches for item in s.found + s.not_found}
@@ -66,13 +67,18 @@ def order_route(plan: Sequence[PlanVisit], here: Point, world: World, nav: Navig
 
 def run_plan(client: MalmoEnvClient, world: World, nav: Navigator, *, map_name: str,
              plan: Sequence[PlanVisit], start: Point, mission_for: Callable[[Point], str],
-             route_mode: str = "listed", search_ticks: int = 1200) -> PlanRunResult:
-    """Run ``plan`` in a new mission built by ``mission_for(agent_position)``."""
+             route_mode: str = "listed", search_ticks: int = 1200, identification: str = "narrowed",
+             keep_path: bool = False) -> PlanRunResult:
+    """Run ``plan`` in a new mission built by ``mission_for(agent_position)``.
+
+    ``identification``: how what is seen is matched to display names (see :class:`SightingLog`);
+    ``keep_path``: also return every observed position (for pictures of the run).
+    """
     t0 = time.perf_counter()
     wait0 = client.wait_seconds
     start = nav.safe_point(*start)
-    sightings = SightingLog(world.items, world.town, map_name)
-    body = Body(client, client.start_mission(mission_for(start)), sightings)
+    sightings = SightingLog(world.items, world.town, map_name, identification=identification)
+    body = Body(client, client.start_mission(mission_for(start)), sightings, keep_trace=keep_path)
     visits = {v.location: v.items for v in plan}
     searches: list[SearchResult] = []
     order: list[str] = []
@@ -109,4 +115,11 @@ def run_plan(client: MalmoEnvClient, world: World, nav: Navigator, *, map_name: 
         failed_searches=failed, start=start, end=end, end_reason=end_reason, ticks=body.stats.ticks,
         distance_cm=body.stats.distance_cm, path_blocks=round(body.stats.path_blocks, 3),
         steps=body.stats.steps, wall_s=time.perf_counter() - t0, server_s=client.wait_seconds - wait0,
-        motion=nav.settings.motion, route_mode=route_mode)
+        motion=nav.settings.motion, route_mode=route_mode, path=_observed_path(body) if keep_path else ())
+
+
+def _observed_path(body: Body) -> tuple[Point, ...]:
+    points = [(x, z) for _, x, z, _, _ in body.trace or () if x is not None and z is not None]
+    if body.obs.has_position:
+        points.append(body.position)
+    return tuple(points)

@@ -25,6 +25,9 @@ class SearchResult:
     points_visited: tuple[str, ...]
     ticks: int
     reason: str        # all_found | pattern_done | time_up
+    #: sought items the agent observed the location without seeing, before it first saw them there
+    #: (or at all): the authors' per-observation failed searches
+    missed_on_arrival: tuple[str, ...] = ()
 
     @property
     def success(self) -> bool:
@@ -37,6 +40,7 @@ def search_location(nav: Navigator, body: Body, log: SightingLog, location: Loca
         return all(log.has_seen(item, location.name) for item in items)
 
     start = body.ticks
+    since = log.observations
     visited: list[str] = []
     reason = "pattern_done"
     points = location.search_points(edge_offset)
@@ -57,5 +61,6 @@ def search_location(nav: Navigator, body: Body, log: SightingLog, location: Loca
     elif body.ticks - searching_since >= search_ticks:
         reason = "time_up"
     found = tuple(i for i in items if log.has_seen(i, location.name))
+    missed = tuple(i for i in items if log.missed_on_arrival(i, location.name, since))
     return SearchResult(location.name, found, tuple(i for i in items if i not in found), tuple(visited),
-                        body.ticks - start, reason)
+                        body.ticks - start, reason, missed)

@@ -5,11 +5,17 @@ the agent was looking for them or not. A sighting's location is the map location
 grown by 3 blocks, the agent stands in (the authors' rule); sightings elsewhere are not located
 and not kept. One Malmo type can stand for several display names (16 colours of ``wool``...):
 a sighting counts for every name it may be, narrowed by the colour or variation a dropped item
-reports.
+reports (``identification="narrowed"``), or by its type alone (``"type"``, the authors' ``process()``:
+one seen type counts for every row of that type, so it also satisfies a search for any of them).
+
+The log numbers the observations it is given and remembers when each (name, location) was first
+seen and when the agent was inside each location, so a search can tell whether an item was
+missed on arrival (the authors recorded a failed search at every such observation).
 """
 
 from __future__ import annotations
 
+from bisect import bisect_left
 from collections import defaultdict
 
 from harness.malmo.observation import Observation
@@ -17,15 +23,26 @@ from harness.world.items import ItemTable
 from harness.world.town import Town
 
 
+IDENTIFICATIONS = ("narrowed", "type")
+
+
 class SightingLog:
     def __init__(self, items: ItemTable, town: Town, map_name: str, range_name: str = "item_obs",
-                 grid_name: str = "block_obs", margin: float = 3.0):
+                 grid_name: str = "block_obs", margin: float = 3.0, identification: str = "narrowed"):
+        if identification not in IDENTIFICATIONS:
+            raise ValueError(f"identification {identification!r} is not one of {', '.join(IDENTIFICATIONS)}")
         self.items, self.town, self.map_name = items, town, map_name
         self.range_name, self.grid_name, self.margin = range_name, grid_name, margin
+        self.by_type_only = identification == "type"
         self.seen: dict[str, set[str]] = defaultdict(set)   # display name -> locations
+        self.observations = 0                                # observations given so far
+        self.first_seen: dict[tuple[str, str], int] = {}     # (name, location) -> observation number
+        self._inside: dict[str, list[int]] = defaultdict(list)   # location -> observation numbers there
         self._type_names: dict[tuple[str, str | None, str | None], tuple[str, ...]] = {}
 
     def _names(self, malmo_type: str, colour: str | None = None, variation: str | None = None) -> tuple[str, ...]:
+        if self.by_type_only:
+            colour = variation = None
         key = (malmo_type, colour, variation)
         names = self._type_names.get(key)
         if names is None:
@@ -43,13 +60,32 @@ class SightingLog:
         return names
 
     def __call__(self, obs: Observation) -> None:
+        n = self.observations = self.observations + 1
         if not obs.has_position:
             return
         loc = self.town.location_at(obs.x, obs.z, self.map_name, self.margin)  # type: ignore[arg-type]
         if loc is None:
             return
+        self._inside[loc.name].append(n)
         for name in self.names_in(obs):
-            self.seen[name].add(loc.name)
+            if loc.name not in self.seen[name]:
+                self.seen[name].add(loc.name)
+                self.first_seen[(name, loc.name)] = n
+
+    def first_inside(self, location: str, since: int) -> int | None:
+        """The number of the first observation made inside ``location`` after observation ``since``."""
+        visits = self._inside.get(location, [])
+        k = bisect_left(visits, since + 1)
+        return visits[k] if k < len(visits) else None
+
+    def missed_on_arrival(self, item: str, location: str, since: int) -> bool:
+        """Whether, after observation ``since``, the agent observed inside ``location`` before it
+        first saw ``item`` there (or never saw it there)."""
+        inside = self.first_inside(location, since)
+        if inside is None:
+            return False
+        first = self.first_seen.get((item, location))
+        return first is None or first > inside
 
     def has_seen(self, item: str, location: str | None = None) -> bool:
         locs = self.seen.get(item, ())

@@ -1,0 +1,92 @@
+"""``clt trial``: one trial end to end; its row as JSON on stdout, ``-v`` narrates on stderr."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+CONSTRUALS = ("none", "direct", "similarity", "clustering")
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("trial", help="run one trial (plan, act, learn, re-plan) and print its row as JSON",
+                       description="Run one trial of the experiment: construe, plan, run plans in missions, learn "
+                                   "from what is seen and re-plan, until the task item is found or trial.max_plans "
+                                   "plan runs. The trial row goes to stdout as JSON.")
+    p.add_argument("--config", type=Path, required=True)
+    p.add_argument("--task", required=True, help="the task item (a truth.xlsx id_item)")
+    p.add_argument("--construal", required=True, choices=CONSTRUALS)
+    p.add_argument("--map", required=True, choices=("low", "medium", "high"))
+    p.add_argument("--seed", type=int, required=True)
+    p.add_argument("--backend", choices=("mock", "malmo"), help="override backend.kind")
+    p.add_argument("--motion", choices=("continuous", "teleport"), help="override agent.motion")
+    p.add_argument("-v", "--verbose", action="store_true", help="narrate the planning and the runs on stderr")
+    p.add_argument("--png", type=Path, help="draw the trial over the town: paths, locations searched, items found")
+    p.set_defaults(func=run)
+
+
+class Narrator:
+    """``-v``: each planning session's levels, depths and top plans, then what each run found."""
+
+    def __init__(self, out=sys.stderr, top: int = 5):
+        self.out, self.top = out, top
+
+    def say(self, text: str) -> None:
+        print(text, file=self.out, flush=True)
+
+    def planned(self, number, session, chosen: Sequence) -> None:
+        self.say(f"planning session {number}")
+        if session is None:
+            self.say(f"  no plan: searching {chosen[0].visits[0][0]} for the task item (a no-plan run)")
+            return
+        for d in session.depths:
+            what = (f"{d.plans} plan(s){' (cap reached)' if d.capped else ''}" if not d.unpredicted
+                    else f"no plan: {', '.join(d.unpredicted)} predicted nowhere")
+            self.say(f"  level {d.level} depth {d.depth}: needs {', '.join(d.needed)} -> {what}")
+        self.say(f"  {len(session.ranked)} distinct plan(s); top:")
+        for plan in session.ranked[:self.top]:
+            self.say(f"    {plan.score:.3f}  (level {plan.level}, depth {plan.depth})  {plan.describe()}")
+        self.say(f"  running {len(chosen)}")
+
+    def ran(self, entry, result) -> None:
+        self.say(f"  run {entry.index}: {' > '.join(entry.locations) or '-'}: {entry.outcome}"
+                 f"{'; found ' + ', '.join(entry.found) if entry.found else ''}"
+                 f"{'; not found ' + ', '.join(entry.not_found) if entry.not_found else ''}"
+                 f" ({entry.ticks} ticks, {entry.distance_cm} cm, {entry.end_reason})")
+        if result is not None:
+            new = sorted({loc for _, loc in result.sightings})
+            self.say(f"    saw {len(result.sightings)} (item, location) pair(s) at {', '.join(new) or 'no location'}")
+
+
+def run(args: argparse.Namespace) -> int:
+    from harness.agent.session import client_for
+    from harness.commands.arguments import checked_task
+    from harness.config import load_config, with_overrides
+    from harness.experiment.trial import MapContext, TrialSpec, run_trial
+    from harness.malmo.backends import services
+    from harness.world import load_world
+
+    cfg = load_config(args.config)
+    if args.backend:
+        cfg = with_overrides(cfg, backend={"kind": args.backend})
+    if args.motion:
+        cfg = with_overrides(cfg, agent={"motion": args.motion})
+    world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
+    task = checked_task(args.task, world)
+    ctx = MapContext.build(cfg, world, args.map)
+    spec = TrialSpec(task, args.construal, args.map, args.seed)
+    with services(cfg.backend, 1) as (address,):
+        with client_for(address, cfg) as client:
+            outcome = run_trial(ctx, spec, client, observer=Narrator() if args.verbose else None,
+                                keep_paths=args.png is not None)
+    json.dump(outcome.row.to_dict(), sys.stdout, indent=1)
+    sys.stdout.write("\n")
+    if args.png:
+        from harness.report.trial_plot import plot_trial
+
+        plot_trial(world, outcome, args.png)
+        print(f"wrote {args.png}", file=sys.stderr)
+    return 0

@@ -1,0 +1,152 @@
+"""One planning session: from the predictions of every construal level to ranked plans.
+
+For each level (most concrete first) and each recipe depth, the needed items are assigned to
+their predicted locations (:mod:`.plans`), scored (:mod:`.scoring`) and pooled (:mod:`.ranking`).
+Which depths are planned is ``expansion``:
+
+- ``authors`` (their ``plan()``): depth d+1 is tried only while depth d produced a plan, i.e.
+  every item needed at depth d is predicted somewhere; the first depth with an unpredicted item
+  contributes no plan and ends the expansion, so a task item with no predicted location has no
+  plan at all. Their code also drops the last plan of each level's list, which is normally the
+  empty marker of the failed depth, and a real plan when every depth up to the limit had plans;
+  that is kept. Nothing is ever in possession (their list is never filled).
+- ``paper`` (the text): every depth is planned; an item with no predicted location is replaced
+  by its ingredients, depth by depth, until every needed item is predicted or the depth limit is
+  reached (the plan's depth is the deepest expansion it used); items in possession need no visit
+  and are not expanded.
+
+Pure: beliefs in, plans out.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from harness.construal.beliefs import Beliefs
+from harness.planning.plans import Plan, enumerate_plans
+from harness.planning.ranking import pool
+from harness.planning.recipes import Recipes, expansion_depths
+from harness.planning.scoring import ScoreRule
+
+EXPANSIONS = ("paper", "authors")
+
+
+@dataclass(frozen=True)
+class PlannerSettings:
+    expansion: str            # paper | authors
+    max_expansions: int
+    plan_cap: int
+    score: ScoreRule
+
+
+@dataclass(frozen=True)
+class DepthReport:
+    """What one (level, depth) contributed, for the narration and the trial row."""
+    level: int
+    depth: int
+    needed: tuple[str, ...]
+    unpredicted: tuple[str, ...]    # needed items with no predicted location (no plan then)
+    plans: int
+    capped: bool
+
+
+@dataclass(frozen=True)
+class PlanningSession:
+    ranked: tuple[Plan, ...]
+    depths: tuple[DepthReport, ...]
+
+    @property
+    def capped_depths(self) -> int:
+        return sum(1 for d in self.depths if d.capped)
+
+
+@dataclass(frozen=True)
+class Level:
+    """One construal level's predictions and its value (hops or threshold) for scoring."""
+    index: int
+    value: float
+    predictions: Beliefs
+
+
+def plan_session(levels: Sequence[Level], task: str, recipes: Recipes, possession: frozenset[str],
+                 settings: PlannerSettings, seed: int) -> PlanningSession:
+    if settings.expansion not in EXPANSIONS:
+        raise ValueError(f"expansion {settings.expansion!r} is not one of {', '.join(EXPANSIONS)}")
+    ranked: list[Plan] = []
+    reports: list[DepthReport] = []
+    for level in levels:
+        if settings.expansion == "authors":
+            plans = _authors_level(level, task, recipes, settings, reports)
+        else:
+            plans = _paper_level(level, task, recipes, possession, settings, reports)
+        ranked = pool(ranked, plans, seed)
+    return PlanningSession(tuple(ranked), tuple(reports))
+
+
+def _plans(level: Level, needed: tuple[str, ...], depth: int, settings: PlannerSettings,
+           reports: list[DepthReport], report_depth: int) -> list[Plan]:
+    b = level.predictions
+    options = {item: b.locations_of(item) for item in needed}
+    visits, capped = enumerate_plans(needed, options, b.locations, settings.plan_cap)
+    reports.append(DepthReport(level.index, report_depth, needed, (), len(visits), capped))
+    return [Plan(v, depth, level.index, settings.score(len(v), depth, level.index, level.value)) for v in visits]
+
+
+def _authors_level(level: Level, task: str, recipes: Recipes, settings: PlannerSettings,
+                   reports: list[DepthReport]) -> list[Plan]:
+    depths = expansion_depths(recipes, task, settings.max_expansions)
+    plans: list[Plan] = []
+    for depth, needed in enumerate(depths):
+        unpredicted = tuple(i for i in needed if not level.predictions.locations_of(i))
+        if unpredicted:
+            reports.append(DepthReport(level.index, depth, needed, unpredicted, 0, False))
+            return plans               # their empty marker, dropped as the last plan
+        plans += _plans(level, needed, depth, settings, reports, depth)
+    if len(depths) <= settings.max_expansions:
+        return plans                   # the recipes ran out: their next depth was an empty marker
+    return plans[:-1]                  # every depth had plans: their last real plan is dropped
+
+
+def _paper_level(level: Level, task: str, recipes: Recipes, possession: frozenset[str],
+                 settings: PlannerSettings, reports: list[DepthReport]) -> list[Plan]:
+    plans: list[Plan] = []
+    for depth, frontier in enumerate(expansion_depths(recipes, task, settings.max_expansions, possession)):
+        resolved = _resolve(frontier, level.predictions, recipes, possession, settings.max_expansions - depth)
+        if isinstance(resolved, _Unresolved):
+            reports.append(DepthReport(level.index, depth, frontier, resolved.items, 0, False))
+            continue
+        needed, extra = resolved
+        if not needed:                 # everything needed is in possession: nothing to visit
+            reports.append(DepthReport(level.index, depth, frontier, (), 1, False))
+            plans.append(Plan((), depth, level.index, settings.score(0, depth, level.index, level.value)))
+            continue
+        plans += _plans(level, needed, depth + extra, settings, reports, depth)
+    return plans
+
+
+@dataclass(frozen=True)
+class _Unresolved:
+    items: tuple[str, ...]
+
+
+def _resolve(items: Sequence[str], predictions: Beliefs, recipes: Recipes, possession: frozenset[str],
+             remaining: int) -> tuple[tuple[str, ...], int] | _Unresolved:
+    """The items to look for: in possession dropped, predicted kept, unpredicted replaced by their
+    ingredients while depth remains; (items, deepest extra expansion), or the items left unresolved."""
+    out: list[str] = []
+    extra = 0
+    for item in items:
+        if item in possession:
+            continue
+        if predictions.locations_of(item):
+            out.append(item)
+        elif recipes.has_recipe(item) and remaining > 0:
+            sub = _resolve(recipes.ingredients[item], predictions, recipes, possession, remaining - 1)
+            if isinstance(sub, _Unresolved):
+                return sub
+            out.extend(sub[0])
+            extra = max(extra, sub[1] + 1)
+        else:
+            return _Unresolved((item,))
+    return recipes.sorted(out), extra
