@@ -28,6 +28,7 @@ trial:
   max_expansions: 4
   scoring: authors                       # (1 - make/4)(1 - loc/18)(1 - level/3)
   make_penalty: false                    # authors' quirk: the make penalty is 0 at every depth
+  expansion: authors                     # depth d+1 only while depth d has a plan; found items sought again
 
 construal:
   similarity_thresholds: [0.0, 0.8, 1.0] # cosine distance per level (authors' code)
@@ -57,6 +58,8 @@ agent:
   motion: continuous
   route: listed
   search_seconds: 60
+  identification: type                   # authors' process(): a seen type counts for every row of that type
+  negative_facts: observation            # authors: a failed search at every observation before the item is seen
 
 backend:
   kind: malmo

@@ -43,3 +43,30 @@ def test_locations_off_the_map_do_not_count(world):
     farm = world.town.location("farm").middle         # the farm is added only on the medium map
     log(obs(*farm, items=[Entity("apple", farm[0], 4.0, farm[1])]))
     assert log.pairs() == ()
+
+
+def test_identification_by_type_ignores_the_colour(world):
+    log = SightingLog(world.items, world.town, "low", identification="type")
+    house = world.town.location("house").middle
+    log(obs(*house, items=[Entity("wool", house[0] + 1, 4.0, house[1], colour="ORANGE")]))
+    assert log.has_seen("white wool", "house") and log.has_seen("orange wool", "house")
+    assert len(world.items.names_of_type("spawn_egg")) > 1
+    log(obs(*house, items=[Entity("spawn_egg", house[0], 4.0, house[1], variation="cow")]))
+    assert log.has_seen("evoker spawn egg", "house")
+
+
+def test_missed_on_arrival_counts_observations_inside_before_the_first_sighting(world):
+    log = SightingLog(world.items, world.town, "low")
+    church = world.town.location("church")
+    outside = (church.rect.xmin - 10, church.rect.zmin - 10)
+    apple = Entity("apple", church.middle[0], 4.0, church.middle[1])
+    log(obs(*church.middle, items=[Entity("bone", church.middle[0], 4.0, church.middle[1])]))   # 1: bone
+    since = log.observations
+    log(obs(*outside))                                   # 2: not inside
+    assert not log.missed_on_arrival("apple", "church", since)    # never inside since: no miss
+    log(obs(*church.entrance))                           # 3: inside, apple not seen
+    log(obs(*church.middle, items=[apple]))              # 4: apple seen
+    assert log.first_inside("church", since) == 3 and log.first_seen[("apple", "church")] == 4
+    assert log.missed_on_arrival("apple", "church", since)
+    assert not log.missed_on_arrival("bone", "church", since)     # seen there before the search began
+    assert log.missed_on_arrival("cake", "church", since)         # never seen there

@@ -98,7 +98,7 @@ def planner_settings(cfg: Config, method: str, n_locations: int, params: Constru
     t = cfg.trial
     rule = ScoreRule(t.scoring, n_locations, params.levels(method), t.location_weight, t.abstraction_weight,
                      t.make_penalty)
-    return PlannerSettings(t.expansion, t.max_expansions, t.plan_cap, rule)
+    return PlannerSettings(t.expansion, t.max_expansions, t.plan_cap, rule, keep_top=t.plans_per_replan)
 
 
 def run_trial(ctx: MapContext, spec: TrialSpec, client: MalmoEnvClient, *,
@@ -136,7 +136,7 @@ def run_trial(ctx: MapContext, spec: TrialSpec, client: MalmoEnvClient, *,
         if no_plan:
             no_plan_runs += 1
             location = no_plan_draws.choice(knowledge.locations)
-            chosen = [Plan(((location, (spec.task,)),), depth=0, level=0, score=float("nan"))]
+            chosen = [Plan.of(((location, (spec.task,)),), knowledge.locations, score=float("nan"))]
         plan_time += time.perf_counter() - t0
         if observer is not None:
             observer.planned(sessions, None if no_plan else session, chosen)

@@ -20,12 +20,13 @@ Pure: beliefs in, plans out.
 
 from __future__ import annotations
 
+import heapq
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 from harness.construal.beliefs import Beliefs
 from harness.planning.plans import Plan, enumerate_plans
-from harness.planning.ranking import pool
+from harness.planning.ranking import PlanPool
 from harness.planning.recipes import Recipes, expansion_depths
 from harness.planning.scoring import ScoreRule
 
@@ -38,6 +39,9 @@ class PlannerSettings:
     max_expansions: int
     plan_cap: int
     score: ScoreRule
+    #: how many of the ranked plans matter (the plans run per session); plans that cannot rank
+    #: among them are not enumerated. None: enumerate every plan (up to the cap).
+    keep_top: int | None = None
 
 
 @dataclass(frozen=True)
@@ -73,28 +77,68 @@ def plan_session(levels: Sequence[Level], task: str, recipes: Recipes, possessio
                  settings: PlannerSettings, seed: int) -> PlanningSession:
     if settings.expansion not in EXPANSIONS:
         raise ValueError(f"expansion {settings.expansion!r} is not one of {', '.join(EXPANSIONS)}")
-    ranked: list[Plan] = []
+    ranking = PlanPool(seed)
     reports: list[DepthReport] = []
+    bar = _Bar(settings.keep_top)
     for level in levels:
         if settings.expansion == "authors":
-            plans = _authors_level(level, task, recipes, settings, reports)
+            plans = _authors_level(level, task, recipes, settings, reports, bar)
         else:
-            plans = _paper_level(level, task, recipes, possession, settings, reports)
-        ranked = pool(ranked, plans, seed)
-    return PlanningSession(tuple(ranked), tuple(reports))
+            plans = _paper_level(level, task, recipes, possession, settings, reports, bar)
+        ranking.add(plans)
+    return PlanningSession(tuple(ranking.ranked), tuple(reports))
+
+
+class _Bar:
+    """The score a plan must reach to rank among the first ``keep_top`` of the session.
+
+    Holds the ``keep_top`` best scores of the distinct plans made so far. A plan scoring below
+    all of them can never rank among the first ``keep_top``: plans are only ever added, sorting
+    keeps it below them, and the shuffle touches only the plans tied at the top. Since a depth's
+    plans score lower with every extra location, its enumeration stops at the first location
+    count whose score is below the bar.
+    """
+
+    def __init__(self, keep_top: int | None):
+        self.keep_top = keep_top
+        self.best: list[float] = []        # min-heap of the best scores
+        self.seen: set = set()
+
+    def low(self, score: float) -> bool:
+        return (self.keep_top is not None and len(self.best) >= self.keep_top and score < self.best[0])
+
+    def offer(self, plans: Sequence[Plan]) -> None:
+        if self.keep_top is None:
+            return
+        for p in plans:
+            if p.key in self.seen:
+                continue
+            self.seen.add(p.key)
+            if len(self.best) < self.keep_top:
+                heapq.heappush(self.best, p.score)
+            elif p.score > self.best[0]:
+                heapq.heapreplace(self.best, p.score)
 
 
 def _plans(level: Level, needed: tuple[str, ...], depth: int, settings: PlannerSettings,
-           reports: list[DepthReport], report_depth: int) -> list[Plan]:
+           reports: list[DepthReport], report_depth: int, bar: _Bar) -> list[Plan]:
     b = level.predictions
     options = {item: b.locations_of(item) for item in needed}
-    visits, capped = enumerate_plans(needed, options, b.locations, settings.plan_cap)
-    reports.append(DepthReport(level.index, report_depth, needed, (), len(visits), capped))
-    return [Plan(v, depth, level.index, settings.score(len(v), depth, level.index, level.value)) for v in visits]
+
+    def score(n: int) -> float:        # a score depends on the location count alone here
+        return settings.score(n, depth, level.index, level.value)
+
+    found, ended = enumerate_plans(needed, options, b.locations, settings.plan_cap,
+                                   wanted=lambda n: not bar.low(score(n)))
+    reports.append(DepthReport(level.index, report_depth, needed, (), len(found), ended == "capped"))
+    scores = {n: score(n) for n in {a.n_locations for a in found}}
+    plans = [Plan(needed, a.where, b.locations, a.n_locations, depth, level.index, scores[a.n_locations])
+             for a in found]
+    return plans, ended
 
 
 def _authors_level(level: Level, task: str, recipes: Recipes, settings: PlannerSettings,
-                   reports: list[DepthReport]) -> list[Plan]:
+                   reports: list[DepthReport], bar: _Bar) -> list[Plan]:
     depths = expansion_depths(recipes, task, settings.max_expansions)
     plans: list[Plan] = []
     for depth, needed in enumerate(depths):
@@ -102,14 +146,18 @@ def _authors_level(level: Level, task: str, recipes: Recipes, settings: PlannerS
         if unpredicted:
             reports.append(DepthReport(level.index, depth, needed, unpredicted, 0, False))
             return plans               # their empty marker, dropped as the last plan
-        plans += _plans(level, needed, depth, settings, reports, depth)
-    if len(depths) <= settings.max_expansions:
-        return plans                   # the recipes ran out: their next depth was an empty marker
-    return plans[:-1]                  # every depth had plans: their last real plan is dropped
+        made, ended = _plans(level, needed, depth, settings, reports, depth, bar)
+        if depth == settings.max_expansions and ended != "unwanted":
+            # every depth had plans: their code drops the last real plan (when the bar ended the
+            # enumeration, the last plan was one of those never made)
+            made = made[:-1]
+        bar.offer(made)
+        plans += made
+    return plans                       # the recipes ran out: their next depth was an empty marker
 
 
 def _paper_level(level: Level, task: str, recipes: Recipes, possession: frozenset[str],
-                 settings: PlannerSettings, reports: list[DepthReport]) -> list[Plan]:
+                 settings: PlannerSettings, reports: list[DepthReport], bar: _Bar) -> list[Plan]:
     plans: list[Plan] = []
     for depth, frontier in enumerate(expansion_depths(recipes, task, settings.max_expansions, possession)):
         resolved = _resolve(frontier, level.predictions, recipes, possession, settings.max_expansions - depth)
@@ -119,9 +167,12 @@ def _paper_level(level: Level, task: str, recipes: Recipes, possession: frozense
         needed, extra = resolved
         if not needed:                 # everything needed is in possession: nothing to visit
             reports.append(DepthReport(level.index, depth, frontier, (), 1, False))
-            plans.append(Plan((), depth, level.index, settings.score(0, depth, level.index, level.value)))
-            continue
-        plans += _plans(level, needed, depth + extra, settings, reports, depth)
+            made = [Plan.of((), level.predictions.locations, depth, level.index,
+                            settings.score(0, depth, level.index, level.value))]
+        else:
+            made, _ = _plans(level, needed, depth + extra, settings, reports, depth, bar)
+        bar.offer(made)
+        plans += made
     return plans
 
 

@@ -15,18 +15,28 @@ from collections.abc import Sequence
 from harness.planning.plans import Plan
 
 
-def pool(ranked: Sequence[Plan], new: Sequence[Plan], seed: int) -> list[Plan]:
-    """``ranked`` with the plans of ``new`` that it lacks, re-sorted and top ties shuffled."""
-    seen = {p.visits for p in ranked}
-    out = list(ranked)
-    for plan in new:
-        if plan.visits not in seen:
-            seen.add(plan.visits)
-            out.append(plan)
-    if not out:
-        return out
-    out.sort(key=lambda p: -p.score)   # stable: equal scores keep their order
-    tied = sum(1 for p in out if p.score == out[0].score)
-    head = out[:tied]
-    random.Random(seed).shuffle(head)
-    return head + out[tied:]
+class PlanPool:
+    """The pooled, ranked plans of one planning session."""
+
+    def __init__(self, seed: int):
+        self.seed = seed
+        self.ranked: list[Plan] = []
+        self._seen: set = set()
+
+    def add(self, new: Sequence[Plan]) -> None:
+        """Add the plans the pool lacks, re-sort, shuffle the plans tied at the top."""
+        for plan in new:
+            key = plan.key
+            if key not in self._seen:
+                self._seen.add(key)
+                self.ranked.append(plan)
+        out = self.ranked
+        if not out:
+            return
+        out.sort(key=lambda p: -p.score)   # stable: equal scores keep their order
+        best = out[0].score
+        tied = next((i for i, p in enumerate(out) if p.score != best), len(out))
+        head = out[:tied]
+        random.Random(self.seed).shuffle(head)
+        out[:tied] = head
+
