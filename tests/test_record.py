@@ -75,7 +75,7 @@ def recorded(world, cfg, mock, tmp_path_factory):
     path = tmp_path_factory.mktemp("records") / "trial.jsonl.gz"
     rec = Recorder(path, trial="demo/oak sign/low/none/0",
                    meta={"backend": {"kind": "mock", "ticks_per_step": 1, "lag_ticks": 0}})
-    rec.note("planning", plans=[{"visits": ["house"], "score": 0.75}])
+    rec.note("setup", comment="two plan runs")
     results = run_plans(world, cfg, mock, rec, [(findable(world, cfg),), FAILING])
     rec.close(success=False)
     return path, results
@@ -100,7 +100,7 @@ def test_the_record_holds_every_mission_step_and_plan_run(recorded):
     assert record.problem is None and record.end["success"] is False
     runs = record.runs()
     assert [r.number for r in runs] == [1, 2]
-    assert [n.kind for n in record.notes] == ["planning", "plan_run_start", "plan_run_end",
+    assert [n.kind for n in record.notes] == ["setup", "plan_run_start", "plan_run_end",
                                               "plan_run_start", "plan_run_end"]
     for run, result in zip(runs, results):
         (mission,) = run.missions
@@ -240,26 +240,50 @@ os._exit(1)                                      # dies without closing the reco
     assert len(run.missions[0].steps) == run.end["steps"]   # with every step before it
 
 
-def test_failures_mode_keeps_only_the_records_of_failed_trials(world, cfg, mock, tmp_path):
-    assert record_mode(cfg) == "none"                                        # the mock's default
+def test_record_mode_defaults_to_trials_on_malmo_and_none_on_the_mock(cfg, tmp_path):
+    assert record_mode(cfg) == "none"
     assert record_mode(with_overrides(cfg, backend={"kind": "malmo"})) == "trials"
-    assert open_trial_record(cfg, tmp_path, "off") is None
+    assert record_mode(with_overrides(cfg, experiment={"record": "failures"})) == "failures"
+    assert open_trial_record(cfg, tmp_path, "off") is None and not (tmp_path / "records").exists()
+
+
+def test_recorded_trials_replay_on_the_mock_and_failures_mode_keeps_only_failed_ones(world, cfg, mock, tmp_path):
+    from harness.experiment.recording import RecordingObserver
+    from harness.experiment.trial import MapContext, TrialSpec, run_trial
+
     failures = with_overrides(cfg, experiment={"record": "failures"})
-    assert record_mode(failures) == "failures"
-    kept = {}
-    for key, plans in (("demo/house/0", [(findable(world, cfg),)]), ("demo/lake/0", [FAILING])):
-        rec = open_trial_record(failures, tmp_path, key, task=key)
-        assert rec.path.name.endswith(".part")                                # written under a temporary name
-        (result,) = run_plans(world, cfg, mock, rec, plans)
-        kept[key] = finish_record(rec, result.success, record_mode(failures))
-    assert kept["demo/house/0"] is None and not record_path(tmp_path, "demo/house/0").exists()
-    assert kept["demo/lake/0"] == record_path(tmp_path, "demo/lake/0")
-    assert sorted(p.name for p in (tmp_path / "records").iterdir()) == [kept["demo/lake/0"].name]
-    record = read_record(kept["demo/lake/0"])
-    assert record.header["meta"]["task"] == "demo/lake/0" and record.header["meta"]["backend"]["kind"] == "mock"
+    ctx = MapContext.build(failures, world, MAP)
+    kept, rows = {}, {}
+    for task, seed in (("dark oak boat", 3), ("lava", 0)):      # found on a later run; never found
+        key = f"{task}/direct/{MAP}/{seed}"
+        rec = open_trial_record(failures, tmp_path, key, task=task, construal="direct", map=MAP, seed=seed)
+        assert rec.path.name.endswith(".part")                    # written under a temporary name
+        with client_for(mock, failures) as client:
+            client.recorder = rec
+            rows[task] = run_trial(ctx, TrialSpec(task, "direct", MAP, seed), client,
+                                   observer=RecordingObserver(rec)).row
+        kept[task] = finish_record(rec, rows[task].result == "success", record_mode(failures))
+    assert rows["dark oak boat"].result == "success" and rows["lava"].result == "failure"
+    assert kept["dark oak boat"] is None and not record_path(tmp_path, "dark oak boat/direct/low/3").exists()
+    assert kept["lava"] == record_path(tmp_path, "lava/direct/low/0")
+    assert sorted(p.name for p in (tmp_path / "records").iterdir()) == [kept["lava"].name]
+
+    record = read_record(kept["lava"])
+    assert record.header["meta"]["task"] == "lava" and record.header["meta"]["backend"]["kind"] == "mock"
     assert record.end["success"] is False
-    again = open_trial_record(failures, tmp_path, "demo/lake/0")
-    assert not kept["demo/lake/0"].exists()           # a re-run trial's record is rewritten whole
+    assert len(record.runs()) == rows["lava"].plan_runs == 5
+    planning = [n.data for n in record.notes if n.kind == "planning"]
+    assert len(planning) == rows["lava"].planning_sessions
+    assert [n.data["sought"] for n in record.notes if n.kind == "trial_run"] == \
+        json.loads(json.dumps([r.sought for r in rows["lava"].runs]))
+    out = clt("replay", str(kept["lava"]))
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "summary: 5 mission(s) replayed, 5 identical, 0 diverged" in out.stdout
+    shown = clt("show", str(kept["lava"]))
+    assert shown.returncode == 0 and "planning session 1: " in shown.stdout and "trial run 5: failure" in shown.stdout
+
+    again = open_trial_record(failures, tmp_path, "lava/direct/low/0")
+    assert not kept["lava"].exists()                               # a re-run trial's record is rewritten whole
     assert finish_record(again, True, "failures") is None and not any((tmp_path / "records").iterdir())
 
 
@@ -270,7 +294,7 @@ def test_clt_show_prints_the_timeline_and_draws_the_runs(recorded, tmp_path):
     assert out.returncode == 0, out.stderr
     found = results[0].searches[0].found[0]
     text = out.stdout
-    assert text.index("[planning]") < text.index("run 1: plan house: " + found) < text.index("run 2: plan lake: cake")
+    assert text.index('[setup] comment="two plan runs"') < text.index("run 1: plan house: " + found) < text.index("run 2: plan lake: cake")
     assert f"house: found {found}" in text and "lake: NOT FOUND cake" in text
     assert "failed searches: cake @ lake" in text
     assert f"end ({results[1].end[0]:.1f}, {results[1].end[1]:.1f}): exited, failed" in text

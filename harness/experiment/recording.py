@@ -4,17 +4,27 @@ A trial's record is written while it runs under a temporary name (``<key>.jsonl.
 results directory's ``records/``), so a crash leaves a partial record that says what it is. At the
 end :func:`finish_record` closes it and renames it to ``<key>.jsonl.gz``, or, under ``failures``,
 deletes it when the trial succeeded. Re-running a trial (a resumed sweep) rewrites its record whole.
+:class:`RecordingObserver` writes the trial loop's planning sessions and run entries into the record.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import logging
+import math
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 from urllib.parse import quote_plus
 
 from harness.config import Config
 from harness.malmo.record import Recorder
+
+if TYPE_CHECKING:
+    from harness.agent.plan_run import PlanRunResult
+    from harness.experiment.row import RunEntry
+    from harness.experiment.trial import TrialObserver
+    from harness.planning import Plan, PlanningSession
 
 log = logging.getLogger(__name__)
 RECORDS_DIR = "records"
@@ -63,3 +73,31 @@ def finish_record(rec: Recorder | None, success: bool, mode: str, **summary: Any
     if final != part:
         part.replace(final)
     return final
+
+
+def _plan(plan: "Plan") -> dict[str, Any]:
+    score = None if math.isnan(plan.score) else plan.score
+    return {"visits": [[loc, list(items)] for loc, items in plan.visits], "score": score, "level": plan.level,
+            "depth": plan.depth}
+
+
+class RecordingObserver:
+    """The trial loop's observer that annotates the record: a ``planning`` note per session (how
+    many plans, the top ones with their scores, the ones chosen; ``no_plan`` when there was none)
+    and a ``trial_run`` note per run (its row entry). ``then`` is told everything too (``clt trial -v``)."""
+
+    def __init__(self, rec: Recorder, then: "TrialObserver | None" = None, top: int = 5):
+        self.rec, self.then, self.top = rec, then, top
+
+    def planned(self, number: int, session: "PlanningSession | None", chosen: Sequence["Plan"]) -> None:
+        ranked = session.ranked if session is not None else ()
+        self.rec.note("planning", session=number, no_plan=session is None, plans=len(ranked),
+                      top=[_plan(p) for p in ranked[:self.top]], chosen=[_plan(p) for p in chosen],
+                      depths=list(session.depths) if session is not None else [])
+        if self.then is not None:
+            self.then.planned(number, session, chosen)
+
+    def ran(self, entry: "RunEntry", result: "PlanRunResult | None") -> None:
+        self.rec.note("trial_run", **dataclasses.asdict(entry))
+        if self.then is not None:
+            self.then.ran(entry, result)

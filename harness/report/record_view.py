@@ -28,6 +28,32 @@ def _note_line(note: Note, width: int = 160) -> str:
     return f"[{note.kind}] {text if len(text) <= width else text[:width - 3] + '...'}"
 
 
+def _visits(visits: Sequence[Sequence[Any]]) -> str:
+    return "; ".join(f"{loc}: {', '.join(items)}" for loc, items in visits) or "(nothing to visit)"
+
+
+def _planning_lines(data: dict[str, Any]) -> list[str]:
+    """A ``planning`` note of the trial loop: the session's top plans and the ones run."""
+    if data.get("no_plan"):
+        return [f"planning session {data.get('session')}: no plan; a no-plan run searches "
+                + _visits((data.get("chosen") or [{}])[0].get("visits") or [])]
+    lines = [f"planning session {data.get('session')}: {data.get('plans')} plan(s); top:"]
+    for p in data.get("top") or []:
+        score = "-" if p.get("score") is None else f"{p['score']:.3f}"
+        lines.append(f"  {score}  (level {p.get('level')}, depth {p.get('depth')})  {_visits(p.get('visits') or [])}")
+    lines.append(f"  running {len(data.get('chosen') or [])}")
+    return lines
+
+
+def _trial_run_lines(data: dict[str, Any]) -> list[str]:
+    score = "-" if data.get("score") is None else f"{data['score']:.3f}"
+    return [f"  trial run {data.get('index')}: {data.get('outcome')}, score {score}, level {data.get('level')}, "
+            f"depth {data.get('depth')}" + (" (no-plan run)" if data.get("no_plan") else "")]
+
+
+_NOTE_LINES = {"planning": _planning_lines, "trial_run": _trial_run_lines}
+
+
 def _plan(start: dict[str, Any]) -> str:
     visits = start.get("visits") or []
     return "; ".join(f"{v.get('location')}: {', '.join(v.get('items') or [])}" for v in visits) or "nothing"
@@ -78,7 +104,8 @@ def timeline(record: Record, run: int | None = None) -> list[str]:
     if record.problem:
         lines.append(f"INCOMPLETE: {record.problem}")
     runs = [(r.line, run_lines(r)) for r in record.runs() if run is None or r.number == run]
-    notes = [(n.line, [_note_line(n)]) for n in record.notes if n.kind not in _RUN_NOTES and run is None]
+    notes = [(n.line, _NOTE_LINES[n.kind](n.data) if n.kind in _NOTE_LINES else [_note_line(n)])
+             for n in record.notes if n.kind not in _RUN_NOTES and run is None]
     for _line, text in sorted(runs + notes, key=lambda t: t[0]):
         lines.extend(text)
     if record.end is not None and run is None:
