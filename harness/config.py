@@ -202,13 +202,20 @@ class BackendConfig:
     lag_ticks: int = _spec(0, ge=0, doc="mock: observations this many ticks old")
     connect_timeout_s: float = _spec(30.0, gt=0.0)
     read_timeout_s: float = _spec(60.0, gt=0.0)
+    start_timeout_s: float = _spec(180.0, gt=0.0, doc="seconds a mission may take to start (world generation)")
 
 
 @dataclass(frozen=True)
 class ExperimentConfig:
     """Where results go and how many trials run at once."""
     out: Path = _spec(PROJECT_ROOT / "results", doc="results directory (SQLite store, report)")
-    workers: int = _spec(1, ge=1)
+    workers: int = _spec(1, ge=1, doc="trials at once: one backend each (a mock server, or one backend.malmo client)")
+    executor: Literal["local", "ray"] = _spec(
+        "local", doc="local: worker processes on this machine; ray: Ray actors (pip install '.[ray]')")
+    ray_address: str | None = _spec(None, doc="ray: the cluster to join (e.g. ray://head:10001); null: a local Ray")
+    retries: int = _spec(2, ge=0, doc="times a trial that raised is run again before it is stored as an error")
+    trial_timeout_s: float = _spec(3600.0, gt=0.0, doc="wall seconds a trial may take before its worker is "
+                                                      "restarted and the trial retried")
 
 
 @dataclass(frozen=True)
@@ -237,9 +244,24 @@ class Config:
 
 # --------------------------------------------------------------------------- loading
 
-def load_config(path: str | os.PathLike[str]) -> Config:
-    """Read a YAML config file; every problem is a :class:`ConfigError` naming file, key and value."""
+def load_config(path: str | os.PathLike[str], overrides: Sequence[str] = ()) -> Config:
+    """Read a YAML config file; every problem is a :class:`ConfigError` naming file, key and value.
+
+    A file may start with ``extends: other.yaml`` (relative to itself): it then holds only what
+    differs from that file, section by section, key by key. Its ``name`` is not inherited: a
+    config without one is named after its file, so every condition is labelled by its own name.
+    ``overrides`` are ``KEY=VALUE`` strings (``trial.max_plans=10``, the value read as YAML),
+    applied last, each checked on its own and named in its errors as ``--set KEY=VALUE``.
+    """
     p = Path(path)
+    data = _read_with_extends(p, ())
+    data.setdefault("name", p.stem)
+    for item in overrides:
+        _merge(data, parse_override(item))
+    return config_from_mapping(data, source=str(p), base_dir=p.resolve().parent)
+
+
+def _read_yaml(p: Path) -> dict[str, Any]:
     try:
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -253,7 +275,80 @@ def load_config(path: str | os.PathLike[str]) -> Config:
         where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
         problem = getattr(exc, "problem", None) or str(exc)
         raise ConfigError(f"{p}: not valid YAML{where}: {problem}") from None
-    return config_from_mapping({} if data is None else data, source=str(p), base_dir=p.resolve().parent)
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{p}: <top>: {data!r} should be a mapping of sections")
+    return data
+
+
+def _read_with_extends(p: Path, chain: tuple[Path, ...]) -> dict[str, Any]:
+    """A file's data merged over the file it extends (relative paths made absolute per file)."""
+    here = p.resolve()
+    if here in chain:
+        loop = " -> ".join(str(c) for c in (*chain, here))
+        raise ConfigError(f"{p}: extends: the files extend each other in a loop: {loop}")
+    data = _read_yaml(p)
+    _absolute_paths(data, Config, here.parent)
+    parent = data.pop("extends", None)
+    if parent is None:
+        return data
+    if not isinstance(parent, str) or not parent:
+        raise ConfigError(f"{p}: extends: {parent!r} should name a config file (relative to this one)")
+    parent_path = Path(parent).expanduser()
+    if not parent_path.is_absolute():
+        parent_path = here.parent / parent_path
+    if not parent_path.is_file():
+        raise ConfigError(f"{p}: extends: {parent!r}: no such config file ({parent_path})")
+    base = _read_with_extends(parent_path, (*chain, here))
+    base.pop("name", None)
+    _merge(base, data)
+    return base
+
+
+def _merge(base: dict[str, Any], top: Mapping[str, Any]) -> None:
+    """Merge ``top`` into ``base``: mappings key by key, anything else replaced."""
+    for key, value in top.items():
+        if isinstance(value, Mapping) and isinstance(base.get(key), dict):
+            _merge(base[key], value)
+        else:
+            base[key] = dict(value) if isinstance(value, Mapping) else value
+
+
+def _absolute_paths(data: Any, cls: type, base_dir: Path) -> None:
+    """Relative strings of the schema's path fields, made absolute against ``base_dir`` in place."""
+    if not isinstance(data, dict) or not dataclasses.is_dataclass(cls):
+        return
+    hints = typing.get_type_hints(cls)
+    for f in dataclasses.fields(cls):
+        if f.name not in data:
+            continue
+        tp = hints[f.name]
+        value = data[f.name]
+        if dataclasses.is_dataclass(tp):
+            _absolute_paths(value, tp, base_dir)
+        elif Path in (tp, *typing.get_args(tp)) and isinstance(value, str) and value:
+            path = Path(value).expanduser()
+            data[f.name] = str(path if path.is_absolute() else (base_dir / path).resolve())
+
+
+def parse_override(item: str) -> dict[str, Any]:
+    """``section.key=value`` as nested data, checked against the schema on its own."""
+    source = f"--set {item}"
+    key, sep, text = item.partition("=")
+    if not sep or not key.strip():
+        raise ConfigError(f"{source}: should be KEY=VALUE, e.g. trial.max_plans=10")
+    try:
+        value = yaml.safe_load(text) if text.strip() else ""
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{source}: the value is not valid YAML: {getattr(exc, 'problem', exc)}") from None
+    parts = key.strip().split(".")
+    nested: dict[str, Any] = {parts[-1]: value}
+    for part in reversed(parts[:-1]):
+        nested = {part: nested}
+    _absolute_paths(nested, Config, Path.cwd())
+    _Loader(source, Path.cwd()).build(Config, nested, "")   # unknown key, type and range, named
+    return nested
 
 
 def config_from_mapping(data: Any, source: str = "<mapping>", base_dir: Path | None = None) -> Config:
@@ -276,6 +371,17 @@ def with_overrides(cfg: Config, **sections: Mapping[str, Any]) -> Config:
     out = dataclasses.replace(cfg, **changes)
     _check_together(out, loader)
     return out
+
+
+def with_set(cfg: Config, overrides: Sequence[str]) -> Config:
+    """``cfg`` with ``--set KEY=VALUE`` overrides applied (for a config not read from a file)."""
+    for item in overrides:
+        for section, values in parse_override(item).items():
+            if isinstance(values, Mapping):
+                cfg = with_overrides(cfg, **{section: values})
+            else:
+                cfg = dataclasses.replace(cfg, **{section: values})
+    return cfg
 
 
 _HOST_PORT = re.compile(r"^[\w.\-]+:\d{1,5}$|^\[[0-9a-fA-F:]+\]:\d{1,5}$")
@@ -314,7 +420,8 @@ RESULT_NEUTRAL_KEYS = frozenset({
     "name", "grid", "experiment", "data.clt_dir", "data.verify_checksums", "knowledge.cache",
     "knowledge.vectors_cache", "knowledge.vectors_path", "knowledge.dump", "knowledge.requests_per_hour",
     "knowledge.requests_per_minute", "knowledge.timeout_s", "knowledge.max_attempts", "knowledge.max_wait_s",
-    "knowledge.offline", "backend.malmo", "backend.connect_timeout_s", "backend.read_timeout_s"})
+    "knowledge.offline", "backend.malmo", "backend.connect_timeout_s", "backend.read_timeout_s",
+    "backend.start_timeout_s"})
 
 
 def resolved_settings(cfg: Config) -> dict[str, Any]:

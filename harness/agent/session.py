@@ -51,4 +51,4 @@ def mission_factory(world: World, cfg: Config, *, map_name: str, seed: int,
 
 def client_for(address: Address, cfg: Config) -> MalmoEnvClient:
     return MalmoEnvClient(address.host, address.port, connect_timeout=cfg.backend.connect_timeout_s,
-                          read_timeout=cfg.backend.read_timeout_s)
+                          read_timeout=cfg.backend.read_timeout_s, start_timeout=cfg.backend.start_timeout_s)

@@ -7,8 +7,8 @@ import dataclasses
 import sys
 from pathlib import Path
 
-from harness.commands.arguments import point
-from harness.config import Config, ConfigError, check_tasks, load_config, with_overrides
+from harness.commands.arguments import add_set_option, point
+from harness.config import Config, ConfigError, check_tasks, load_config, with_overrides, with_set
 from harness.world import MAP_SETS
 
 
@@ -23,6 +23,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--plan", help="the plan run within the trial (integer, recorded in About/Summary)")
     p.add_argument("--at", metavar="X,Z", help="agent start, snapped to a free maze cell (default: the trial's "
                                                 "first start for --seed; write --at=-5,700 for a negative x)")
+    add_set_option(p)
     p.add_argument("-o", "--output", type=Path, help="write here instead of stdout")
     p.add_argument("--validate", type=Path, metavar="FILE", help="validate FILE against Mission.xsd and exit")
     p.set_defaults(func=run)
@@ -34,7 +35,7 @@ def run(args: argparse.Namespace) -> int:
     from harness.world import load_world
     from mission_xml import build_mission, mission_summary
 
-    cfg = load_config(args.config) if args.config else Config()
+    cfg = load_config(args.config, args.overrides) if args.config else with_set(Config(), args.overrides)
     map_name = _required(args.map, "--map")
     if map_name not in MAP_SETS:
         raise ConfigError(f"--map: {map_name!r} is not one of {', '.join(MAP_SETS)}")

@@ -8,6 +8,8 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from harness.commands.arguments import add_set_option
+
 CONSTRUALS = ("none", "direct", "similarity", "clustering")
 
 
@@ -23,6 +25,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, required=True)
     p.add_argument("--backend", choices=("mock", "malmo"), help="override backend.kind")
     p.add_argument("--motion", choices=("continuous", "teleport"), help="override agent.motion")
+    add_set_option(p)
     p.add_argument("-v", "--verbose", action="store_true", help="narrate the planning and the runs on stderr")
     p.add_argument("--png", type=Path, help="draw the trial over the town: paths, locations searched, items found")
     p.set_defaults(func=run)
@@ -63,17 +66,12 @@ class Narrator:
 
 def run(args: argparse.Namespace) -> int:
     from harness.agent.session import client_for
-    from harness.commands.arguments import checked_task
-    from harness.config import load_config, with_overrides
+    from harness.commands.arguments import checked_task, configured
     from harness.experiment.trial import MapContext, TrialSpec, run_trial
     from harness.malmo.backends import services
     from harness.world import load_world
 
-    cfg = load_config(args.config)
-    if args.backend:
-        cfg = with_overrides(cfg, backend={"kind": args.backend})
-    if args.motion:
-        cfg = with_overrides(cfg, agent={"motion": args.motion})
+    cfg = configured(args)
     world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
     task = checked_task(args.task, world)
     ctx = MapContext.build(cfg, world, args.map)

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from harness.commands.arguments import add_set_option
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("walk", help="walk to a location's entrance and print the trace (controller at work)")
@@ -16,6 +18,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--backend", choices=("mock", "malmo"), help="override backend.kind")
     p.add_argument("--motion", choices=("continuous", "teleport"), help="override agent.motion")
     p.add_argument("--png", type=Path, help="write a top-down picture of the path over the maze")
+    add_set_option(p)
     p.add_argument("--every", type=int, default=1, metavar="N", help="print every Nth step of the trace")
     p.set_defaults(func=run)
 
@@ -25,15 +28,11 @@ def run(args: argparse.Namespace) -> int:
     from harness.agent.body import Body, MissionOver
     from harness.commands.arguments import point
     from harness.agent.session import client_for, mission_factory, navigator
-    from harness.config import load_config, with_overrides
+    from harness.commands.arguments import configured
     from harness.malmo.backends import services
     from harness.world import load_world
 
-    cfg = load_config(args.config)
-    if args.backend:
-        cfg = with_overrides(cfg, backend={"kind": args.backend})
-    if args.motion:
-        cfg = with_overrides(cfg, agent={"motion": args.motion})
+    cfg = configured(args)
     world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
     try:
         location = world.town.location(args.to)

@@ -80,10 +80,6 @@ class TrialRow:
         """Plain JSON-ready data (tuples as lists)."""
         return _plain(dataclasses.asdict(self))
 
-    @staticmethod
-    def key_of(config_hash: str, task: str, construal: str, map_name: str, seed: int) -> str:
-        return f"{config_hash}/{task}/{construal}/{map_name}/{seed}"
-
 
 def _plain(value: Any) -> Any:
     if isinstance(value, dict):

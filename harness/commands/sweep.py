@@ -1,0 +1,69 @@
+"""``clt sweep``: the config's whole grid, resumable, into a results directory."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from harness.commands.arguments import add_set_option
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("sweep", help="run the config's grid of trials (resumable) into a results store",
+                       description="Run every trial of the config's grid (tasks x maps x construals x seeds) not "
+                                   "yet stored, with parallel workers, each with its own backend. Re-run the same "
+                                   "command to resume after a crash.")
+    p.add_argument("--config", type=Path, required=True)
+    p.add_argument("--backend", choices=("mock", "malmo"), help="override backend.kind")
+    p.add_argument("--motion", choices=("continuous", "teleport"), help="override agent.motion")
+    p.add_argument("--workers", type=int, help="override experiment.workers")
+    p.add_argument("--executor", choices=("local", "ray"), help="override experiment.executor")
+    p.add_argument("--out", type=Path, help="results directory (default experiment.out)")
+    add_set_option(p)
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from harness.commands.arguments import configured
+    from harness.experiment.sweep import run_sweep
+
+    cfg = configured(args)
+    if args.workers is not None and args.workers < 1:
+        from harness.config import ConfigError
+
+        raise ConfigError(f"--workers: {args.workers} should be at least 1")
+    out = args.out or cfg.experiment.out
+    workers = args.workers or cfg.experiment.workers
+    print(f"sweep {cfg.name}: {cfg.source} -> {out} ({workers} {args.executor or cfg.experiment.executor} "
+          f"worker(s), {cfg.backend.kind} backend, {cfg.agent.motion} motion)", file=sys.stderr)
+    bar = None if args.no_progress else _Progress()
+    summary = run_sweep(cfg, out, workers=workers, executor=args.executor, progress=bar)
+    if bar is not None:
+        bar.close()
+    rate = summary.done / summary.wall_s if summary.wall_s > 0 else 0.0
+    print(f"{summary.done} trial(s) run ({summary.succeeded} succeeded), {summary.skipped} already stored, "
+          f"{summary.errors} error(s); {summary.wall_s:.1f} s wall, {rate:.2f} trials/s; store {out}/results.sqlite",
+          file=sys.stderr)
+    return 1 if summary.errors else 0
+
+
+class _Progress:
+    """tqdm on stderr: trials done of total, successes so far, rate and ETA."""
+
+    def __init__(self):
+        self.bar = None
+
+    def __call__(self, summary) -> None:
+        from tqdm import tqdm
+
+        if self.bar is None:
+            self.bar = tqdm(total=summary.total, initial=summary.skipped, unit="trial", file=sys.stderr,
+                            dynamic_ncols=True, smoothing=0.05)
+        self.bar.update(1)
+        self.bar.set_postfix(success=f"{summary.succeeded}/{summary.done}", errors=summary.errors, refresh=False)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()

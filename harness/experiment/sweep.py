@@ -1,0 +1,276 @@
+"""The sweep: every trial of a config's grid, run by parallel workers, stored as it ends.
+
+The grid (tasks x maps x construals x seeds) comes from the config. Trials already in the
+results store under the config's hash are skipped, so the same command after a crash or
+``kill -9`` runs only what is missing and never runs a finished trial twice. Each worker has its
+own backend (:mod:`.worker`); only this driver writes the store.
+
+Executors:
+- ``local``: worker processes on this machine. A worker that dies or overruns
+  ``experiment.trial_timeout_s`` is replaced and its trial retried.
+- ``ray``: Ray actors (on a cluster with ``experiment.ray_address``), each running its own mock
+  servers or Malmo client; results come back to this driver and into the same store.
+
+A trial that raises is retried ``experiment.retries`` times, then stored as an error (and run
+again by the next sweep).
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing as mp
+import queue
+import time
+from collections import deque
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from harness.config import Config, ConfigError, check_tasks, config_hash
+from harness.experiment.store import ResultStore, trial_key
+from harness.experiment.trial import TrialSpec
+from harness.world import load_world
+
+log = logging.getLogger(__name__)
+
+
+def grid(cfg: Config) -> list[TrialSpec]:
+    """Every trial of the grid, map by map (a worker builds each map's knowledge once)."""
+    g = cfg.grid
+    return [TrialSpec(task, construal, map_name, seed)
+            for map_name in g.maps for task in g.tasks for construal in g.construals for seed in g.seeds]
+
+
+@dataclass
+class SweepSummary:
+    total: int
+    skipped: int                 # already in the store
+    done: int = 0
+    succeeded: int = 0
+    errors: int = 0
+    wall_s: float = 0.0
+    workers_out: list[str] = field(default_factory=list)
+
+
+@dataclass
+class _Pending:
+    spec: TrialSpec
+    attempt: int = 1
+
+
+def addresses_for(cfg: Config, workers: int) -> list[str | None]:
+    """Per worker: its Malmo client (malmo backend), or None (the worker starts a mock)."""
+    if cfg.backend.kind == "mock":
+        return [None] * workers
+    if workers > len(cfg.backend.malmo):
+        raise ConfigError(f"{cfg.source}: experiment.workers: {workers} workers need {workers} Malmo clients; "
+                          f"backend.malmo lists {len(cfg.backend.malmo)}")
+    return list(cfg.backend.malmo[:workers])
+
+
+def run_sweep(cfg: Config, out: Path, *, workers: int | None = None, executor: str | None = None,
+              progress: Callable[[SweepSummary], None] | None = None) -> SweepSummary:
+    """Run every trial of ``cfg``'s grid not yet in ``out``'s store."""
+    world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
+    check_tasks(cfg, list(world.items))
+    workers = workers or cfg.experiment.workers
+    executor = executor or cfg.experiment.executor
+    addresses = addresses_for(cfg, workers)
+    digest = config_hash(cfg)
+    t0 = time.perf_counter()
+    with ResultStore(out) as store:
+        done = store.done_keys(digest)
+        todo = [s for s in grid(cfg) if trial_key(digest, s.task, s.construal, s.map, s.seed) not in done]
+        summary = SweepSummary(total=len(grid(cfg)), skipped=len(grid(cfg)) - len(todo))
+        log.info("sweep %s: %d trials, %d already stored, %d to run on %d %s worker(s)", cfg.name,
+                 summary.total, summary.skipped, len(todo), workers, executor)
+        if todo:
+            run = _run_local if executor == "local" else _run_ray
+            for spec, attempts, result in run(cfg, todo, addresses):
+                _store(store, cfg, digest, spec, attempts, result, summary)
+                if progress is not None:
+                    progress(summary)
+    summary.wall_s = time.perf_counter() - t0
+    return summary
+
+
+def _store(store: ResultStore, cfg: Config, digest: str, spec: TrialSpec, attempts: int, result,
+           summary: SweepSummary) -> None:
+    if result.status == "done":
+        store.put_row(result.row, attempts)
+        summary.done += 1
+        summary.succeeded += result.row["result"] == "success"
+    else:
+        store.put_error(digest, cfg.name, spec.task, spec.construal, spec.map, spec.seed, attempts, result.error)
+        summary.errors += 1
+
+
+# --------------------------------------------------------------------------- local processes
+
+def _worker_process(cfg: Config, address: str | None, tasks: mp.Queue, results: mp.Queue, wid: int,
+                    log_level: int) -> None:
+    """A worker process: trials from ``tasks`` until None; results (and a first 'ready') to ``results``."""
+    logging.basicConfig(level=log_level, format=f"%(asctime)s %(levelname)s worker {wid} %(name)s: %(message)s")
+    from harness.experiment.worker import TrialWorker, WorkerOut
+
+    worker = TrialWorker(cfg, address)
+    try:
+        while True:
+            spec = tasks.get()
+            if spec is None:
+                return
+            try:
+                results.put((wid, worker.run(spec)))
+            except WorkerOut as exc:
+                results.put((wid, exc))
+                return
+    finally:
+        worker.close()
+
+
+class _LocalWorker:
+    def __init__(self, ctx, cfg: Config, address: str | None, results: mp.Queue, wid: int):
+        self.address, self.wid = address, wid
+        self.tasks: mp.Queue = ctx.Queue()
+        self.process = ctx.Process(target=_worker_process, name=f"clt-worker-{wid}",
+                                   args=(cfg, address, self.tasks, results, wid, logging.getLogger().level),
+                                   daemon=True)
+        self.process.start()
+        self.current: _Pending | None = None
+        self.since = 0.0
+
+    def give(self, item: _Pending) -> None:
+        self.current, self.since = item, time.monotonic()
+        self.tasks.put(item.spec)
+
+    def stop(self) -> None:
+        if self.process.is_alive():
+            self.tasks.put(None)
+            self.process.join(10)
+        if self.process.is_alive():
+            self.process.kill()
+            self.process.join(5)
+
+
+def _run_local(cfg: Config, todo: list[TrialSpec], addresses: list[str | None]) -> Iterator:
+    from harness.experiment.worker import TrialResult
+
+    ctx = mp.get_context("spawn")
+    results: mp.Queue = ctx.Queue()
+    pending = deque(_Pending(s) for s in todo)
+    workers = {wid: _LocalWorker(ctx, cfg, a, results, wid) for wid, a in enumerate(addresses)}
+    next_id = len(workers)
+    timeout = cfg.experiment.trial_timeout_s
+
+    def retry_or_give_up(item: _Pending, result: TrialResult):
+        if item.attempt <= cfg.experiment.retries:
+            pending.appendleft(_Pending(item.spec, item.attempt + 1))
+            return None
+        return (item.spec, item.attempt, result)
+
+    try:
+        while pending or any(w.current for w in workers.values()):
+            if not workers:
+                raise RuntimeError("every worker was taken out (no backend answers); finished trials are stored")
+            for w in workers.values():
+                if w.current is None and pending:
+                    w.give(pending.popleft())
+            try:
+                wid, result = results.get(timeout=0.5)
+            except queue.Empty:
+                wid, result = None, None
+            if wid is not None and wid in workers:
+                w = workers[wid]
+                item, w.current = w.current, None
+                if isinstance(result, Exception):      # WorkerOut: this backend is gone
+                    log.error("worker %d taken out: %s", wid, result)
+                    w.stop()
+                    del workers[wid]
+                    if item is not None:
+                        pending.appendleft(item)
+                    continue
+                if item is None:
+                    continue
+                if result.status == "done":
+                    yield (item.spec, item.attempt, result)
+                else:
+                    given_up = retry_or_give_up(item, result)
+                    if given_up:
+                        yield given_up
+            for wid, w in list(workers.items()):          # dead or overrunning workers are replaced
+                overran = w.current is not None and time.monotonic() - w.since > timeout
+                if w.process.is_alive() and not overran:
+                    continue
+                why = (f"worker {wid} overran experiment.trial_timeout_s ({timeout:g} s)" if overran
+                       else f"worker {wid} died (exit code {w.process.exitcode})")
+                log.error("%s; starting a new worker", why)
+                item = w.current
+                w.current = None
+                w.stop()
+                del workers[wid]
+                workers[next_id] = _LocalWorker(ctx, cfg, w.address, results, next_id)
+                next_id += 1
+                if item is not None:
+                    given_up = retry_or_give_up(item, TrialResult("error", error=why, backend_failed=True))
+                    if given_up:
+                        yield given_up
+    finally:
+        for w in workers.values():
+            w.stop()
+
+
+# --------------------------------------------------------------------------- ray
+
+def _run_ray(cfg: Config, todo: list[TrialSpec], addresses: list[str | None]) -> Iterator:
+    try:
+        import ray
+    except ImportError:
+        raise ConfigError("experiment.executor: ray needs the ray extra: pip install 'clt-harness[ray]'") from None
+    from harness.experiment.worker import TrialResult, TrialWorker, WorkerOut
+
+    started_here = not ray.is_initialized()
+    if started_here:
+        ray.init(address=cfg.experiment.ray_address, include_dashboard=False, log_to_driver=False,
+                 ignore_reinit_error=True)
+    Actor = ray.remote(num_cpus=1, max_restarts=3)(TrialWorker)
+    actors = {wid: Actor.remote(cfg, a) for wid, a in enumerate(addresses)}
+    pending = deque(_Pending(s) for s in todo)
+    running: dict = {}       # object ref -> (wid, item)
+    try:
+        while pending or running:
+            if not actors and not running:
+                raise RuntimeError("every Ray worker was taken out; finished trials are stored")
+            busy = {wid for wid, _ in running.values()}
+            for wid, actor in actors.items():
+                if wid not in busy and pending:
+                    item = pending.popleft()
+                    running[actor.run.remote(item.spec)] = (wid, item)
+            ready, _ = ray.wait(list(running), num_returns=1, timeout=cfg.experiment.trial_timeout_s)
+            if not ready:
+                raise RuntimeError(f"no Ray trial finished within experiment.trial_timeout_s "
+                                   f"({cfg.experiment.trial_timeout_s:g} s)")
+            ref = ready[0]
+            wid, item = running.pop(ref)
+            try:
+                result = ray.get(ref)
+            except ray.exceptions.RayTaskError as exc:
+                if isinstance(exc.cause, WorkerOut):
+                    log.error("Ray worker %d taken out: %s", wid, exc.cause)
+                    actors.pop(wid, None)
+                    pending.appendleft(item)
+                    continue
+                result = TrialResult("error", error=f"{type(exc.cause).__name__}: {exc.cause}")
+            except ray.exceptions.RayActorError as exc:
+                result = TrialResult("error", error=f"Ray worker {wid} died: {exc}", backend_failed=True)
+            if result.status == "done" or item.attempt > cfg.experiment.retries:
+                yield (item.spec, item.attempt, result)
+            else:
+                pending.appendleft(_Pending(item.spec, item.attempt + 1))
+    finally:
+        for actor in actors.values():
+            try:
+                ray.get(actor.close.remote(), timeout=30)
+            except Exception:  # noqa: BLE001 - a dead actor cannot close
+                pass
+        if started_here:
+            ray.shutdown()

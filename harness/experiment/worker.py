@@ -1,0 +1,109 @@
+"""A sweep worker: one backend (a mock server it starts, or one Malmo client), one MalmoEnv
+connection, and the per-map contexts, kept across the trials it is given.
+
+The same worker runs inside a local worker process and inside a Ray actor. A trial that raises
+is reported as an error; if the backend itself failed (connection lost, time-out, a mission that
+would not start) the worker restarts its mock server, or reconnects to its Malmo client, before
+the next trial. A Malmo client that cannot be reached again takes the worker out.
+"""
+
+from __future__ import annotations
+
+import logging
+import traceback
+from dataclasses import dataclass
+
+from harness.agent.session import client_for
+from harness.config import Config
+from harness.experiment.trial import MapContext, TrialSpec, run_trial
+from harness.malmo.backends import Address, MockServer, parse_address
+from harness.malmo.client import MalmoEnvClient, MalmoUnavailable, MissionError
+from harness.malmo.protocol import ProtocolError
+from harness.world import load_world
+
+log = logging.getLogger(__name__)
+
+#: Errors that mean the game, not the trial, failed.
+BACKEND_ERRORS = (MalmoUnavailable, MissionError, ProtocolError, ConnectionError, TimeoutError)
+
+
+class WorkerOut(RuntimeError):
+    """The worker's backend is gone for good (a Malmo client that cannot be reached)."""
+
+
+@dataclass(frozen=True)
+class TrialResult:
+    status: str                 # done | error
+    row: dict | None = None
+    error: str | None = None
+    backend_failed: bool = False
+
+
+class TrialWorker:
+    def __init__(self, cfg: Config, malmo_address: str | None = None):
+        self.cfg = cfg
+        self.world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
+        self.malmo = parse_address(malmo_address) if malmo_address else None
+        self.server: MockServer | None = None
+        self.client: MalmoEnvClient | None = None
+        self.contexts: dict[str, MapContext] = {}
+
+    # -- the backend -------------------------------------------------------------------------
+    def _address(self) -> Address:
+        if self.malmo is not None:
+            return self.malmo
+        if self.server is None or self.server.process.poll() is not None:
+            b = self.cfg.backend
+            self.server = MockServer(b.ticks_per_step, b.lag_ticks)
+        return self.server.address
+
+    def _client(self) -> MalmoEnvClient:
+        if self.client is None:
+            self.client = client_for(self._address(), self.cfg)
+            self.client.connect()
+        return self.client
+
+    def reset_backend(self, why: str = "after a failure") -> None:
+        """Drop the connection and, for a mock, the server; the next trial starts afresh."""
+        if self.client is not None:
+            try:
+                self.client.close()
+            except Exception:  # noqa: BLE001 - a dead peer may fail in any way while closing
+                log.debug("closing a failed client", exc_info=True)
+            self.client = None
+        if self.server is not None:
+            self.server.stop()
+            self.server = None
+            if why:
+                log.warning("mock server stopped %s; the next trial starts a new one", why)
+
+    def close(self) -> None:
+        self.reset_backend(why="")
+
+    # -- trials ------------------------------------------------------------------------------
+    def context(self, map_name: str) -> MapContext:
+        if map_name not in self.contexts:
+            self.contexts[map_name] = MapContext.build(self.cfg, self.world, map_name)
+        return self.contexts[map_name]
+
+    def run(self, spec: TrialSpec) -> TrialResult:
+        try:
+            client = self._client()
+        except MalmoUnavailable as exc:
+            if self.malmo is not None:
+                raise WorkerOut(str(exc)) from None
+            self.reset_backend()
+            return TrialResult("error", error=f"backend: {exc}", backend_failed=True)
+        try:
+            outcome = run_trial(self.context(spec.map), spec, client)
+        except BACKEND_ERRORS as exc:
+            log.warning("trial %s/%s/%s/%d: the backend failed: %s", spec.task, spec.construal, spec.map,
+                        spec.seed, exc)
+            self.reset_backend()
+            return TrialResult("error", error=f"{type(exc).__name__}: {exc}", backend_failed=True)
+        except Exception as exc:  # noqa: BLE001 - any failure of one trial is stored and retried
+            log.warning("trial %s/%s/%s/%d raised %s", spec.task, spec.construal, spec.map, spec.seed,
+                        traceback.format_exc())
+            self.reset_backend()
+            return TrialResult("error", error=f"{type(exc).__name__}: {exc}")
+        return TrialResult("done", row=outcome.row.to_dict())
