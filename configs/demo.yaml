@@ -1,13 +1,14 @@
-# A small grid that runs end to end on the embedded mock in seconds: two tasks on the
-# low map, every construal method, two seeds.
+# A small grid that runs end to end on the embedded mock in about a minute (make demo):
+# three of the paper's tasks on all three maps, every construal method, two seeds, in
+# teleport motion. Every key is documented in harness/config.py.
 name: demo
 
 data:
   clt_dir: ../../shared/clt-planning     # relative to this file; CLT_DATA overrides
 
 grid:
-  tasks: [oak sign, cake]
-  maps: [low]
+  tasks: [oak sign, cake, dark oak boat]
+  maps: [low, medium, high]
   construals: [none, direct, similarity, clustering]
   seeds: [0, 1]
 
@@ -22,3 +23,4 @@ backend:
 
 experiment:
   out: ../results/demo
+  workers: 2

@@ -28,7 +28,7 @@ def test_shipped_configs_load():
     assert paper.construal.direct_hops == (0, 1, 2)
     demo = load_config(PROJECT_ROOT / "configs" / "demo.yaml")
     n_demo = len(demo.grid.tasks) * len(demo.grid.maps) * len(demo.grid.construals) * len(demo.grid.seeds)
-    assert n_demo < 40
+    assert n_demo <= 100          # make demo runs in about a minute
     with pytest.raises(dataclasses.FrozenInstanceError):
         demo.grid.maps = ("high",)
 
@@ -110,3 +110,67 @@ def test_default_caches_and_results_do_not_depend_on_the_working_directory(tmp_p
     cfg = config_from_mapping({})
     for p in (cfg.knowledge.cache, cfg.knowledge.vectors_cache, cfg.experiment.out):
         assert p.is_absolute() and PROJECT_ROOT in p.parents
+
+
+# ----------------------------------------------------------------------------- extends and --set
+
+def test_extends_merges_key_by_key_and_paths_stay_relative_to_their_own_file(tmp_path):
+    from harness.config import config_hash, load_config
+
+    base_dir = tmp_path / "base"
+    base_dir.mkdir()
+    (base_dir / "base.yaml").write_text("name: base\ntrial: {max_plans: 7, scoring: authors}\n"
+                                        "knowledge: {cache: cache.sqlite}\n", encoding="utf-8")
+    child = tmp_path / "child.yaml"
+    child.write_text("extends: base/base.yaml\ntrial: {max_plans: 3}\n", encoding="utf-8")
+    cfg = load_config(child)
+    assert cfg.trial.max_plans == 3 and cfg.trial.scoring == "authors"
+    assert cfg.knowledge.cache == (base_dir / "cache.sqlite").resolve()
+    assert cfg.name == "child"                   # a name is not inherited
+    assert config_hash(cfg) != config_hash(load_config(base_dir / "base.yaml"))
+
+
+def test_set_overrides_any_key_and_names_itself_in_errors(tmp_path):
+    from harness.config import ConfigError, load_config
+
+    cfg = load_config(PROJECT_ROOT / "configs" / "demo.yaml", ["trial.max_plans=9", "grid.seeds=[3, 4]",
+                                                              "construal.similarity_thresholds=[0.5, 0.8, 1.0]"])
+    assert cfg.trial.max_plans == 9 and cfg.grid.seeds == (3, 4)
+    assert cfg.construal.similarity_thresholds == (0.5, 0.8, 1.0)
+    for bad, message in [("trial.max_plan=9", "--set trial.max_plan=9: trial.max_plan: unknown key (did you mean "
+                                              "'max_plans'?)"),
+                         ("trial.max_plans=many", "--set trial.max_plans=many: trial.max_plans: 'many' should be"),
+                         ("trial.max_plans=0", "--set trial.max_plans=0: trial.max_plans: 0 is below the minimum"),
+                         ("max_plans", "--set max_plans: should be KEY=VALUE")]:
+        with pytest.raises(ConfigError) as err:
+            load_config(PROJECT_ROOT / "configs" / "demo.yaml", [bad])
+        assert str(err.value).startswith(message), str(err.value)
+
+
+def test_extends_errors_name_the_file(tmp_path):
+    from harness.config import ConfigError, load_config
+
+    a, b = tmp_path / "a.yaml", tmp_path / "b.yaml"
+    a.write_text("extends: b.yaml\n", encoding="utf-8")
+    b.write_text("extends: a.yaml\n", encoding="utf-8")
+    with pytest.raises(ConfigError, match="extend each other in a loop"):
+        load_config(a)
+    (tmp_path / "c.yaml").write_text("extends: missing.yaml\n", encoding="utf-8")
+    with pytest.raises(ConfigError, match=r"c.yaml: extends: 'missing.yaml': no such config file"):
+        load_config(tmp_path / "c.yaml")
+
+
+def test_every_shipped_condition_loads_and_differs_from_the_paper_where_it_says():
+    from harness.config import config_hash, load_config
+
+    configs = PROJECT_ROOT / "configs"
+    paper = load_config(configs / "paper.yaml")
+    conditions = {p.stem: load_config(p) for p in configs.glob("*.yaml")}
+    assert len({c.name for c in conditions.values()}) == len(conditions)
+    assert len({config_hash(c) for c in conditions.values()}) == len(conditions)
+    assert conditions["paper_ppr3"].trial.plans_per_replan == 3 and conditions["paper_ppr5"].trial.plans_per_replan == 5
+    assert conditions["paper_shortest_route"].agent.route == "shortest"
+    assert conditions["paper_text_thresholds"].construal.similarity_thresholds == (0.5, 0.8, 1.0)
+    text = conditions["paper_text"]
+    assert (text.trial.scoring, text.trial.expansion, text.agent.identification) == ("paper", "paper", "narrowed")
+    assert paper.grid == text.grid
