@@ -24,23 +24,32 @@ $(VENV): pyproject.toml
 test: $(VENV)
 	$(PY) -m pytest -q
 
+# The demo grid (configs/demo.yaml) on mock servers the harness starts itself, then its report.
 demo: $(VENV)
-	@echo "not yet available: the demo grid needs the trial loop and report (issue [G]); run 'make test' meanwhile"
+	$(PY) -m harness --log-level WARNING sweep --config configs/demo.yaml --out results/demo
+	$(PY) -m harness --log-level WARNING report results/demo
 
+# The paper's grid against real Malmo clients (backend.malmo in configs/paper.yaml, default
+# 127.0.0.1:9000; one worker per client listed: WORKERS=N).
+WORKERS ?= 1
 sweep: $(VENV)
-	@echo "not yet available: the paper grid against Malmo at localhost:9000 needs the trial loop and sweep (issue [G])"
+	$(PY) -m harness sweep --config configs/paper.yaml --backend malmo --workers $(WORKERS) --out results/paper
 
+# The same grid on mock servers, one per worker, in teleport motion.
 sweep-mock: $(VENV)
-	@echo "not yet available: the paper grid on mock servers needs the trial loop and sweep (issue [G])"
+	$(PY) -m harness --log-level WARNING sweep --config configs/paper.yaml --backend mock --motion teleport \
+		--workers $(or $(MOCK_WORKERS),2) --out results/paper-mock
 
+# The report of the last sweep (or RESULTS=DIR).
 report: $(VENV)
-	@echo "not yet available: tables, t-tests and Figure 5 need the sweep and report (issue [G])"
+	$(PY) -m harness --log-level WARNING report $(or $(RESULTS),$$(cat results/.last_sweep 2>/dev/null || echo results/paper))
 
 bench: $(VENV)
 	$(PY) benchmarks/astar.py
 	$(PY) benchmarks/mission_build.py
 	$(PY) benchmarks/mock_steps.py
 	$(PY) benchmarks/plan_run.py
+	$(PY) benchmarks/plan_cycle.py
 	$(PY) benchmarks/construal.py
 	$(PY) benchmarks/paper_distances.py
 

@@ -42,6 +42,7 @@ def run(args: argparse.Namespace) -> int:
     summary = run_sweep(cfg, out, workers=workers, executor=args.executor, progress=bar)
     if bar is not None:
         bar.close()
+    remember_last(out)
     rate = summary.done / summary.wall_s if summary.wall_s > 0 else 0.0
     print(f"{summary.done} trial(s) run ({summary.succeeded} succeeded), {summary.skipped} already stored, "
           f"{summary.errors} error(s); {summary.wall_s:.1f} s wall, {rate:.2f} trials/s; store {out}/results.sqlite",
@@ -67,3 +68,18 @@ class _Progress:
     def close(self) -> None:
         if self.bar is not None:
             self.bar.close()
+
+
+LAST_SWEEP = "results/.last_sweep"
+
+
+def remember_last(out: Path) -> None:
+    """Note the results directory for ``make report`` (the report of the last sweep)."""
+    from harness import PROJECT_ROOT
+
+    marker = PROJECT_ROOT / LAST_SWEEP
+    try:
+        marker.parent.mkdir(parents=True, exist_ok=True)
+        marker.write_text(str(Path(out).resolve()) + "\n", encoding="utf-8")
+    except OSError:
+        pass   # a read-only checkout: make report then needs RESULTS=DIR
