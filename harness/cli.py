@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from harness import __version__
 
 #: Subcommand modules, in the order ``clt --help`` lists them.
-COMMANDS = ("data", "mission", "mock", "walk", "trial")
+COMMANDS = ("data", "mission", "mock", "report", "trial", "walk")
 
 log = logging.getLogger("harness")
 

@@ -1,0 +1,194 @@
+"""The report of one or more results directories: Markdown, one CSV per table, Figure 5 and the
+trial rows as the authors' ``.xlsx``, all in one output directory.
+
+Numbers come from :mod:`harness.report.tables` and :mod:`harness.report.ttests` per condition;
+this module only lays them out (side by side, and next to the paper's with ``compare_paper``)
+and writes the files.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from harness.report import tables
+from harness.report.authors_xlsx import write_authors_xlsx
+from harness.report.conditions import Condition, label_conditions
+from harness.report.figure5 import plot_figure5
+from harness.report.layout import PAPER, Measure, delta_cell, side_by_side
+from harness.report.markdown import markdown_table
+from harness.report.paper import PaperResults, paper_results
+from harness.report.results import CONSTRUALS, MAPS, Source, read_results
+from harness.report.ttests import paper_style, welch_success_tests
+
+log = logging.getLogger(__name__)
+
+DISTANCE = Measure("Distance* (10^5)", "distance_mean", "distance_sd", 1)
+SUCCESS = Measure("Success Rate (%)", "success_pct", decimals=2)
+TRIALS = Measure("Trials", "trials", decimals=0, compare=False)
+TABLE2 = (DISTANCE, Measure("Survey Agreement (%)", "survey_agreement", compare=False, shared=True), SUCCESS, TRIALS)
+TABLE3 = (DISTANCE, SUCCESS, TRIALS)
+TABLE4 = (Measure("Plan Time* (min.)", "plan_time_mean", "plan_time_sd", 2), DISTANCE, SUCCESS, TRIALS)
+FIGURE5 = (*(Measure(m.title(), m, decimals=1) for m in ("low", "medium", "high")),
+           Measure("Low → High", "drop", decimals=1))
+TTEST_NUMBERS = ("n_a", "n_b", "success_a", "success_b", "t", "df", "p")
+
+FILES = {
+    "report": "report.md", "table2": "table2_by_task.csv", "table3": "table3_by_map.csv",
+    "table4": "table4_by_construal.csv", "ttests": "ttests_success.csv",
+    "figure5_csv": "figure5_success_by_map.csv", "figure5": "figure5.png", "xlsx": "trials.xlsx",
+}
+
+
+@dataclass(frozen=True)
+class Report:
+    out: Path
+    headline: str                 # Table 4 as Markdown
+    conditions: list[Condition]
+    sources: list[Source]
+
+    def path(self, key: str) -> Path:
+        return self.out / FILES[key]
+
+
+@dataclass(frozen=True)
+class Section:
+    """One table of the report: its title, note, numbers (CSV) and cells (Markdown)."""
+    key: str
+    title: str
+    note: str
+    index_title: str
+    numeric: pd.DataFrame
+    cells: pd.DataFrame
+
+    def markdown(self) -> str:
+        return f"## {self.title}\n\n{self.note}\n\n{markdown_table(self.cells, self.index_title)}\n"
+
+
+def build_report(directories: Sequence[Path], out: Path, *, compare_paper: bool = False) -> Report:
+    """Read the stores, compute every table per condition and write the report into ``out``."""
+    rows, sources = read_results(list(directories))
+    rows, conditions = label_conditions(rows)
+    paper = paper_results()
+    per_condition = {c.label: rows[rows["label"] == c.label] for c in conditions}
+    compared = paper if compare_paper else None
+
+    sections = [
+        table_section("table2", "Table 2: by task item", "Distance* and its standard deviation over successful "
+                      "trials only, in the paper's unit (mean distance_cm / 1e4). Survey agreement is the paper's "
+                      "(data/paper_results.yaml).", "Task Item",
+                      {k: tables.by_task(r, paper.task_order, paper.survey_agreement) for k, r in per_condition.items()},
+                      TABLE2, compared and compared.tasks, paper.task_order, task_display(paper)),
+        table_section("table3", "Table 3: by map complexity", "Distance* over successful trials only.",
+                      "Map Complexity", {k: tables.by_map(r) for k, r in per_condition.items()}, TABLE3,
+                      compared and compared.maps, MAPS),
+        table_section("table4", "Table 4: by construal method", "Plan time* (minutes) and distance* over "
+                      "successful trials only.", "Construal Method",
+                      {k: tables.by_construal(r) for k, r in per_condition.items()}, TABLE4,
+                      compared and compared.construals, CONSTRUALS, paper.construal_names),
+        ttest_section({k: welch_success_tests(r) for k, r in per_condition.items()}, compared, paper),
+        table_section("figure5_csv", "Figure 5: success rate (%) by map complexity",
+                      "Per construal method and map; the last column is the change from the low to the high map "
+                      "in percentage points.", "Construal Method",
+                      {k: tables.success_by_map_and_construal(r) for k, r in per_condition.items()}, FIGURE5,
+                      compared and compared.figure5, CONSTRUALS, paper.construal_names),
+    ]
+    out.mkdir(parents=True, exist_ok=True)
+    for s in sections:
+        s.numeric.to_csv(out / FILES[s.key], index_label=s.numeric.index.names if s.key == "ttests" else s.index_title)
+
+    panels = {k: tables.success_by_map_and_construal(r) for k, r in per_condition.items()}
+    overall = {k: tables.by_construal(r)["success_pct"].to_dict() for k, r in per_condition.items()}
+    differences = {}
+    if compare_paper:
+        differences = {k: (rates - paper.figure5.reindex_like(rates))[list(MAPS)] for k, rates in panels.items()}
+        panels[PAPER] = paper.figure5
+        overall[PAPER] = paper.construals["success_pct"].to_dict()
+    plot_figure5(panels, overall, paper.construal_names, out / FILES["figure5"], differences)
+    write_authors_xlsx(per_condition, conditions, paper.task_order, out / FILES["xlsx"])
+
+    headline = markdown_table(sections[2].cells, sections[2].index_title)
+    text = report_markdown(sections, conditions, sources, compare_paper)
+    (out / FILES["report"]).write_text(text, encoding="utf-8")
+    log.info("report of %d trials in %d condition(s) written to %s", len(rows), len(conditions), out)
+    return Report(out=out, headline=headline, conditions=conditions, sources=sources)
+
+
+def task_display(paper: PaperResults) -> dict[str, str]:
+    """The paper's name of each task, with the truth.xlsx name when it differs."""
+    return {t: p if p == t else f"{p} ({t})" for t, p in paper.task_names.items()}
+
+
+def renamed(frame: pd.DataFrame, names: Mapping[str, str] | None) -> pd.DataFrame:
+    return frame.rename(index=lambda i: names.get(i, i)) if names else frame
+
+
+def table_section(key: str, title: str, note: str, index_title: str, per_condition: Mapping[str, pd.DataFrame],
+                  measures: Sequence[Measure], paper: pd.DataFrame | None, order: Sequence[str],
+                  names: Mapping[str, str] | None = None) -> Section:
+    numeric, cells = side_by_side(per_condition, measures, paper, order)
+    return Section(key, title, note + (" Δ: ours minus the paper's." if paper is not None else ""), index_title,
+                   numeric, renamed(cells, names))
+
+
+def ttest_section(per_condition: Mapping[str, pd.DataFrame], paper: PaperResults | None,
+                  names: PaperResults) -> Section:
+    """Welch's t-tests, written as the paper writes them, per condition (and the paper's; Δ |t|)."""
+    index = list(dict.fromkeys(i for t in per_condition.values() for i in t.index))
+    if paper is not None:
+        index += [i for i in paper.ttests.index if i not in index]
+    sources = {**per_condition, **({PAPER: paper.ttests} if paper is not None else {})}
+    several = len(sources) > 1
+    numeric, cells = pd.DataFrame(index=pd.MultiIndex.from_tuples(index, names=["a", "b"])), pd.DataFrame(index=index)
+    for label, tests in sources.items():
+        t = tests.reindex(index)
+        tag = f" [{label}]" if several else ""
+        for col in TTEST_NUMBERS:
+            if col in t:
+                numeric[col + tag] = t[col].to_numpy()
+        if label != PAPER:
+            cells["Success (%) a / b" + tag] = [f"{sa:.2f} / {sb:.2f}" if np.isfinite(sa) and np.isfinite(sb)
+                                                else "n/a" for sa, sb in zip(t["success_a"], t["success_b"])]
+        cells["t-test" + tag] = [paper_style(*v) for v in zip(t["t"], t["df"], t["p"])]
+    if paper is not None:
+        printed = paper.ttests.reindex(index)["t"].to_numpy()
+        for label, tests in per_condition.items():
+            diff = np.abs(tests.reindex(index)["t"].to_numpy()) - printed
+            numeric[f"delta_abs_t [{label}]"] = diff
+            cells[f"Δ |t| [{label}]"] = [delta_cell(d, 4) for d in diff]
+    construal = names.construal_names
+    cells.index = [f"{construal.get(a, a)} vs {construal.get(b, b)}" for a, b in index]
+    note = ("Welch's two-sample t-tests of trial success (1 success, 0 failure per trial); t = (mean of b - "
+            "mean of a) / its standard error, df the Welch-Satterthwaite degrees of freedom (rounded, as the "
+            "paper prints them), p two-sided.")
+    if paper is not None:
+        note += (" The paper prints |t|, so Δ compares |t|. Its df are not Welch's: all six equal n_a + n_b - 2 "
+                 "for one set of group sizes (data/paper_results.yaml).")
+    return Section("ttests", "Welch t-tests of success between construal methods", note, "a vs b", numeric, cells)
+
+
+def report_markdown(sections: Sequence[Section], conditions: Sequence[Condition], sources: Sequence[Source],
+                    compare_paper: bool) -> str:
+    lines = ["# Construal Level Theory planning: results", ""]
+    lines.append("Tables and figure as in the paper's section 5"
+                 + (", each next to the paper's published numbers" if compare_paper else "") + ".")
+    lines += ["", "## Results read", "", "| store | finished trials | stored with an error |", "|:---|---:|---:|"]
+    lines += [f"| {s.store} | {s.done} | {s.errors} |" for s in sources]
+    lines += ["", "| condition | config | config_hash | results | trials | backend | vectors | code |",
+              "|:---|:---|:---|:---|---:|:---|:---|:---|"]
+    lines += [f"| {c.label} | {c.name} | {c.config_hash[:12]} | {c.source} | {c.trials} | {', '.join(c.backends)} "
+              f"| {', '.join(c.vector_sources)} | {', '.join(c.code_versions)} |" for c in conditions]
+    lines.append("")
+    for s in sections:
+        lines.append(s.markdown())
+        if s.key == "figure5_csv":
+            lines += [f"![Figure 5: success rate by map complexity and construal]({FILES['figure5']})", ""]
+    files = ", ".join(f"`{name}`" for name in FILES.values() if name != FILES["report"])
+    lines += ["## Files", "", f"Next to this report: {files}. `trials.xlsx` holds the trial rows under the "
+              "authors' results columns, one sheet per condition.", ""]
+    return "\n".join(lines)

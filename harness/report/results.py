@@ -1,0 +1,117 @@
+"""Reading finished trials from one or more results stores (``<dir>/results.sqlite``), read-only.
+
+Every problem with a store (missing, not SQLite, not a results store, a row that is not a trial
+row) is one :class:`ResultsError` naming the file and, where there is one, the trial and field.
+"""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from harness.world import DataError
+
+STORE_NAME = "results.sqlite"
+STORE_COLUMNS = ("key", "config_hash", "condition", "task", "construal", "map", "seed", "status", "row")
+CONSTRUALS = ("none", "direct", "similarity", "clustering")
+MAPS = ("low", "medium", "high")
+RESULTS = ("success", "failure")
+
+#: Trial-row fields the report reads, with the types a row must give them.
+NUMBER = (int, float)
+ROW_FIELDS: dict[str, tuple[type, ...]] = {
+    "trial_id": (str,), "task": (str,), "construal": (str,), "map": (str,), "seed": (int,),
+    "plans_per_replan": (int,), "condition": (str,), "config_hash": (str,), "backend": (str,),
+    "vector_source": (str,), "code_version": (str,), "start_time": (str,), "end_time": (str,),
+    "plan_time_s": NUMBER, "run_time_s": NUMBER, "total_time_s": NUMBER, "ticks": (int,),
+    "distance_cm": (int,), "observations": (int,), "planning_sessions": (int,), "no_plan_runs": (int,),
+    "plan_runs": (int,), "result": (str,), "last_plan": (list,),
+}
+CHOICES = {"construal": CONSTRUALS, "map": MAPS, "result": RESULTS}
+
+
+class ResultsError(DataError):
+    """A results store the report cannot read."""
+
+
+@dataclass(frozen=True)
+class Source:
+    """One results store: where it is and what it holds besides its finished trials."""
+    directory: Path
+    store: Path
+    done: int
+    errors: int
+
+
+def store_path(directory: Path) -> Path:
+    """``DIR/results.sqlite``, or DIR itself when it names the store file."""
+    return directory if directory.is_file() else directory / STORE_NAME
+
+
+def read_store(directory: Path) -> tuple[pd.DataFrame, Source]:
+    """The store's finished trial rows (status 'done'), one DataFrame row each, plus ``source``
+    (the directory as given) and ``store_key``; the store is opened read-only."""
+    path = store_path(directory)
+    if not path.is_file():
+        raise ResultsError(f"{path}: no results store here (expected {STORE_NAME} from clt sweep)")
+    try:
+        con = sqlite3.connect(f"{path.resolve().as_uri()}?mode=ro", uri=True)
+    except sqlite3.Error as exc:
+        raise ResultsError(f"{path}: cannot open results store: {exc}") from None
+    try:
+        columns = {r[1] for r in con.execute("PRAGMA table_info(trials)")}
+        if not columns:
+            raise ResultsError(f"{path}: not a results store: it has no table 'trials'")
+        missing = [c for c in STORE_COLUMNS if c not in columns]
+        if missing:
+            raise ResultsError(f"{path}: not a results store: table 'trials' has no column(s) {', '.join(missing)}")
+        stored = con.execute("SELECT key, status, row FROM trials ORDER BY key").fetchall()
+    except sqlite3.DatabaseError as exc:
+        raise ResultsError(f"{path}: not a readable SQLite results store: {exc}") from None
+    finally:
+        con.close()
+    rows = [parse_row(path, key, text) for key, status, text in stored if status == "done"]
+    source = Source(directory, path, done=len(rows), errors=sum(1 for _, s, _ in stored if s != "done"))
+    frame = pd.DataFrame(rows, columns=list(ROW_FIELDS))
+    frame["source"] = str(directory)
+    frame["store_key"] = [key for key, status, _ in stored if status == "done"]
+    return frame, source
+
+
+def parse_row(path: Path, key: str, text: str | None) -> dict:
+    """One stored trial row, with the fields the report reads checked."""
+    try:
+        row = json.loads(text) if text is not None else None
+    except json.JSONDecodeError as exc:
+        raise ResultsError(f"{path}: trial {key}: row is not JSON ({exc})") from None
+    if not isinstance(row, dict):
+        raise ResultsError(f"{path}: trial {key}: row should be a JSON object, not {text!r:.60}")
+    for name, types in ROW_FIELDS.items():
+        if name not in row:
+            raise ResultsError(f"{path}: trial {key}: row has no field {name!r}")
+        value = row[name]
+        if isinstance(value, bool) or not isinstance(value, types):
+            raise ResultsError(f"{path}: trial {key}: {name} = {value!r} should be "
+                               + " or ".join(t.__name__ for t in types))
+        if name in CHOICES and value not in CHOICES[name]:
+            raise ResultsError(f"{path}: trial {key}: {name} = {value!r} should be one of "
+                               + ", ".join(CHOICES[name]))
+    return {name: row[name] for name in ROW_FIELDS}
+
+
+def read_results(directories: list[Path]) -> tuple[pd.DataFrame, list[Source]]:
+    """The finished trials of every store, concatenated in the order given."""
+    frames, sources = [], []
+    for directory in directories:
+        frame, source = read_store(directory)
+        frames.append(frame)
+        sources.append(source)
+    rows = pd.concat(frames, ignore_index=True)
+    if rows.empty:
+        raise ResultsError(", ".join(str(s.store) for s in sources) + ": no finished trials (status 'done') "
+                           f"to report ({sum(s.errors for s in sources)} stored with an error)")
+    return rows, sources

@@ -1,0 +1,73 @@
+"""The paper's Tables 2-4 and Figure 5's values from trial rows (pure: a DataFrame in, tables out).
+
+Units are the paper's: success in %, distance in its "10^5" column unit (mean ``distance_cm``
+/ 1e4), plan time in minutes. Distance and plan time are over successful trials only (the
+paper's starred columns); standard deviations are sample ones (ddof=1), NaN below two trials.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+from harness.report.results import CONSTRUALS, MAPS
+
+DISTANCE_UNIT_CM = 1e4  # the paper's "Distance (10^5)" = mean(distance_cm) / 1e4
+
+
+def trial_measures(rows: pd.DataFrame) -> pd.DataFrame:
+    """The per-trial numbers the tables average: success (0/1), distance and plan time in the paper's units."""
+    return pd.DataFrame({
+        "task": rows["task"], "construal": rows["construal"], "map": rows["map"],
+        "success": (rows["result"] == "success").astype(int),
+        "distance": rows["distance_cm"].astype(float) / DISTANCE_UNIT_CM,
+        "plan_time": rows["plan_time_s"].astype(float) / 60.0,
+    }, index=rows.index)
+
+
+def summary_by(rows: pd.DataFrame, key: str, order: Sequence[str], starred: Sequence[str]) -> pd.DataFrame:
+    """Per value of ``key`` (in ``order``, absent values left out): trials, successes, success %,
+    and mean and sd over successful trials of each ``starred`` measure."""
+    m = trial_measures(rows)
+    out = pd.DataFrame(index=pd.Index([v for v in order if v in set(m[key])], name=key))
+    grouped = m.groupby(key)
+    out["trials"] = grouped.size()
+    out["successes"] = grouped["success"].sum()
+    out["success_pct"] = 100.0 * out["successes"] / out["trials"]
+    won = m[m["success"] == 1].groupby(key)
+    for measure in starred:
+        out[f"{measure}_mean"] = won[measure].mean()
+        out[f"{measure}_sd"] = won[measure].std(ddof=1)
+    return out
+
+
+def by_task(rows: pd.DataFrame, task_order: Sequence[str], survey: Mapping[str, float]) -> pd.DataFrame:
+    """Table 2: per task, distance* and success, with the survey agreement carried from ``survey``."""
+    order = list(task_order) + sorted(set(rows["task"]) - set(task_order))
+    table = summary_by(rows, "task", order, ("distance",))
+    table["survey_agreement"] = [survey.get(t, np.nan) for t in table.index]
+    return table
+
+
+def by_map(rows: pd.DataFrame) -> pd.DataFrame:
+    """Table 3: per map complexity, distance* and success."""
+    return summary_by(rows, "map", MAPS, ("distance",))
+
+
+def by_construal(rows: pd.DataFrame) -> pd.DataFrame:
+    """Table 4: per construal method, plan time*, distance* and success."""
+    return summary_by(rows, "construal", CONSTRUALS, ("plan_time", "distance"))
+
+
+def success_by_map_and_construal(rows: pd.DataFrame) -> pd.DataFrame:
+    """Figure 5's values: success % per construal (rows) and map (columns), and ``drop``, the
+    change from the low to the high map in percentage points (negative when success falls)."""
+    m = trial_measures(rows)
+    rates = 100.0 * m.pivot_table(index="construal", columns="map", values="success", aggfunc="mean")
+    rates = rates.reindex(index=[c for c in CONSTRUALS if c in rates.index],
+                          columns=[x for x in MAPS if x in rates.columns])
+    rates.columns.name = None
+    rates["drop"] = rates["high"] - rates["low"] if {"low", "high"} <= set(rates.columns) else np.nan
+    return rates
