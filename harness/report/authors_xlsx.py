@@ -45,7 +45,7 @@ def authors_rows(rows: pd.DataFrame, task_order: Sequence[str]) -> pd.DataFrame:
     return pd.DataFrame({
         "iTrial": range(len(ordered)),
         "iTask": ordered["task"].to_numpy(),
-        "iAbs": [ABSTRACTION[c] for c in ordered["construal"]],
+        "iAbs": pd.Series([ABSTRACTION[c] for c in ordered["construal"]], dtype=object),  # None: an empty cell
         "iSet": ordered["_set"].to_numpy(),
         "iPPR": ordered["plans_per_replan"].to_numpy(),
         "iSeed": ordered["seed"].to_numpy(),

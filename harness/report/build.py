@@ -106,7 +106,7 @@ def build_report(directories: Sequence[Path], out: Path, *, compare_paper: bool 
     overall = {k: tables.by_construal(r)["success_pct"].to_dict() for k, r in per_condition.items()}
     differences = {}
     if compare_paper:
-        differences = {k: (rates - paper.figure5.reindex_like(rates))[list(MAPS)] for k, rates in panels.items()}
+        differences = {k: rates[list(MAPS)] - paper.figure5.reindex(rates.index)[list(MAPS)] for k, rates in panels.items()}
         panels[PAPER] = paper.figure5
         overall[PAPER] = paper.construals["success_pct"].to_dict()
     plot_figure5(panels, overall, paper.construal_names, out / FILES["figure5"], differences)

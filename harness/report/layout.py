@@ -61,7 +61,7 @@ def side_by_side(tables: Mapping[str, pd.DataFrame], measures: Sequence[Measure]
     def suffix(label: str) -> str:
         return f" [{label}]" if len(sources) > 1 else ""
 
-    def column(label: str, name: str | None) -> pd.Series | None:
+    def column(m: Measure, label: str, name: str | None) -> pd.Series | None:
         if name is None:
             return None
         if m.shared:  # the first source that has a value
@@ -76,7 +76,7 @@ def side_by_side(tables: Mapping[str, pd.DataFrame], measures: Sequence[Measure]
         if m.compare and paper is not None:
             labels.append(PAPER)
         for label in labels:
-            mean, sd = column(label, m.mean), column(label, m.sd)
+            mean, sd = column(m, label, m.mean), column(m, label, m.sd)
             name = "" if m.shared else suffix(label)
             numeric[m.mean + name] = mean
             if m.sd:
@@ -85,7 +85,7 @@ def side_by_side(tables: Mapping[str, pd.DataFrame], measures: Sequence[Measure]
                                          for v, s in zip(mean, sd if sd is not None else mean)]
         if m.compare and paper is not None:
             for label in tables:
-                diff = aligned[label][m.mean] - aligned[PAPER][m.mean]
+                diff = column(m, label, m.mean) - column(m, PAPER, m.mean)
                 numeric[f"delta_{m.mean}{suffix(label)}"] = diff
                 formatted[f"Δ {m.title}{suffix(label)}"] = [delta_cell(d, m.decimals) for d in diff]
     return numeric, formatted

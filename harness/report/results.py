@@ -76,6 +76,8 @@ def read_store(directory: Path) -> tuple[pd.DataFrame, Source]:
         con.close()
     rows = [parse_row(path, key, text) for key, status, text in stored if status == "done"]
     source = Source(directory, path, done=len(rows), errors=sum(1 for _, s, _ in stored if s != "done"))
+    if not rows:
+        raise ResultsError(f"{path}: no finished trials (status 'done') to report ({source.errors} stored with an error)")
     frame = pd.DataFrame(rows, columns=list(ROW_FIELDS))
     frame["source"] = str(directory)
     frame["store_key"] = [key for key, status, _ in stored if status == "done"]
@@ -104,14 +106,11 @@ def parse_row(path: Path, key: str, text: str | None) -> dict:
 
 
 def read_results(directories: list[Path]) -> tuple[pd.DataFrame, list[Source]]:
-    """The finished trials of every store, concatenated in the order given."""
+    """The finished trials of every store, concatenated in the order given; a store without any
+    is an error, as a store that cannot be read."""
     frames, sources = [], []
     for directory in directories:
         frame, source = read_store(directory)
         frames.append(frame)
         sources.append(source)
-    rows = pd.concat(frames, ignore_index=True)
-    if rows.empty:
-        raise ResultsError(", ".join(str(s.store) for s in sources) + ": no finished trials (status 'done') "
-                           f"to report ({sum(s.errors for s in sources)} stored with an error)")
-    return rows, sources
+    return pd.concat(frames, ignore_index=True), sources

@@ -62,12 +62,12 @@ def by_construal(rows: pd.DataFrame) -> pd.DataFrame:
 
 
 def success_by_map_and_construal(rows: pd.DataFrame) -> pd.DataFrame:
-    """Figure 5's values: success % per construal (rows) and map (columns), and ``drop``, the
-    change from the low to the high map in percentage points (negative when success falls)."""
+    """Figure 5's values: success % per construal (rows) and map (columns, NaN for a map not
+    run), and ``drop``, the change from the low to the high map in percentage points (negative
+    when success falls)."""
     m = trial_measures(rows)
     rates = 100.0 * m.pivot_table(index="construal", columns="map", values="success", aggfunc="mean")
-    rates = rates.reindex(index=[c for c in CONSTRUALS if c in rates.index],
-                          columns=[x for x in MAPS if x in rates.columns])
+    rates = rates.reindex(index=[c for c in CONSTRUALS if c in rates.index], columns=list(MAPS))
     rates.columns.name = None
-    rates["drop"] = rates["high"] - rates["low"] if {"low", "high"} <= set(rates.columns) else np.nan
+    rates["drop"] = rates["high"] - rates["low"]
     return rates
