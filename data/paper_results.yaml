@@ -52,7 +52,9 @@ construals:
 # Section 5.3: two-sample t-tests of trial success, printed as "t(377)=2.7355, p=0.01". The paper
 # prints |t| (its first pair has the lower rate). Its df are not Welch-Satterthwaite df: all six
 # equal n_a + n_b - 2 for one set of group sizes (none 167, direct 212, similarity 214,
-# clustering 211), close to each method's count of successful trials (300 x its rate).
+# clustering 211), close to each method's count of successful trials (300 x its rate). Nor are
+# its t Welch's t of 0/1 success at Table 4's rates (direct vs similarity would be 0.21 over those
+# sizes, 0.24 over 300 trials each).
 ttests:
   - {a: none, b: direct, t: 2.7355, df: 377, p: 0.01}
   - {a: none, b: similarity, t: 2.0995, df: 379, p: 0.04}

@@ -174,7 +174,9 @@ def png_size(path):
     return struct.unpack(">II", head[16:24])
 
 
-def test_cli_compare_paper_sets_the_papers_numbers_and_differences_beside_ours(store, tmp_path):
+def test_cli_compare_paper_sets_the_papers_numbers_and_differences_beside_ours(tmp_path):
+    store = tmp_path / "results"
+    write_store(store, hand_rows(condition="paper"))  # named as configs/paper.yaml names its condition
     plain = clt("report", store, "--out", tmp_path / "plain")
     assert plain.returncode == 0, plain.stderr
     out = clt("report", store, "--compare-paper")
@@ -184,11 +186,11 @@ def test_cli_compare_paper_sets_the_papers_numbers_and_differences_beside_ours(s
     assert "| none | 0.00 ± 0.00 | 0.00 ± 0.00 | +0.00 | 20.0 ± 14.1 | 21.3 ± 17.1 | -1.3 | 33.33 | 56.03 | -22.70 | 6 |" \
         in out.stdout
     t4 = read_csv(store / "report" / "table4_by_construal.csv")
-    assert number(t4["clustering"]["success_pct [paper]"]) == 70.77
-    assert math.isnan(number(t4["clustering"]["success_pct [hand]"]))
-    assert number(t4["direct"]["delta_success_pct [hand]"]) == pytest.approx(75.0 - 70.93)
+    assert number(t4["clustering"]["success_pct [published]"]) == 70.77
+    assert math.isnan(number(t4["clustering"]["success_pct [paper]"]))
+    assert number(t4["direct"]["delta_success_pct [paper]"]) == pytest.approx(75.0 - 70.93)
     f5 = read_csv(store / "report" / "figure5_success_by_map.csv")
-    assert number(f5["none"]["delta_drop [hand]"]) == pytest.approx(-50.0 - (45.5 - 64.0))
+    assert number(f5["none"]["delta_drop [paper]"]) == pytest.approx(-50.0 - (45.5 - 64.0))
     md = (store / "report" / "report.md").read_text()
     assert "| none vs direct retrieval |" in md and "t(377)=2.7355, p=0.01" in md
     assert "| stained glass (orange stained glass) | n/a | 20.7 ± 15.9 | n/a | 40.00 |" in md

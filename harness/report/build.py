@@ -36,6 +36,7 @@ TABLE3 = (DISTANCE, SUCCESS, TRIALS)
 TABLE4 = (Measure("Plan Time* (min.)", "plan_time_mean", "plan_time_sd", 2), DISTANCE, SUCCESS, TRIALS)
 FIGURE5 = (*(Measure(m.title(), m, decimals=1) for m in ("low", "medium", "high")),
            Measure("Low → High", "drop", decimals=1))
+PAPER_PANEL = "the paper (published)"
 TTEST_NUMBERS = ("n_a", "n_b", "success_a", "success_b", "t", "df", "p")
 
 FILES = {
@@ -73,7 +74,7 @@ class Section:
 def build_report(directories: Sequence[Path], out: Path, *, compare_paper: bool = False) -> Report:
     """Read the stores, compute every table per condition and write the report into ``out``."""
     rows, sources = read_results(list(directories))
-    rows, conditions = label_conditions(rows)
+    rows, conditions = label_conditions(rows, reserved=(PAPER,))
     paper = paper_results()
     per_condition = {c.label: rows[rows["label"] == c.label] for c in conditions}
     compared = paper if compare_paper else None
@@ -107,8 +108,8 @@ def build_report(directories: Sequence[Path], out: Path, *, compare_paper: bool 
     differences = {}
     if compare_paper:
         differences = {k: rates[list(MAPS)] - paper.figure5.reindex(rates.index)[list(MAPS)] for k, rates in panels.items()}
-        panels[PAPER] = paper.figure5
-        overall[PAPER] = paper.construals["success_pct"].to_dict()
+        panels[PAPER_PANEL] = paper.figure5
+        overall[PAPER_PANEL] = paper.construals["success_pct"].to_dict()
     plot_figure5(panels, overall, paper.construal_names, out / FILES["figure5"], differences)
     write_authors_xlsx(per_condition, conditions, paper.task_order, out / FILES["xlsx"])
 

@@ -25,15 +25,16 @@ class Condition:
     code_versions: tuple[str, ...]
 
 
-def label_conditions(rows: pd.DataFrame) -> tuple[pd.DataFrame, list[Condition]]:
-    """``rows`` with a ``label`` column, and the conditions in order of first appearance."""
+def label_conditions(rows: pd.DataFrame, reserved: tuple[str, ...] = ()) -> tuple[pd.DataFrame, list[Condition]]:
+    """``rows`` with a ``label`` column, and the conditions in order of first appearance; a
+    name in ``reserved`` (a label the report uses for something else) gets the hash too."""
     groups = rows[["source", "config_hash", "condition"]].drop_duplicates()
     name_counts = groups["condition"].value_counts()
     name_hash_counts = groups.groupby(["condition", "config_hash"]).size()
     labels: dict[tuple[str, str], str] = {}
     for source, config_hash, name in groups.itertuples(index=False):
         label = name
-        if name_counts[name] > 1:
+        if name_counts[name] > 1 or name in reserved:
             label += f" {config_hash[:8]}"
         if name_hash_counts[(name, config_hash)] > 1:
             label += f" ({source})"

@@ -14,7 +14,7 @@ from functools import reduce
 import numpy as np
 import pandas as pd
 
-PAPER = "paper"
+PAPER = "published"  # the column label of the paper's numbers (a condition may well be named "paper")
 
 
 @dataclass(frozen=True)
