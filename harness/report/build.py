@@ -79,45 +79,51 @@ def build_report(directories: Sequence[Path], out: Path, *, compare_paper: bool 
     per_condition = {c.label: rows[rows["label"] == c.label] for c in conditions}
     compared = paper if compare_paper else None
 
+    def each(table):
+        return {label: table(r) for label, r in per_condition.items()}
+
+    by_construal, by_map_and_construal = each(tables.by_construal), each(tables.success_by_map_and_construal)
     sections = [
         table_section("table2", "Table 2: by task item", "Distance* and its standard deviation over successful "
                       "trials only, in the paper's unit (mean distance_cm / 1e4). Survey agreement is the paper's "
                       "(data/paper_results.yaml).", "Task Item",
-                      {k: tables.by_task(r, paper.task_order, paper.survey_agreement) for k, r in per_condition.items()},
-                      TABLE2, compared and compared.tasks, paper.task_order, task_display(paper)),
+                      each(lambda r: tables.by_task(r, paper.task_order, paper.survey_agreement)), TABLE2,
+                      compared.tasks if compared else None, paper.task_order, task_display(paper)),
         table_section("table3", "Table 3: by map complexity", "Distance* over successful trials only.",
-                      "Map Complexity", {k: tables.by_map(r) for k, r in per_condition.items()}, TABLE3,
-                      compared and compared.maps, MAPS),
+                      "Map Complexity", each(tables.by_map), TABLE3, compared.maps if compared else None, MAPS),
         table_section("table4", "Table 4: by construal method", "Plan time* (minutes) and distance* over "
-                      "successful trials only.", "Construal Method",
-                      {k: tables.by_construal(r) for k, r in per_condition.items()}, TABLE4,
-                      compared and compared.construals, CONSTRUALS, paper.construal_names),
-        ttest_section({k: welch_success_tests(r) for k, r in per_condition.items()}, compared, paper),
+                      "successful trials only.", "Construal Method", by_construal, TABLE4,
+                      compared.construals if compared else None, CONSTRUALS, paper.construal_names),
+        ttest_section(each(welch_success_tests), compared, paper),
         table_section("figure5_csv", "Figure 5: success rate (%) by map complexity",
                       "Per construal method and map; the last column is the change from the low to the high map "
-                      "in percentage points.", "Construal Method",
-                      {k: tables.success_by_map_and_construal(r) for k, r in per_condition.items()}, FIGURE5,
-                      compared and compared.figure5, CONSTRUALS, paper.construal_names),
+                      "in percentage points.", "Construal Method", by_map_and_construal, FIGURE5,
+                      compared.figure5 if compared else None, CONSTRUALS, paper.construal_names),
     ]
     out.mkdir(parents=True, exist_ok=True)
     for s in sections:
         s.numeric.to_csv(out / FILES[s.key], index_label=s.numeric.index.names if s.key == "ttests" else s.index_title)
-
-    panels = {k: tables.success_by_map_and_construal(r) for k, r in per_condition.items()}
-    overall = {k: tables.by_construal(r)["success_pct"].to_dict() for k, r in per_condition.items()}
-    differences = {}
-    if compare_paper:
-        differences = {k: rates[list(MAPS)] - paper.figure5.reindex(rates.index)[list(MAPS)] for k, rates in panels.items()}
-        panels[PAPER_PANEL] = paper.figure5
-        overall[PAPER_PANEL] = paper.construals["success_pct"].to_dict()
-    plot_figure5(panels, overall, paper.construal_names, out / FILES["figure5"], differences)
+    write_figure5(by_map_and_construal, by_construal, compared, paper.construal_names, out / FILES["figure5"])
     write_authors_xlsx(per_condition, conditions, paper.task_order, out / FILES["xlsx"])
-
-    headline = markdown_table(sections[2].cells, sections[2].index_title)
     text = report_markdown(sections, conditions, sources, compare_paper)
     (out / FILES["report"]).write_text(text, encoding="utf-8")
     log.info("report of %d trials in %d condition(s) written to %s", len(rows), len(conditions), out)
-    return Report(out=out, headline=headline, conditions=conditions, sources=sources)
+    headline = sections[2]
+    return Report(out=out, headline=markdown_table(headline.cells, headline.index_title), conditions=conditions,
+                  sources=sources)
+
+
+def write_figure5(rates: Mapping[str, pd.DataFrame], by_construal: Mapping[str, pd.DataFrame],
+                  paper: PaperResults | None, names: Mapping[str, str], out: Path) -> Path:
+    """Figure 5 per condition; with ``paper``, its published panel beside ours and ours minus it below."""
+    panels = dict(rates)
+    overall = {label: t["success_pct"].to_dict() for label, t in by_construal.items()}
+    differences = {}
+    if paper is not None:
+        differences = {label: r[list(MAPS)] - paper.figure5.reindex(r.index)[list(MAPS)] for label, r in rates.items()}
+        panels[PAPER_PANEL] = paper.figure5
+        overall[PAPER_PANEL] = paper.construals["success_pct"].to_dict()
+    return plot_figure5(panels, overall, names, out, differences)
 
 
 def task_display(paper: PaperResults) -> dict[str, str]:

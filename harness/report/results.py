@@ -1,7 +1,9 @@
 """Reading finished trials from one or more results stores (``<dir>/results.sqlite``), read-only.
 
-Every problem with a store (missing, not SQLite, not a results store, a row that is not a trial
-row) is one :class:`ResultsError` naming the file and, where there is one, the trial and field.
+A directory without a store is a :class:`NoResultsStore` (a wrong path given); every problem
+with a store (not SQLite, not a results store, a row that is not a trial row, no finished
+trial) is one :class:`ResultsError`; each names the file and, where there is one, the trial and
+field.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from harness.config import ConfigError
 from harness.world import DataError
 
 STORE_NAME = "results.sqlite"
@@ -38,6 +41,10 @@ class ResultsError(DataError):
     """A results store the report cannot read."""
 
 
+class NoResultsStore(ConfigError):
+    """A results directory given that holds no store (a wrong path, as a usage error)."""
+
+
 @dataclass(frozen=True)
 class Source:
     """One results store: where it is and what it holds besides its finished trials."""
@@ -57,7 +64,7 @@ def read_store(directory: Path) -> tuple[pd.DataFrame, Source]:
     (the directory as given) and ``store_key``; the store is opened read-only."""
     path = store_path(directory)
     if not path.is_file():
-        raise ResultsError(f"{path}: no results store here (expected {STORE_NAME} from clt sweep)")
+        raise NoResultsStore(f"{path}: no results store here (expected {STORE_NAME} from clt sweep)")
     try:
         con = sqlite3.connect(f"{path.resolve().as_uri()}?mode=ro", uri=True)
     except sqlite3.Error as exc:
