@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from harness import __version__
 
 #: Subcommand modules, in the order ``clt --help`` lists them.
-COMMANDS = ("data", "mission", "mock", "report", "trial", "walk")
+COMMANDS = ("data", "mission", "mock", "walk", "trial", "report")
 
 log = logging.getLogger("harness")
 

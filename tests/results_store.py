@@ -7,6 +7,8 @@ import json
 import sqlite3
 from pathlib import Path
 
+from harness.experiment.row import TrialRow
+
 SCHEMA = """CREATE TABLE trials (
     key TEXT PRIMARY KEY, config_hash TEXT, condition TEXT, task TEXT, construal TEXT, map TEXT,
     seed INTEGER, status TEXT, attempts INTEGER, error TEXT, row TEXT, finished_at TEXT)"""
@@ -14,21 +16,19 @@ SCHEMA = """CREATE TABLE trials (
 
 def trial_row(task: str, construal: str, map_name: str, seed: int, success: bool, *, distance_cm: int = 100_000,
               plan_time_s: float = 0.0, condition: str = "hand", config_hash: str = "a" * 64, **fields) -> dict:
-    """A trial row with every contract field; the report-relevant numbers are the arguments."""
-    row = {
-        "trial_id": f"{config_hash[:12]}/{task}/{construal}/{map_name}/{seed}", "task": task,
-        "construal": construal, "map": map_name, "seed": seed, "plans_per_replan": 1, "condition": condition,
-        "config_hash": config_hash, "vector_source": "glove-6B-50d (stand-in)", "motion": "teleport",
-        "route": "listed", "expansion": "authors", "scoring": "authors", "identification": "type",
-        "negative_facts": "authors", "backend": "mock", "code_version": "0.1.0 test",
-        "start_time": "2026-12-15T20:00:00+00:00", "end_time": "2026-12-15T20:01:30+00:00",
-        "plan_time_s": plan_time_s, "run_time_s": 60.0, "total_time_s": plan_time_s + 60.0, "ticks": 1200,
-        "distance_cm": distance_cm, "observations": 7, "planning_sessions": 2, "no_plan_runs": 0, "plan_runs": 2,
-        "result": "success" if success else "failure", "last_plan": [["house", [task]]], "capped_depths": 0,
-        "record": None, "runs": [],
-    }
-    row.update(fields)
-    return row
+    """A trial row as the trial loop writes it (:class:`TrialRow`), with the numbers the report
+    reads given as arguments; ``fields`` overrides any other field."""
+    values = dict(
+        trial_id=f"{config_hash[:12]}/{task}/{construal}/{map_name}/{seed}", task=task, construal=construal,
+        map=map_name, seed=seed, plans_per_replan=1, condition=condition, config_hash=config_hash,
+        vector_source="glove-6B-50d (stand-in)", motion="teleport", route="listed", expansion="authors",
+        scoring="authors", identification="type", negative_facts="authors", backend="mock",
+        code_version="0.1.0 test", start_time="2026-12-15T20:00:00+00:00", end_time="2026-12-15T20:01:30+00:00",
+        plan_time_s=plan_time_s, run_time_s=60.0, total_time_s=plan_time_s + 60.0, ticks=1200,
+        distance_cm=distance_cm, observations=7, planning_sessions=2, no_plan_runs=0, plan_runs=2,
+        result="success" if success else "failure", last_plan=(("house", (task,)),), capped_depths=0)
+    values.update(fields)
+    return TrialRow(**values).to_dict()
 
 
 def write_store(directory: Path, rows: list[dict], errors: list[dict] = ()) -> Path:
