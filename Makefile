@@ -43,6 +43,7 @@ bench: $(VENV)
 	$(PY) benchmarks/plan_run.py
 	$(PY) benchmarks/construal.py
 	$(PY) benchmarks/paper_distances.py
+	$(PY) benchmarks/report.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .hypothesis build *.egg-info
