@@ -154,10 +154,11 @@ def test_conditions_side_by_side(tmp_path):
         r["result"] = "success"
     again = [r for r in hand_rows("paper-like", "c" * 64) if r["construal"] == "direct"]
     write_store(second, other + again)
-    report = build_report([first, second], tmp_path / "out")
+    report = build_report([first, second, first / "results.sqlite"], tmp_path / "out")  # the first, twice
     assert [c.label for c in report.conditions] == ["paper-like aaaaaaaa", "shortest", "paper-like cccccccc"]
     t4 = read_csv(tmp_path / "out" / "table4_by_construal.csv")
     assert number(t4["none"]["success_pct [paper-like aaaaaaaa]"]) == pytest.approx(100 * 2 / 6)
+    assert number(t4["none"]["trials [paper-like aaaaaaaa]"]) == 6  # read once though given twice
     assert number(t4["none"]["success_pct [shortest]"]) == 100.0
     assert math.isnan(number(t4["none"]["success_pct [paper-like cccccccc]"]))
     assert number(t4["direct"]["success_pct [paper-like cccccccc]"]) == 75.0

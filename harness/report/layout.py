@@ -81,8 +81,8 @@ def side_by_side(tables: Mapping[str, pd.DataFrame], measures: Sequence[Measure]
             numeric[m.mean + name] = mean
             if m.sd:
                 numeric[m.sd + name] = sd
-            formatted[m.title + name] = [cell(v, None if sd is None else s, m.decimals)
-                                         for v, s in zip(mean, sd if sd is not None else mean)]
+            sds = sd if sd is not None else [None] * len(mean)
+            formatted[m.title + name] = [cell(v, s, m.decimals) for v, s in zip(mean, sds)]
         if m.compare and paper is not None:
             for label in tables:
                 diff = column(m, label, m.mean) - column(m, PAPER, m.mean)

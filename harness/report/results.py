@@ -9,6 +9,7 @@ field.
 from __future__ import annotations
 
 import json
+import logging
 import sqlite3
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,6 +18,8 @@ import pandas as pd
 
 from harness.config import ConfigError
 from harness.world import DataError
+
+log = logging.getLogger(__name__)
 
 STORE_NAME = "results.sqlite"
 STORE_COLUMNS = ("key", "config_hash", "condition", "task", "construal", "map", "seed", "status", "row")
@@ -115,8 +118,12 @@ def parse_row(path: Path, key: str, text: str | None) -> dict:
 def read_results(directories: list[Path]) -> tuple[pd.DataFrame, list[Source]]:
     """The finished trials of every store, concatenated in the order given; a store without any
     is an error, as a store that cannot be read."""
-    frames, sources = [], []
+    frames, sources, seen = [], [], set()
     for directory in directories:
+        if store_path(directory).resolve() in seen:
+            log.warning("%s: given twice, read once", store_path(directory))
+            continue
+        seen.add(store_path(directory).resolve())
         frame, source = read_store(directory)
         frames.append(frame)
         sources.append(source)
