@@ -33,8 +33,12 @@ sweep: $(VENV)
 sweep-mock: $(VENV)
 	@echo "not yet available: the paper grid on mock servers needs the trial loop and sweep (issue [G])"
 
+# The report of the paper grid's results (what `make sweep` writes), next to the paper's numbers;
+# `make report RESULTS="results/a results/b"` reports several side by side.
+RESULTS ?= results/paper
+
 report: $(VENV)
-	@echo "not yet available: tables, t-tests and Figure 5 need the sweep and report (issue [G])"
+	$(PY) -m harness report $(RESULTS) --compare-paper
 
 bench: $(VENV)
 	$(PY) benchmarks/astar.py
