@@ -16,7 +16,9 @@ import pytest
 from scipy import stats
 
 from harness import PROJECT_ROOT
+from harness.config import load_config
 from harness.report.build import build_report
+from harness.report.paper import paper_results
 from harness.report.results import ResultsError
 from results_store import trial_row, write_store
 
@@ -277,3 +279,20 @@ def test_cli_missing_store_is_one_line_and_exit_2(tmp_path):
     assert out.returncode == 2
     assert out.stderr.strip() == (f"clt: error: {tmp_path / 'nowhere' / 'results.sqlite'}: no results store here "
                                   "(expected results.sqlite from clt sweep)")
+
+
+def test_the_papers_numbers_as_transcribed_agree_with_each_other():
+    paper = paper_results()
+    fig = paper.figure5
+    # Table 4's success rate of each method is the mean of its three Figure 5 bars ...
+    for construal, rate in paper.construals["success_pct"].items():
+        assert fig.loc[construal, ["low", "medium", "high"]].mean() == pytest.approx(rate, abs=0.01)
+    # ... Table 3's of each map the mean over the four methods (bars printed to 0.1) ...
+    for map_name, rate in paper.maps["success_pct"].items():
+        assert fig[map_name].mean() == pytest.approx(rate, abs=0.05)
+    # ... and the text's drops from the low to the high map follow from the bars
+    assert fig["drop"].round(1).to_dict() == {"none": -18.5, "direct": -14.8, "similarity": -11.8,
+                                              "clustering": -6.7}
+    # its ten tasks are those of configs/paper.yaml, by their truth.xlsx names, in the same order
+    assert paper.task_order == list(load_config(PROJECT_ROOT / "configs" / "paper.yaml").grid.tasks)
+    assert paper.task_names["arrow of harming (instant damage ii)"] == "tipped arrow"
