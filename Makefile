@@ -40,9 +40,12 @@ sweep-mock: $(VENV)
 	$(PY) -m harness --log-level WARNING sweep --config configs/paper.yaml --backend mock --motion teleport \
 		--workers $(or $(MOCK_WORKERS),2) --out results/paper-mock
 
-# The report of the last sweep (or RESULTS=DIR).
+# The report of the last sweep, next to the paper's numbers; RESULTS="results/a results/b"
+# reports several result directories side by side.
+RESULTS ?= $$(cat results/.last_sweep 2>/dev/null || echo results/paper)
+
 report: $(VENV)
-	$(PY) -m harness --log-level WARNING report $(or $(RESULTS),$$(cat results/.last_sweep 2>/dev/null || echo results/paper))
+	$(PY) -m harness --log-level WARNING report $(RESULTS) --compare-paper
 
 bench: $(VENV)
 	$(PY) benchmarks/astar.py
@@ -52,6 +55,7 @@ bench: $(VENV)
 	$(PY) benchmarks/plan_cycle.py
 	$(PY) benchmarks/construal.py
 	$(PY) benchmarks/paper_distances.py
+	$(PY) benchmarks/report.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .hypothesis build *.egg-info
