@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+MOCK_START_TIMEOUT = 15.0   # seconds: a mock starts a mission at once, or refuses it
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("replay", help="re-send a record's commands to a game and compare what comes back",
@@ -23,8 +25,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--config", type=Path, help="config for backend.malmo and timeouts (default: built-in)")
     p.add_argument("--tolerance", type=float, default=0.01, metavar="BLOCKS",
                    help="position difference still counted as the same (default 0.01)")
-    p.add_argument("--start-timeout", type=float, default=15.0, metavar="S",
-                   help="seconds a mission may take to start before it counts as refused (default 15)")
+    p.add_argument("--start-timeout", type=float, metavar="S",
+                   help="seconds a mission may take to start before it counts as refused (default: 15 on the "
+                        "mock, backend.start_timeout_s on Malmo, whose world generation takes a while)")
     p.add_argument("--partial", action="store_true", help="replay an incomplete record up to its last complete line")
     p.set_defaults(func=run)
 
@@ -40,10 +43,13 @@ def run(args: argparse.Namespace) -> int:
 
     if not args.tolerance >= 0:
         raise ConfigError(f"--tolerance: {args.tolerance!r} must be a number of blocks >= 0")
-    if not args.start_timeout > 0:
-        raise ConfigError(f"--start-timeout: {args.start_timeout!r} must be > 0")
     record = open_record(args.record, args.partial)
     cfg = load_config(args.config) if args.config else Config()
+    start_timeout = args.start_timeout
+    if start_timeout is None:
+        start_timeout = MOCK_START_TIMEOUT if args.backend == "mock" else cfg.backend.start_timeout_s
+    if not start_timeout > 0:
+        raise ConfigError(f"--start-timeout: {args.start_timeout!r} must be > 0")
     recorded = (record.header.get("meta") or {}).get("backend") or {}
     if args.backend == "mock":
         same = recorded.get("kind") == "mock"
@@ -67,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
           + (f"; INCOMPLETE: {record.problem}" if record.problem else ""))
     with backend as (address,):
         client = MalmoEnvClient(address.host, address.port, connect_timeout=cfg.backend.connect_timeout_s,
-                                read_timeout=cfg.backend.read_timeout_s, start_timeout=args.start_timeout)
+                                read_timeout=cfg.backend.read_timeout_s, start_timeout=start_timeout)
         with client:
             print(f"on {how} at {address}, tolerance {args.tolerance:g} blocks")
             results = replay_record(record, client, args.tolerance)
