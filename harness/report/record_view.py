@@ -55,8 +55,7 @@ _NOTE_LINES = {"planning": _planning_lines, "trial_run": _trial_run_lines}
 
 
 def _plan(start: dict[str, Any]) -> str:
-    visits = start.get("visits") or []
-    return "; ".join(f"{v.get('location')}: {', '.join(v.get('items') or [])}" for v in visits) or "nothing"
+    return _visits([(v.get("location"), v.get("items") or []) for v in start.get("visits") or []])
 
 
 def run_lines(run: Run) -> list[str]:
