@@ -61,7 +61,7 @@ class _Progress:
 
         if self.bar is None:
             self.bar = tqdm(total=summary.total, initial=summary.skipped, unit="trial", file=sys.stderr,
-                            dynamic_ncols=True, smoothing=0.05)
+                            dynamic_ncols=True, smoothing=0.05, mininterval=1.0)
         self.bar.update(1)
         self.bar.set_postfix(success=f"{summary.succeeded}/{summary.done}", errors=summary.errors, refresh=False)
 

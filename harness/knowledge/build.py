@@ -37,7 +37,7 @@ def assemble(items: Sequence[str], locations: Sequence[str], concept_of_item: Se
     missing_concepts = set(concept_vectors.missing)
     missing = tuple(item for item, c in zip(items, concept_of_item) if c in missing_concepts)
     if missing:
-        log.warning("%d item(s) have no vector in %s and take no part in similarity or clustering: %s",
+        log.info("%d item(s) have no vector in %s and take no part in similarity or clustering: %s",
                     len(missing), concept_vectors.label, ", ".join(missing))
     return Knowledge(items=tuple(items), locations=tuple(locations), direct_levels=direct_levels,
                      distances=dist, vectors=vectors, vector_source=concept_vectors.label,
