@@ -83,10 +83,10 @@ def main() -> None:
             print(f"{'':>10}  recorder's own time {on[1] * 1000:.1f} ms ({on[1] / steps * 1e6:.0f} us/step, "
                   f"{on[1] / on[0]:.1%} of the run); wall {off[0]:.3f} s without, {on[0]:.3f} s with, "
                   f"{frames[0]:.3f} s with frames")
-        grid(base, world, address, Path(tmp))
+        grid(base, world, address, Path(tmp), us_per_step=on[1] / steps * 1e6)
 
 
-def grid(base, world, address, tmp: Path) -> None:
+def grid(base, world, address, tmp: Path, us_per_step: float) -> None:
     """Every trial of the grid twice, without and with records; sizes and wall times."""
     cfg = with_overrides(base, experiment={"record": "trials"})
     g = cfg.grid
@@ -112,7 +112,8 @@ def grid(base, world, address, tmp: Path) -> None:
           f"{total / len(sizes) / 1024:.1f} KiB per trial (largest {max(sizes) / 1024:.1f} KiB), "
           f"{total / steps:.0f} B/step over {steps} steps")
     print(f"{'':>10}  wall {walls[False]:.2f} s without records, {walls[True]:.2f} s with: "
-          f"{(walls[True] - walls[False]) / len(specs) * 1000:+.0f} ms per trial")
+          f"{(walls[True] - walls[False]) / len(specs) * 1000:+.0f} ms per trial (noise: the recorder's own "
+          f"time at {us_per_step:.0f} us/step is {steps / len(sizes) * us_per_step / 1000:.0f} ms per trial)")
 
 
 if __name__ == "__main__":
