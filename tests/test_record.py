@@ -248,7 +248,7 @@ def test_record_mode_defaults_to_trials_on_malmo_and_none_on_the_mock(cfg, tmp_p
 
 
 def test_recorded_trials_replay_on_the_mock_and_failures_mode_keeps_only_failed_ones(world, cfg, mock, tmp_path):
-    from harness.experiment.recording import RecordingObserver
+    from harness.experiment.recording import record_trial
     from harness.experiment.trial import MapContext, TrialSpec, run_trial
 
     failures = with_overrides(cfg, experiment={"record": "failures"})
@@ -256,16 +256,19 @@ def test_recorded_trials_replay_on_the_mock_and_failures_mode_keeps_only_failed_
     kept, rows = {}, {}
     for task, seed in (("dark oak boat", 3), ("lava", 0)):      # found on a later run; never found
         key = f"{task}/direct/{MAP}/{seed}"
-        rec = open_trial_record(failures, tmp_path, key, task=task, construal="direct", map=MAP, seed=seed)
-        assert rec.path.name.endswith(".part")                    # written under a temporary name
         with client_for(mock, failures) as client:
-            client.recorder = rec
-            rows[task] = run_trial(ctx, TrialSpec(task, "direct", MAP, seed), client,
-                                   observer=RecordingObserver(rec)).row
-        kept[task] = finish_record(rec, rows[task].result == "success", record_mode(failures))
+            with record_trial(failures, tmp_path, client, key, task=task, construal="direct", map=MAP,
+                              seed=seed) as recording:
+                assert client.recorder.path.name.endswith(".part")   # written under a temporary name
+                rows[task] = run_trial(ctx, TrialSpec(task, "direct", MAP, seed), client,
+                                       observer=recording.observer).row
+                recording.success = rows[task].result == "success"
+            assert client.recorder is None                            # detached again
+        kept[task] = recording.path
     assert rows["dark oak boat"].result == "success" and rows["lava"].result == "failure"
     assert kept["dark oak boat"] is None and not record_path(tmp_path, "dark oak boat/direct/low/3").exists()
     assert kept["lava"] == record_path(tmp_path, "lava/direct/low/0")
+    assert recording.relative_to(tmp_path) == f"records/{kept['lava'].name}"
     assert sorted(p.name for p in (tmp_path / "records").iterdir()) == [kept["lava"].name]
 
     record = read_record(kept["lava"])
@@ -285,6 +288,20 @@ def test_recorded_trials_replay_on_the_mock_and_failures_mode_keeps_only_failed_
     again = open_trial_record(failures, tmp_path, "lava/direct/low/0")
     assert not kept["lava"].exists()                               # a re-run trial's record is rewritten whole
     assert finish_record(again, True, "failures") is None and not any((tmp_path / "records").iterdir())
+
+
+def test_a_trial_that_raises_keeps_its_record_with_the_error(world, cfg, mock, tmp_path):
+    from harness.experiment.recording import record_trial
+
+    failures = with_overrides(cfg, experiment={"record": "failures"})
+    with client_for(mock, failures) as client, pytest.raises(RuntimeError, match="planner broke"):
+        with record_trial(failures, tmp_path, client, "broken") as recording:
+            run_plans(world, cfg, mock, client.recorder, [FAILING])
+            raise RuntimeError("planner broke")
+    record = read_record(recording.path)
+    assert record.end == {"event": "end", "lines": record.end["lines"], "success": False,
+                          "error": "RuntimeError: planner broke"}
+    assert len(record.runs()) == 1 and record.runs()[0].end is not None
 
 
 def test_clt_show_prints_the_timeline_and_draws_the_runs(recorded, tmp_path):

@@ -4,7 +4,8 @@ A trial's record is written while it runs under a temporary name (``<key>.jsonl.
 results directory's ``records/``), so a crash leaves a partial record that says what it is. At the
 end :func:`finish_record` closes it and renames it to ``<key>.jsonl.gz``, or, under ``failures``,
 deletes it when the trial succeeded. Re-running a trial (a resumed sweep) rewrites its record whole.
-:class:`RecordingObserver` writes the trial loop's planning sessions and run entries into the record.
+:class:`RecordingObserver` writes the trial loop's planning sessions and run entries into the record;
+:func:`record_trial` does all of it around one trial.
 """
 
 from __future__ import annotations
@@ -12,7 +13,9 @@ from __future__ import annotations
 import dataclasses
 import logging
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 from urllib.parse import quote_plus
@@ -22,6 +25,7 @@ from harness.malmo.record import Recorder
 
 if TYPE_CHECKING:
     from harness.agent.plan_run import PlanRunResult
+    from harness.malmo.client import MalmoEnvClient
     from harness.experiment.row import RunEntry
     from harness.experiment.trial import TrialObserver
     from harness.planning import Plan, PlanningSession
@@ -101,3 +105,35 @@ class RecordingObserver:
         self.rec.note("trial_run", **dataclasses.asdict(entry))
         if self.then is not None:
             self.then.ran(entry, result)
+
+
+@dataclass
+class TrialRecording:
+    """What :func:`record_trial` gives the trial: the observer to pass to ``run_trial``, a
+    ``success`` to set, and after the block the kept record's ``path`` (None when not kept)."""
+    observer: RecordingObserver | None
+    success: bool = False
+    path: Path | None = None
+
+    def relative_to(self, out_dir: Path) -> str | None:
+        """The kept record's path relative to the results directory (what the trial row holds)."""
+        return None if self.path is None else str(self.path.relative_to(out_dir))
+
+
+@contextmanager
+def record_trial(cfg: Config, out_dir: Path, client: "MalmoEnvClient", key: str,
+                 **meta: Any) -> Iterator[TrialRecording]:
+    """Record the trial run inside the block on ``client`` (when ``record_mode(cfg)`` says so):
+    the recorder is attached for the block and finished after it, kept or deleted by the mode.
+    A trial that raises keeps its record (its ``end`` names the error) and the error goes on."""
+    rec = open_trial_record(cfg, out_dir, key, **meta)
+    handle = TrialRecording(RecordingObserver(rec) if rec is not None else None)
+    client.recorder = rec
+    try:
+        yield handle
+    except BaseException as exc:
+        client.recorder = None
+        handle.path = finish_record(rec, False, record_mode(cfg), error=f"{type(exc).__name__}: {exc}")
+        raise
+    client.recorder = None
+    handle.path = finish_record(rec, handle.success, record_mode(cfg))
