@@ -40,7 +40,7 @@ def stored(out: Path) -> dict[str, tuple[str, int, str | None, str | None]]:
 
 
 def test_a_small_grid_stores_one_row_per_trial(tmp_path):
-    cfg = load_config(small(tmp_path, "grid: {tasks: [oak sign], construals: [none, similarity], seeds: [0, 1]}"))
+    cfg = load_config(small(tmp_path, "grid: {maps: [low], tasks: [oak sign], construals: [none, similarity], seeds: [0, 1]}"))
     summary = run_sweep(cfg, tmp_path / "out", workers=2)
     assert summary.total == summary.done == 4 and summary.errors == 0
     with ResultStore(tmp_path / "out", readonly=True) as store:
@@ -54,7 +54,7 @@ def test_a_small_grid_stores_one_row_per_trial(tmp_path):
 
 
 def test_kill_9_mid_sweep_then_resume_runs_every_trial_exactly_once(tmp_path, clt_dir):
-    path = small(tmp_path, "grid: {tasks: [oak sign, cake], seeds: [0, 1]}")
+    path = small(tmp_path, "grid: {maps: [low], tasks: [oak sign, cake], seeds: [0, 1]}")
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "harness", "--log-level", "WARNING", "sweep", "--config", str(path), "--out",
            str(out), "--workers", "1", "--no-progress"]
@@ -84,7 +84,7 @@ def test_kill_9_mid_sweep_then_resume_runs_every_trial_exactly_once(tmp_path, cl
 
 def test_a_trial_that_raises_is_stored_with_its_error_after_its_retries(tmp_path):
     # the mock refuses a saved-world mission, so every trial fails to start its first mission
-    cfg = load_config(small(tmp_path, "grid: {tasks: [oak sign], construals: [none], seeds: [0]}",
+    cfg = load_config(small(tmp_path, "grid: {maps: [low], tasks: [oak sign], construals: [none], seeds: [0]}",
                             "mission: {world: file, world_file: /nowhere/town}",
                             "backend: {start_timeout_s: 0.5}", "experiment: {retries: 1}"))
     summary = run_sweep(cfg, tmp_path / "out", workers=1)
@@ -117,7 +117,7 @@ def mock_pids_under(pid: int) -> list[int]:
 
 
 def test_a_killed_mock_is_replaced_and_the_sweep_completes(tmp_path):
-    cfg = load_config(small(tmp_path, "grid: {tasks: [lava], construals: [similarity], seeds: [0, 1, 2]}",
+    cfg = load_config(small(tmp_path, "grid: {maps: [low], tasks: [lava], construals: [similarity], seeds: [0, 1, 2]}",
                             "agent: {motion: continuous}", "trial: {max_plans: 3}"))
     out = tmp_path / "out"
     result = {}
@@ -142,7 +142,7 @@ def test_a_killed_mock_is_replaced_and_the_sweep_completes(tmp_path):
 
 
 def test_the_ray_executor_gives_the_rows_of_the_local_one(tmp_path):
-    cfg = load_config(small(tmp_path, "grid: {tasks: [oak sign], construals: [direct, clustering], seeds: [0]}"))
+    cfg = load_config(small(tmp_path, "grid: {maps: [low], tasks: [oak sign], construals: [direct, clustering], seeds: [0]}"))
     local = run_sweep(cfg, tmp_path / "local", workers=1, executor="local")
     ray = run_sweep(cfg, tmp_path / "ray", workers=2, executor="ray")
     assert local.done == ray.done == 2
