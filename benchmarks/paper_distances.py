@@ -9,9 +9,10 @@ mini.h5) the distances should come out as the paper quotes them (to 3 decimals).
 from __future__ import annotations
 
 import argparse
-import logging
+import sys
 from pathlib import Path
 
+from harness.commands.errors import OneLineParser, add_log_level, run_main
 from harness.knowledge.distances import compute
 from harness.knowledge.vectors import load_glove, load_mini_h5, load_numberbatch_text
 
@@ -20,12 +21,14 @@ PAPER = {("door", "gate"): 0.422, ("door", "stairs"): 0.734, ("butter", "cake"):
          ("bread", "cake"): 0.550, ("butter", "bread"): 0.498}
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--numberbatch", type=Path, help="numberbatch-en-19.08.txt.gz or mini.h5")
-    args = ap.parse_args()
-    logging.basicConfig(level=logging.WARNING)
+def main(argv: list[str] | None = None) -> int:
+    parser = OneLineParser(prog="paper_distances.py", description=__doc__.splitlines()[0])
+    parser.add_argument("--numberbatch", type=Path, help="numberbatch-en-19.08.txt.gz or mini.h5")
+    add_log_level(parser, "WARNING")
+    return run_main("paper_distances", parser, argv, report)
 
+
+def report(args: argparse.Namespace) -> int:
     words = sorted({w for pair in PAPER for w in pair})
     if args.numberbatch is None:
         source = load_glove()
@@ -41,7 +44,8 @@ def main() -> None:
     for (a, b), paper in PAPER.items():
         here = float(cv.distances[index[a], index[b]])
         print(f"  {a + '-' + b:<16} {paper:7.3f} {here:7.3f} {here - paper:+7.3f}")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -233,13 +233,35 @@ def load_config(path: str | os.PathLike[str]) -> Config:
     except OSError as exc:
         raise ConfigError(f"{p}: cannot read config file: {exc.strerror}") from None
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_UniqueKeyLoader)
+    except _DuplicateKey as exc:
+        raise ConfigError(f"{p}: {exc}") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
         problem = getattr(exc, "problem", None) or str(exc)
         raise ConfigError(f"{p}: not valid YAML{where}: {problem}") from None
     return config_from_mapping({} if data is None else data, source=str(p), base_dir=p.resolve().parent)
+
+
+class _DuplicateKey(ValueError):
+    """A mapping of a YAML file names the same key twice."""
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, except that a key given twice in one mapping is an error (the plain
+    loader keeps the last value and drops the first without a word)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        first_line: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            line = key_node.start_mark.line + 1
+            if isinstance(key, typing.Hashable) and key in first_line:
+                raise _DuplicateKey(f"line {line}: duplicate key {key!r} (first given on line {first_line[key]}); "
+                                    "keep one of them")
+            first_line.setdefault(key, line)
+        return super().construct_mapping(node, deep)
 
 
 def config_from_mapping(data: Any, source: str = "<mapping>", base_dir: Path | None = None) -> Config:
@@ -293,14 +315,27 @@ def _check_together(cfg: Config, loader: "_Loader") -> None:
             loader.fail(f"backend.malmo[{i}]", f"{address!r} is not host:port")
 
 
+def unknown_item(name: str, item_names: Sequence[str]) -> str | None:
+    """Why ``name`` is not an item of truth.xlsx (with the nearest name, spelling compared without
+    case), or None when it is one."""
+    known = list(item_names)
+    if name in known:
+        return None
+    folded = {" ".join(k.split()).casefold(): k for k in known}
+    meant = folded.get(" ".join(name.split()).casefold())
+    if meant is None:
+        close = difflib.get_close_matches(name.casefold(), list(folded), n=1)
+        meant = folded[close[0]] if close else None
+    hint = f" (did you mean {meant!r}?)" if meant else ""
+    return f"{name!r} is not an item of truth.xlsx{hint}"
+
+
 def check_tasks(cfg: Config, item_names: Sequence[str]) -> None:
     """Every grid task must be an item of truth.xlsx; the error suggests the nearest name."""
-    known = set(item_names)
     for i, task in enumerate(cfg.grid.tasks):
-        if task not in known:
-            close = difflib.get_close_matches(task, list(known), n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
-            raise ConfigError(f"{cfg.source}: grid.tasks[{i}]: {task!r} is not an item of truth.xlsx{hint}")
+        problem = unknown_item(task, item_names)
+        if problem:
+            raise ConfigError(f"{cfg.source}: grid.tasks[{i}]: {problem}")
 
 
 class _Loader:

@@ -25,14 +25,20 @@ def _schema(mission_xsd: Path, _mtime: int) -> etree.XMLSchema:
     return etree.XMLSchema(etree.parse(str(mission_xsd)))
 
 
+def mission_schema_file(schema_dir: str | os.PathLike[str] | None = None) -> Path:
+    """The ``Mission.xsd`` that judges missions (``MALMO_XSD_PATH``, see :func:`find_schema_dir`)."""
+    return find_schema_dir(schema_dir) / "Mission.xsd"
+
+
 def mission_schema(schema_dir: str | os.PathLike[str] | None = None) -> etree.XMLSchema:
     """Mission.xsd (which includes MissionHandlers.xsd and Types.xsd), parsed once."""
-    path = find_schema_dir(schema_dir) / "Mission.xsd"
+    path = mission_schema_file(schema_dir)
     return _schema(path, path.stat().st_mtime_ns)
 
 
 def validate_mission(xml: str | bytes, schema_dir: str | os.PathLike[str] | None = None) -> None:
-    """Raise :class:`MissionInvalid` quoting the parser's or the schema's message and line."""
+    """Raise :class:`MissionInvalid` quoting the parser's or the schema's message and line, and
+    naming the schema file that judged."""
     data = xml.encode("utf-8") if isinstance(xml, str) else xml
     try:
         doc = etree.fromstring(data, etree.XMLParser(resolve_entities=False, no_network=True))
@@ -40,9 +46,10 @@ def validate_mission(xml: str | bytes, schema_dir: str | os.PathLike[str] | None
         raise MissionInvalid(f"not well-formed XML: line {exc.lineno}: {exc.msg}") from None
     if doc.tag != tag("Mission"):
         raise MissionInvalid(f"line {doc.sourceline}: the root element is {doc.tag}, not {tag('Mission')}")
+    path = mission_schema_file(schema_dir)
     schema = mission_schema(schema_dir)
     if not schema.validate(doc):
         errors = list(schema.error_log)
         first = errors[0]
         more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
-        raise MissionInvalid(f"invalid against Mission.xsd: line {first.line}: {first.message}{more}")
+        raise MissionInvalid(f"invalid against {path}: line {first.line}: {first.message}{more}")

@@ -1,21 +1,65 @@
-"""``python -m mock_minecraft --port P``: serve the MalmoEnv protocol until SIGTERM or SIGINT."""
+"""``python -m mock_minecraft --port P``: serve the MalmoEnv protocol until SIGTERM or SIGINT.
+
+Bad options and start-up failures are one line on stderr (``mock_minecraft: error: ...``) with
+the exit codes every ``clt`` command uses: 2 a bad option or environment variable, 3 the port
+cannot be listened on, 1 an internal error (``--log-level DEBUG`` shows its traceback).
+"""
 
 from __future__ import annotations
 
 import argparse
 import logging
+import math
 import signal
 import sys
-from collections.abc import Sequence
+import traceback
+from collections.abc import Callable, Sequence
+from typing import NoReturn
 
+from mock_minecraft.mission import schema_path_problem
 from mock_minecraft.server import MockServer
 from mock_minecraft.simulation import RunOptions
 
 log = logging.getLogger("mock_minecraft")
 
+#: The exit codes of harness.commands.errors (the mock imports nothing from the harness).
+EXIT_INTERNAL, EXIT_USAGE, EXIT_NO_GAME = 1, 2, 3
+
+
+class _OptionError(Exception):
+    pass
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:
+        raise _OptionError(f"{message} (see {self.prog} --help)")
+
+
+def _whole(low: int, high: int | None = None) -> Callable[[str], int]:
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+        if value < low or (high is not None and value > high):
+            bounds = f"{low}..{high}" if high is not None else f">= {low}"
+            raise argparse.ArgumentTypeError(f"{value} is out of range (must be {bounds})")
+        return value
+    return parse
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"{text!r} must be a finite number >= 0")
+    return value
+
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="python -m mock_minecraft",
         description="A MalmoEnv (Malmo 0.37) server that runs missions in a simulated, stepped world.")
     add_arguments(parser)
@@ -24,35 +68,58 @@ def build_parser() -> argparse.ArgumentParser:
 
 def add_arguments(parser: argparse.ArgumentParser, log_level_default: str | None = "INFO") -> None:
     """The options, shared with ``clt mock``."""
-    parser.add_argument("--port", type=int, required=True, help="TCP port; 0 picks a free one")
+    parser.add_argument("--port", type=_whole(0, 65535), required=True, help="TCP port; 0 picks a free one")
     parser.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")
-    parser.add_argument("--ticks-per-step", type=int, default=1, metavar="N",
+    parser.add_argument("--ticks-per-step", type=_whole(1), default=1, metavar="N",
                         help="game ticks each Step advances (default 1)")
-    parser.add_argument("--lag", type=int, default=0, metavar="N",
+    parser.add_argument("--lag", type=_whole(0), default=0, metavar="N",
                         help="FullStats, Grid and FullInventory N ticks old, as Malmo's server-side "
                              "observations lag (NearbyEntities stays current; default 0)")
     parser.add_argument("--realtime", action="store_true",
                         help="pace ticks at the mission's MsPerTick instead of running flat out")
-    parser.add_argument("--spin-us", type=int, default=200, metavar="US",
+    parser.add_argument("--strict", action="store_true",
+                        help="refuse (started flag 0) a mission with anything the mock does not simulate "
+                             "(a MazeDecorator, DrawEntity, a default world...), naming it; by default such a "
+                             "mission runs with a WARNING, in a world unlike Malmo's")
+    parser.add_argument("--spin-us", type=_whole(0), default=200, metavar="US",
                         help="poll this long for a client's next request before sleeping, which saves "
                              "the wake-up of an idle CPU (default 200; 0 = never poll)")
-    parser.add_argument("--hello-timeout", type=float, default=30.0, metavar="S",
+    parser.add_argument("--hello-timeout", type=_seconds, default=30.0, metavar="S",
                         help="close a connection that has not sent its hello within S seconds "
                              "(default 30; 0 = wait for ever)")
     parser.add_argument("--log-level", default=log_level_default if log_level_default else argparse.SUPPRESS,
-                        choices=("DEBUG", "INFO", "WARNING", "ERROR"), help="logging threshold (default INFO)")
+                        type=str.upper, choices=("DEBUG", "INFO", "WARNING", "ERROR"),
+                        help="logging threshold (default INFO); DEBUG also shows tracebacks")
+    parser.add_argument("--error-prefix", default="mock_minecraft", help=argparse.SUPPRESS)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
-    if args.ticks_per_step < 1 or args.lag < 0 or not args.hello_timeout >= 0:
-        print("mock_minecraft: --ticks-per-step must be >= 1, --lag >= 0 and --hello-timeout >= 0",
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except _OptionError as exc:
+        print(f"mock_minecraft: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    try:
+        return _serve(args)
+    except Exception as exc:  # noqa: BLE001 - one line, as every command reports
+        if args.log_level == "DEBUG":
+            traceback.print_exception(exc, file=sys.stderr)
+        print(f"{args.error_prefix}: error: internal error: {type(exc).__name__}: {exc}"
+              + ("" if args.log_level == "DEBUG" else "; rerun with --log-level DEBUG for the traceback"),
               file=sys.stderr)
-        return 2
+        return EXIT_INTERNAL
+
+
+def _serve(args: argparse.Namespace) -> int:
+    problem = schema_path_problem()
+    if problem:
+        print(f"{args.error_prefix}: error: {problem}", file=sys.stderr)
+        return EXIT_USAGE
     logging.basicConfig(level=args.log_level, stream=sys.stderr,
                         format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     options = RunOptions(ticks_per_step=args.ticks_per_step, lag=args.lag, realtime=args.realtime,
-                         spin_us=max(args.spin_us, 0), hello_timeout=args.hello_timeout)
+                         spin_us=args.spin_us, hello_timeout=args.hello_timeout, strict=args.strict)
     received: list[str] = []
     server: MockServer | None = None
 
@@ -68,8 +135,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         server = MockServer(args.host, args.port, options)
     except OSError as exc:
-        log.error("cannot listen on %s:%d: %s", args.host, args.port, exc)
-        return 1
+        print(f"{args.error_prefix}: error: --host {args.host} --port {args.port}: cannot listen there: "
+              f"{exc.strerror or exc}; choose another --host or --port (--port 0 picks a free one)", file=sys.stderr)
+        return EXIT_NO_GAME
     if received:
         server.request_stop()
     try:

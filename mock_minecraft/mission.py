@@ -126,6 +126,15 @@ def _tree(element: etree._Element) -> Handler:
     return Handler(_strip(element.tag), dict(element.attrib), children, text.strip())
 
 
+def schema_path_problem() -> str | None:
+    """Why ``MALMO_XSD_PATH`` cannot be used, when it is set (None when unset or usable)."""
+    directory = os.environ.get("MALMO_XSD_PATH")
+    if directory and not (Path(directory) / "MissionInit.xsd").is_file():
+        return (f"MALMO_XSD_PATH={directory!r}: no MissionInit.xsd there; point it at Malmo's Schemas folder, "
+                "or unset it to run without schema validation")
+    return None
+
+
 @lru_cache(maxsize=4)
 def _schema(directory: str) -> etree.XMLSchema | None:
     path = Path(directory) / "MissionInit.xsd"

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from mock_minecraft.blocks import BlockRegistry
 from mock_minecraft.framing import HelloTimeout, MessageReader, PeerClosed, ProtocolError, frame, int_message
 from mock_minecraft.mission import MissionRefused, NotAMission, parse_mission_init
-from mock_minecraft.simulation import Mission, RunOptions
+from mock_minecraft.simulation import Mission, RunOptions, not_simulated
 from mock_minecraft.tokens import TokenRegistry
 
 log = logging.getLogger("mock_minecraft.session")
@@ -195,6 +195,11 @@ class Session:
         tokens = self.context.tokens
         if role == 0:
             tokens.discard(f"{experiment}:0:{reset - 1}")
+        missing = not_simulated(spec) if self.context.options.strict else []
+        if missing:
+            log.warning("%s: mission refused (started flag 0, --strict): not simulated by the mock: %s",
+                        self.name, ", ".join(missing))
+            return False
         try:
             mission = Mission(spec, self.context.registry, self.context.options, seed=token)
         except MissionRefused as exc:
@@ -212,7 +217,8 @@ class Session:
                  agent_count, p.x, p.y, p.z, spec.generator.tag, len(mission.world.edits),
                  mission.items.count, token)
         if mission.not_simulated:
-            log.warning("%s: not simulated by the mock (accepted, without effect): %s",
+            log.warning("%s: not simulated by the mock (accepted, without effect), so this mission's world and "
+                        "observations differ from Malmo's (--strict refuses such missions): %s",
                         self.name, ", ".join(mission.not_simulated))
         return True
 

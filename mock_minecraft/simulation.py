@@ -68,6 +68,8 @@ class RunOptions:
     spin_us: int = 200
     #: Seconds a new connection has to send its hello before it is closed (0: wait for ever).
     hello_timeout: float = 30.0
+    #: Refuse missions with anything :func:`not_simulated` names, instead of running them.
+    strict: bool = False
 
 
 class Mission:

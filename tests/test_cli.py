@@ -36,8 +36,9 @@ def test_data_check_fails_on_a_corrupted_copy(clt_copy):
     with open(clt_copy / "conceptnet.xlsx", "ab") as fh:
         fh.write(b"\0")
     out = clt("data", "check", str(clt_copy))
-    assert out.returncode == 1
+    assert out.returncode == 4
     assert "conceptnet.xlsx" in out.stdout and "MISMATCH" in out.stdout
+    assert out.stderr.count("\n") == 1 and out.stderr.startswith(f"clt: error: data directory {clt_copy}: 1 problem")
 
 
 def test_config_errors_are_one_line_and_exit_2(tmp_path):
@@ -59,7 +60,10 @@ def test_walk_against_no_malmo_is_one_clear_line(tmp_path, clt_dir):
                    f"backend: {{kind: malmo, malmo: ['127.0.0.1:{port}'], connect_timeout_s: 1}}\n")
     out = clt("walk", "--config", str(cfg), "--map", "low", "--to", "house")
     assert out.returncode == 3
-    assert out.stderr.strip().startswith(
+    waiting, error = out.stderr.strip().split("\n")      # says at once what it waits for, then why it gave up
+    assert waiting.endswith(f"INFO harness.malmo.client: connecting to a MalmoEnv service at 127.0.0.1:{port} "
+                            "(waiting up to 1 s)")
+    assert error.startswith(
         f"clt: error: no Malmo at 127.0.0.1:{port} — start Minecraft with launchClient.sh -port {port} -env, "
         "or use --backend mock")
 

@@ -99,5 +99,18 @@ def test_cli_fetch_numberbatch(tmp_path, capsys):
     assert dest.read_bytes() == FILE
     assert "saved and verified" in capsys.readouterr().out
     with Loopback({}) as server:
-        assert main(["data", "fetch", "numberbatch", "--url", server.url + "/missing", "--dest", str(dest) + "2"]) == 1
+        assert main(["data", "fetch", "numberbatch", "--url", server.url + "/missing", "--dest", str(dest) + "2"]) == 3
     assert "HTTP 404" in capsys.readouterr().err
+
+
+def test_offline_fetch_names_no_part_file_that_does_not_exist(tmp_path):
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]          # nothing listens there once the block ends
+    dest = tmp_path / "nb.txt.gz"
+    with pytest.raises(DownloadError) as err:
+        fetch(f"http://127.0.0.1:{port}/numberbatch-en-19.08.txt.gz", dest, sums_file=tmp_path / "none")
+    assert "cannot download" in str(err.value) and "check the network" in str(err.value)
+    assert ".part" not in str(err.value) and not list(tmp_path.iterdir())

@@ -10,6 +10,7 @@ from mission_xml_parse import find, parse
 
 from harness import PROJECT_ROOT
 from harness.cli import main
+from harness.world.malmo_types import schema_dir
 from mission_xml import validate_mission
 
 DEMO = PROJECT_ROOT / "configs" / "demo.yaml"
@@ -35,13 +36,14 @@ def test_writes_a_valid_mission_the_same_in_every_process(tmp_path):
 def test_validate_reports_valid_and_invalid_files(tmp_path, capsys):
     good = PROJECT_ROOT.parent / "shared" / "malmo" / "missions" / "cliffwalking.xml"
     assert main(["mission", "--validate", str(good)]) == 0
-    assert capsys.readouterr().out.strip() == f"{good}: valid Malmo mission (Mission.xsd)"
+    xsd = schema_dir() / "Mission.xsd"
+    assert capsys.readouterr().out.strip() == f"{good}: valid Malmo mission (judged by {xsd})"
     bad = tmp_path / "bad.xml"
     bad.write_text(good.read_text(encoding="utf-8").replace("<Weather>clear</Weather>", "<Weather>sunny</Weather>"))
-    assert main(["mission", "--validate", str(bad)]) == 1
-    out = capsys.readouterr().out
-    assert out.startswith(f"{bad}: INVALID: invalid against Mission.xsd: line 18: ")
-    assert "'sunny' is not an element of the set" in out
+    assert main(["mission", "--validate", str(bad)]) == 4
+    err = capsys.readouterr().err
+    assert err.startswith(f"clt: error: {bad}: invalid against {xsd}: line 18: ") and err.count("\n") == 1
+    assert "'sunny' is not an element of the set" in err
 
 
 def _error(argv: list[str], capsys) -> str:
@@ -52,7 +54,9 @@ def _error(argv: list[str], capsys) -> str:
 
 
 @pytest.mark.parametrize("extra, message", [
-    (["--task", "caek"], "--task: grid.tasks[0]: 'caek' is not an item of truth.xlsx (did you mean 'cake'?)"),
+    (["--task", "caek"], "--task: 'caek' is not an item of truth.xlsx (did you mean 'cake'?)"),
+    (["--task", "Cake"], "--task: 'Cake' is not an item of truth.xlsx (did you mean 'cake'?)"),
+    (["--at", "9999,9999"], "--at: '9999,9999' is outside the town (x -7..229, z 587..797); give a point inside it"),
     (["--map", "huge"], "--map: 'huge' is not one of low, medium, high"),
     (["--seed", "three"], "--seed: 'three' is not an integer"),
     (["--at", "1,2,3"], "--at: '1,2,3' should be X,Z (two numbers, e.g. 42.5,700)"),

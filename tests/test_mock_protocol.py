@@ -221,6 +221,40 @@ def test_every_handler_and_draw_object_the_mock_does_not_simulate_is_named_in_on
     assert mock.log_text().count("not simulated") == 1
 
 
+def _maze_mission() -> bytes:
+    """A mission whose world the mock cannot build: a MazeDecorator (as Malmo's mazerunner.xml)."""
+    return mission_init(representative_mission().replace(
+        "<DrawingDecorator>",
+        '<MazeDecorator><SizeAndPosition length="5" width="5" scale="1" yOrigin="3" zOrigin="0" height="2"/>'
+        '<GapProbability variance="0.4">0.5</GapProbability><Seed>1</Seed><MaterialSeed>1</MaterialSeed>'
+        '<AllowDiagonalMovement>false</AllowDiagonalMovement><StartBlock fixedToEdge="true" type="emerald_block" '
+        'height="1"/><EndBlock fixedToEdge="true" type="lapis_block" height="1"/><PathBlock type="stone" height="1"/>'
+        '<FloorBlock type="glowstone"/><GapBlock type="stone" height="2"/></MazeDecorator><DrawingDecorator>', 1))
+
+
+def test_the_default_warning_says_the_world_differs_from_malmos(mock):
+    with Client(mock.port) as c:
+        assert c.mission_init(_maze_mission(), "exp:0:1:1") == (1, b"")
+    line = mock.wait_for_log("not simulated by the mock")
+    assert "differ from Malmo's" in line and "--strict" in line and line.rstrip().endswith(": MazeDecorator")
+
+
+def test_strict_refuses_a_mission_it_cannot_build_naming_what_is_not_simulated(xml):
+    strict = MockProcess("--strict")
+    try:
+        with Client(strict.port) as c:
+            assert c.mission_init(_maze_mission(), "exp:0:1:1") == (0, b"")
+            c.send("<Status/>")                   # refused, but the connection stays open
+            assert c.recv() == b"{}"
+            c.start(xml, "exp:0:2:1")             # a mission it simulates fully still runs
+            assert c.step("move 1").sent == 1
+        line = strict.wait_for_log("mission refused")
+        assert "--strict" in line and line.rstrip().endswith("not simulated by the mock: MazeDecorator")
+        assert "mission started" in strict.wait_for_log("mission started")
+    finally:
+        assert strict.stop() is not None
+
+
 def test_a_fully_simulated_mission_has_no_such_warning_and_default_ground_is_named(mock, xml):
     default_ground = representative_mission().replace(
         '<FlatWorldGenerator generatorString="3;7,2*3,2;1;village" forceReset="true"/>',

@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+import logging
 import math
 
 from harness.config import ConfigError
+from harness.world import Location, World
+from harness.world.town import NotOnMap
+
+log = logging.getLogger("harness.commands")
 
 
 def point(text: str, flag: str) -> tuple[float, float]:
@@ -16,3 +21,29 @@ def point(text: str, flag: str) -> tuple[float, float]:
     if not (math.isfinite(x) and math.isfinite(z)):
         raise ConfigError(f"{flag}: {text!r} should be two finite numbers")
     return (x, z)
+
+
+def town_point(world: World, text: str, flag: str) -> tuple[float, float]:
+    """``X,Z`` inside the town's extent (map.xlsx's ``map`` row); outside it is refused, not moved."""
+    x, z = point(text, flag)
+    e = world.town.extent
+    if not e.contains(x, z):
+        raise ConfigError(f"{flag}: {text!r} is outside the town (x {e.xmin:g}..{e.xmax:g}, "
+                          f"z {e.zmin:g}..{e.zmax:g}); give a point inside it")
+    return (x, z)
+
+
+def say_if_moved(flag: str, given: tuple[float, float], used: tuple[float, float]) -> None:
+    """Log plainly that a given point was moved (to a free maze cell), and by how much."""
+    moved = math.dist(given, used)
+    if moved > 1e-9:
+        log.warning("%s: (%g, %g) is not a free maze cell; moved %.2f blocks to (%.2f, %.2f)",
+                    flag, *given, moved, *used)
+
+
+def location_on(world: World, map_name: str, name: str, flag: str) -> Location:
+    """The location ``name`` on the chosen map, else a :class:`ConfigError` naming the flag."""
+    try:
+        return world.town.location_on(map_name, name)
+    except NotOnMap as exc:
+        raise ConfigError(f"{flag}: {exc}") from None

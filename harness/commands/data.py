@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from collections import Counter
 from pathlib import Path
 
 from harness.config import Config, load_config
+from harness.world.files import DataError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -33,15 +33,15 @@ def data_dir(args: argparse.Namespace) -> Path:
 
 def run_check(args: argparse.Namespace) -> int:
     from harness.world import load_world
-    from harness.world.files import DataError, check_files, expected_digests
+    from harness.world.files import check_files, expected_digests
     from harness.world.malmo_types import rejected_types
 
     directory = data_dir(args).resolve()
     problems: list[str] = []
-    print(f"data directory: {directory}")
     if not directory.is_dir():
-        print(f"  PROBLEM: not a directory")
-        return 1
+        raise DataError(f"data directory {directory}: not a directory; give the folder holding truth.xlsx, "
+                        "map.xlsx, maze.xlsx and conceptnet.xlsx (or set CLT_DATA)")
+    print(f"data directory: {directory}")
     _, source = expected_digests(directory)
     print(f"checksums (expected digests from {source}):")
     for st in check_files(directory):
@@ -50,14 +50,12 @@ def run_check(args: argparse.Namespace) -> int:
         if not st.ok:
             problems.append(f"{st.name}: {state}")
     if problems:
-        print("PROBLEMS:\n  " + "\n  ".join(problems))
-        return 1
+        return _failed(directory, problems)
 
     try:
         world = load_world(directory)
     except DataError as exc:
-        print(f"PROBLEM: {exc}")
-        return 1
+        return _failed(directory, [str(exc)])
     items = world.items.items_in_order
     draws = Counter(it.draw for it in items)
     print(f"items: {len(items)} ({draws['item']} DrawItem, {draws['block']} DrawBlock), "
@@ -70,8 +68,11 @@ def run_check(args: argparse.Namespace) -> int:
         rejected = rejected_types(world.items)
         print(f"  Malmo 0.37 would reject {len(rejected)}: "
               + ("; ".join(f"{r.name} ({r.malmo_type}): {r.reason}" for r in rejected) or "none"))
+        if rejected:
+            print("    the harness leaves these out of every mission (never drawn), so a plan that needs one "
+                  "can only fail to find it")
     except DataError as exc:
-        print(f"  Malmo type check skipped: {exc}")
+        problems.append(f"Malmo type check not done: {exc}")
 
     town = world.town
     counts = ", ".join(f"{m} {len(town.locations(m))}" for m in ("low", "medium", "high"))
@@ -94,22 +95,23 @@ def run_check(args: argparse.Namespace) -> int:
             if not maze.is_free(maze.cell_of(*point)):
                 problems.append(f"{loc.name} {label} point {point} lies in a blocked maze cell")
     if problems:
-        print("PROBLEMS:\n  " + "\n  ".join(problems))
-        return 1
+        return _failed(directory, problems)
     print("all checks passed")
     return 0
 
 
+def _failed(directory: Path, problems: list[str]) -> int:
+    """List the problems on stdout; the one error line says how many (exit code for data)."""
+    print("PROBLEMS:\n  " + "\n  ".join(problems))
+    raise DataError(f"data directory {directory}: {len(problems)} problem(s), listed above; first: {problems[0]}")
+
+
 def run_fetch(args: argparse.Namespace) -> int:
-    from harness.knowledge.download import NUMBERBATCH_URL, DownloadError, fetch
+    from harness.knowledge.download import NUMBERBATCH_URL, fetch
 
     url = args.url or NUMBERBATCH_URL
     dest = args.dest or Path(".cache") / "numberbatch-en-19.08.txt.gz"
     print(f"downloading {url}\n  to {dest}")
-    try:
-        path = fetch(url, dest)
-    except DownloadError as exc:
-        print(f"clt: error: {exc}", file=sys.stderr)
-        return 1
+    path = fetch(url, dest)
     print(f"saved and verified {path}\n  use it with knowledge: {{vectors: numberbatch, vectors_path: {path.resolve()}}}")
     return 0

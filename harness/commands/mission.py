@@ -7,8 +7,8 @@ import dataclasses
 import sys
 from pathlib import Path
 
-from harness.commands.arguments import point
-from harness.config import Config, ConfigError, check_tasks, load_config, with_overrides
+from harness.commands.arguments import say_if_moved, town_point
+from harness.config import Config, ConfigError, load_config, unknown_item
 from harness.world import MAP_SETS
 
 
@@ -21,8 +21,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--task", help="the trial's task item (a truth.xlsx id_item), recorded in About/Summary")
     p.add_argument("--seed", help="the trial seed (integer)")
     p.add_argument("--plan", help="the plan run within the trial (integer, recorded in About/Summary)")
-    p.add_argument("--at", metavar="X,Z", help="agent start, snapped to a free maze cell (default: the trial's "
-                                                "first start for --seed; write --at=-5,700 for a negative x)")
+    p.add_argument("--at", metavar="X,Z", help="agent start inside the town, moved to the nearest free maze cell "
+                                                "if need be (default: the trial's first start for --seed; write "
+                                                "--at=-5,700 for a negative x)")
     p.add_argument("-o", "--output", type=Path, help="write here instead of stdout")
     p.add_argument("--validate", type=Path, metavar="FILE", help="validate FILE against Mission.xsd and exit")
     p.set_defaults(func=run)
@@ -33,6 +34,7 @@ def run(args: argparse.Namespace) -> int:
         return _validate(args.validate)
     from harness.world import load_world
     from mission_xml import build_mission, mission_summary
+    from mission_xml.agent_start import start_position
 
     cfg = load_config(args.config) if args.config else Config()
     map_name = _required(args.map, "--map")
@@ -41,9 +43,15 @@ def run(args: argparse.Namespace) -> int:
     seed = _integer(_required(args.seed, "--seed"), "--seed")
     plan = None if args.plan is None else _integer(args.plan, "--plan")
     task = _required(args.task, "--task")
-    agent_at = None if args.at is None else point(args.at, "--at")
     world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
-    check_tasks(dataclasses.replace(with_overrides(cfg, grid={"tasks": [task]}), source="--task"), list(world.items))
+    problem = unknown_item(task, world.items)
+    if problem:
+        raise ConfigError(f"--task: {problem}")
+    agent_at = None
+    if args.at is not None:
+        given = town_point(world, args.at, "--at")
+        agent_at = start_position(world, given)
+        say_if_moved("--at", given, agent_at)
     try:
         xml = build_mission(world, cfg.mission, map_name=map_name, seed=seed, agent_at=agent_at,
                             summary=mission_summary(task, map_name, seed, plan))
@@ -62,17 +70,18 @@ def run(args: argparse.Namespace) -> int:
 
 def _validate(path: Path) -> int:
     from mission_xml import MissionInvalid, validate_mission
+    from mission_xml.validate import mission_schema_file
 
     try:
         data = path.read_bytes()
     except OSError as exc:
         raise ConfigError(f"--validate: cannot read {str(path)!r}: {exc.strerror}") from None
+    schema = mission_schema_file()
     try:
         validate_mission(data)
     except MissionInvalid as exc:
-        print(f"{path}: INVALID: {exc}")
-        return 1
-    print(f"{path}: valid Malmo mission (Mission.xsd)")
+        raise MissionInvalid(f"{path}: {exc}") from None
+    print(f"{path}: valid Malmo mission (judged by {schema})")
     return 0
 
 

@@ -24,9 +24,8 @@ def command_line(args: argparse.Namespace) -> list[str]:
     argv = [sys.executable, "-m", "mock_minecraft", "--port", str(args.port), "--host", args.host,
             "--ticks-per-step", str(args.ticks_per_step), "--lag", str(args.lag),
             "--spin-us", str(args.spin_us), "--hello-timeout", str(args.hello_timeout),
-            "--log-level", args.log_level]
-    if args.realtime:
-        argv.append("--realtime")
+            "--log-level", args.log_level, "--error-prefix", "clt"]
+    argv += [flag for flag, on in (("--realtime", args.realtime), ("--strict", args.strict)) if on]
     return argv
 
 

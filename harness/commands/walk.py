@@ -5,13 +5,16 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from harness.commands.errors import EXIT_NOT_REACHED, EXIT_OK
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("walk", help="walk to a location's entrance and print the trace (controller at work)")
     p.add_argument("--config", type=Path, required=True)
     p.add_argument("--map", required=True, choices=("low", "medium", "high"))
-    p.add_argument("--to", required=True, metavar="LOCATION", help="location name, e.g. 'gas station'")
-    p.add_argument("--from", dest="start", metavar="X,Z", help="start position (default: the seed's start)")
+    p.add_argument("--to", required=True, metavar="LOCATION", help="a location of --map, e.g. 'gas station'")
+    p.add_argument("--from", dest="start", metavar="X,Z", help="start position inside the town, moved to the nearest free maze cell if need be "
+                                                        "(default: the seed's start)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--backend", choices=("mock", "malmo"), help="override backend.kind")
     p.add_argument("--motion", choices=("continuous", "teleport"), help="override agent.motion")
@@ -23,7 +26,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     import mission_xml
     from harness.agent.body import Body, MissionOver
-    from harness.commands.arguments import point
+    from harness.commands.arguments import location_on, say_if_moved, town_point
     from harness.agent.session import client_for, mission_factory, navigator
     from harness.config import load_config, with_overrides
     from harness.malmo.backends import services
@@ -35,13 +38,14 @@ def run(args: argparse.Namespace) -> int:
     if args.motion:
         cfg = with_overrides(cfg, agent={"motion": args.motion})
     world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
-    try:
-        location = world.town.location(args.to)
-    except KeyError as exc:
-        raise SystemExit(f"clt walk: error: --to: {exc.args[0]}") from None
+    location = location_on(world, args.map, args.to, "--to")
     nav = navigator(world, cfg)
-    start = point(args.start, "--from") if args.start else mission_xml.agent_start(world, args.seed)
-    start = nav.safe_point(*start)
+    if args.start:
+        given = town_point(world, args.start, "--from")
+        start = nav.safe_point(*given)
+        say_if_moved("--from", given, start)
+    else:
+        start = nav.safe_point(*mission_xml.agent_start(world, args.seed))
     build = mission_factory(world, cfg, map_name=args.map, seed=args.seed, summary=f"clt walk to {location.name}")
 
     with services(cfg.backend, 1) as (address,):
@@ -74,4 +78,4 @@ def run(args: argparse.Namespace) -> int:
         plot_path(world, [(x, z) for _, x, z, _, _ in trace if x is not None], waypoints, args.png,
                   title=f"walk to {location.name} ({cfg.agent.motion})", map_name=args.map)
         print(f"wrote {args.png}")
-    return 0 if outcome == "reached" else 1
+    return EXIT_OK if outcome == "reached" else EXIT_NOT_REACHED

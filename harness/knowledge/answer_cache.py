@@ -8,11 +8,14 @@ entry, and a second run asks the server nothing.
 from __future__ import annotations
 
 import json
-import sqlite3
+import logging
 import time
 from pathlib import Path
 from urllib.parse import parse_qsl, urlencode, urlsplit
 
+from harness.knowledge.sqlite_file import open_cache
+
+log = logging.getLogger(__name__)
 _SCHEMA = "CREATE TABLE IF NOT EXISTS answers (request TEXT PRIMARY KEY, body TEXT NOT NULL, fetched REAL NOT NULL)"
 
 
@@ -24,16 +27,40 @@ def request_key(path: str, params: dict[str, object] | None = None) -> str:
 
 
 class AnswerCache:
+    """``recovered_from``: where an unreadable file at ``path`` was moved (a fresh cache replaced
+    it); ``dropped``: requests whose stored answer was unreadable and was removed."""
+
     def __init__(self, path: Path | str):
         self.path = Path(path)
         if str(path) != ":memory:":
             self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._db = sqlite3.connect(str(path), check_same_thread=False)
-        self._db.execute(_SCHEMA)
+        self._db, self.recovered_from = open_cache(path, _SCHEMA, "the ConceptNet answer cache")
+        self.dropped: set[str] = set()
 
     def get(self, key: str) -> dict | None:
         row = self._db.execute("SELECT body FROM answers WHERE request = ?", (key,)).fetchone()
-        return None if row is None else json.loads(row[0])
+        if row is None:
+            return None
+        try:
+            answer = json.loads(row[0])
+            if isinstance(answer, dict):
+                return answer
+        except (TypeError, ValueError):
+            pass
+        log.warning("the ConceptNet answer cache %s holds an unreadable answer for %s; removed it (the rest "
+                    "of the cache stays)", self.path, key)
+        with self._db:
+            self._db.execute("DELETE FROM answers WHERE request = ?", (key,))
+        self.dropped.add(key)
+        return None
+
+    def damage(self, key: str) -> str:
+        """What became of this request's cached answer, if it was damaged ("" if it was not)."""
+        if key in self.dropped:
+            return "; its cached answer was unreadable and was removed"
+        if self.recovered_from is not None:
+            return f"; the cache file was unreadable and was moved to {self.recovered_from}"
+        return ""
 
     def put(self, key: str, answer: dict) -> None:
         with self._db:

@@ -141,7 +141,8 @@ class ConceptNetClient:
             return cached
         if self.offline:
             raise OfflineMiss(f"offline, and the ConceptNet cache {self.cache.path} has no answer for "
-                              f"GET {url}; run once online (knowledge.offline: false) to fill it")
+                              f"GET {url}{self.cache.damage(url)}; run once online (knowledge.offline: false) "
+                              "to fill it")
         answer = self._retrying(self._fetch, key)
         self.cache.put(url, answer)
         return answer

@@ -12,6 +12,7 @@ import logging
 import os
 import re
 import tempfile
+import zipfile
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -59,14 +60,34 @@ def cached(cache_dir: Path, checksum: str, label: str, concepts: Sequence[str],
     safe = re.sub(r"[^A-Za-z0-9.-]+", "_", label).strip("_")
     path = Path(cache_dir) / f"{safe}-{key[:24]}.npz"
     if path.is_file():
-        with np.load(path, allow_pickle=False) as data:
-            if tuple(data["concepts"]) == concepts and str(data["label"]) == label:
-                log.info("vectors for %d concepts from cache %s", len(concepts), path)
-                return ConceptVectors(label, concepts, data["vectors"], data["distances"],
-                                      tuple(str(m) for m in data["missing"]))
+        found = _read(path, label, concepts)
+        if found is not None:
+            log.info("vectors for %d concepts from cache %s", len(concepts), path)
+            return found
     result = compute(load_source(), concepts)
     _save(path, result)
     return result
+
+
+def _read(path: Path, label: str, concepts: tuple[str, ...]) -> ConceptVectors | None:
+    """The cache entry at ``path`` if it is for these concepts; an unreadable entry is named,
+    moved aside (``.corrupt``) and None returned, so it is computed again (other entries stay)."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            if tuple(data["concepts"]) != concepts or str(data["label"]) != label:
+                return None
+            n = len(concepts)
+            cv = ConceptVectors(label, concepts, data["vectors"], data["distances"],
+                                tuple(str(m) for m in data["missing"]))
+        if cv.vectors.shape[0] != n or cv.distances.shape != (n, n):
+            raise ValueError(f"arrays of shape {cv.vectors.shape} and {cv.distances.shape} for {n} concepts")
+        return cv
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
+        aside = path.with_name(path.name + ".corrupt")
+        os.replace(path, aside)
+        log.warning("vector cache entry %s is unreadable (%s); moved it to %s and computing it again",
+                    path, exc or type(exc).__name__, aside)
+        return None
 
 
 def _save(path: Path, cv: ConceptVectors) -> None:

@@ -34,6 +34,10 @@ class DownloadError(RuntimeError):
     """The download failed or the file did not verify."""
 
 
+class DownloadUnavailable(DownloadError):
+    """The server could not be reached or answered with an error (offline, say)."""
+
+
 def recorded_digest(name: str, sums_file: Path = KNOWN_DIGESTS) -> str | None:
     return parse_sums(sums_file).get(name) if sums_file.is_file() else None
 
@@ -68,14 +72,18 @@ def _stream_to(part: Path, url: str, timeout: float, session: requests.Session) 
             elif response.status_code == 200:
                 mode = "wb"
             else:
-                raise DownloadError(f"GET {url}: HTTP {response.status_code}")
+                raise DownloadUnavailable(f"GET {url}: HTTP {response.status_code}; check the URL (--url)")
             with part.open(mode) as fh:
                 for chunk in response.iter_content(NET_CHUNK):
                     fh.write(chunk)
     except requests.RequestException as exc:
         size = part.stat().st_size if part.is_file() else 0
-        raise DownloadError(f"GET {url}: interrupted after {size} bytes ({type(exc).__name__}); "
-                            f"run the same command again to resume from {part}") from None
+        if size:
+            raise DownloadUnavailable(f"GET {url}: interrupted after {size} bytes ({type(exc).__name__}); "
+                                      f"run the same command again to resume from {part}") from None
+        part.unlink(missing_ok=True)
+        raise DownloadUnavailable(f"GET {url}: cannot download ({type(exc).__name__}: nothing received); check "
+                                  "the network connection (or --url) and run the same command again") from None
 
 
 def fetch(url: str, dest: Path, *, timeout: float = 60.0, sums_file: Path = KNOWN_DIGESTS,

@@ -8,11 +8,11 @@ levels (:mod:`.levels`). Concepts are stored without senses (``/c/en/dog``, not
 
 from __future__ import annotations
 
-import sqlite3
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
+from harness.knowledge.sqlite_file import open_cache
 from harness.knowledge.uri import label_of, language_of, strip_sense
 
 AT_LOCATION = "/r/AtLocation"
@@ -55,8 +55,7 @@ class RelationStore:
         self.path = Path(path)
         if str(path) != ":memory:":
             self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._db = sqlite3.connect(str(path))
-        self._db.executescript(_SCHEMA)
+        self._db, self.recovered_from = open_cache(path, _SCHEMA, "the relation store")
 
     def close(self) -> None:
         self._db.close()

@@ -97,6 +97,7 @@ class MalmoEnvClient:
     def connect(self) -> None:
         if self._conn is not None:
             return
+        log.info("connecting to a MalmoEnv service at %s (waiting up to %g s)", self.address, self.connect_timeout)
         try:
             for attempt in Retrying(stop=stop_after_delay(self.connect_timeout),
                                     wait=wait_exponential(multiplier=0.1, max=3.0),

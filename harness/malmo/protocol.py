@@ -76,16 +76,30 @@ class Connection:
         return bytes(buf)
 
     def _recv(self) -> bytes:
-        (length,) = struct.unpack("!I", self._recv_exact(4))
+        head = self._recv_exact(4)
+        (length,) = struct.unpack("!I", head)
         if length > MAX_MESSAGE:
-            raise ProtocolError(f"{self.address}: message of {length} bytes exceeds the {MAX_MESSAGE} limit")
+            raise self._not_malmo_env(head, f"a length prefix of {length} bytes")
         return self._recv_exact(length) if length else b""
 
     def _recv_int(self) -> int:
         body = self._recv()
         if len(body) != 4:
-            raise ProtocolError(f"{self.address}: expected a 4-byte int, got {len(body)} bytes")
+            raise self._not_malmo_env(body, f"a {len(body)}-byte reply where a 4-byte int belongs")
         return struct.unpack("!i", body)[0]
+
+    def _not_malmo_env(self, head: bytes, what: str) -> ProtocolError:
+        """The error for a peer that answers in another protocol (an HTTP server, say), quoting
+        the start of what it sent."""
+        self._sock.settimeout(0.2)
+        try:
+            head += self._sock.recv(60)
+        except OSError:
+            pass
+        text = head[:64].decode("ascii", "replace")
+        quoted = "".join(ch if ch.isprintable() else "." for ch in text)
+        return ProtocolError(f"{self.address} is not a MalmoEnv service: it answered {quoted!r} ({what}); "
+                             "check the host and port (Malmo serves MalmoEnv after launchClient.sh -port P -env)")
 
     # -- requests ------------------------------------------------------------------------
     def mission_init(self, mission_init_xml: bytes, token: str) -> tuple[bool, str]:

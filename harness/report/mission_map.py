@@ -4,12 +4,12 @@ The picture is made from the generated document itself (ground layer, every Draw
 order, every DrawBlock and DrawItem, the Placement and the exit markers), so it shows what
 Malmo will build, not what the builder meant to write:
 
-    python -m harness.report.mission_map --map high [--seed 0] [--config C] [--xml FILE] [-o PNG]
+    clt map --map high [--seed 0] [--config C] [--xml FILE] [-o PNG]
+    python -m harness.report.mission_map ...   (the same)
 """
 
 from __future__ import annotations
 
-import argparse
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -59,9 +59,9 @@ def top_view(xml: str | bytes, extent: Rect) -> TopView:
         return keys.index(key)
 
     flat = root.find(".//m:FlatWorldGenerator", NS)
-    if flat is not None:
-        layer = flat.get("generatorString", "").split(";")[1].split(",")[-1]
-        voxels[0] = code(layer.split("*")[-1].removeprefix("minecraft:"))
+    layers = (flat.get("generatorString") or "").split(";") if flat is not None else []
+    if len(layers) > 1 and layers[1]:  # "version;layers;biome;features": the top layer shows
+        voxels[0] = code(layers[1].split(",")[-1].split("*")[-1].removeprefix("minecraft:"))
     for el in root.iterfind(".//m:DrawingDecorator/m:DrawCuboid", NS):
         a = {k: int(el.get(k)) for k in ("x1", "y1", "z1", "x2", "y2", "z2")}
         key = el.get("type") + (f":{el.get('variant')}" if el.get("variant") else "")
@@ -137,26 +137,10 @@ def render(view: TopView, locations: tuple[Location, ...], out: Path, title: str
 
 
 def main(argv: list[str] | None = None) -> int:
-    from harness.config import Config, load_config
-    from harness.world import load_world
-    from mission_xml import build_mission
+    """The ``clt map`` command (:mod:`harness.commands.map`), run on its own."""
+    from harness.commands.map import standalone
 
-    ap = argparse.ArgumentParser(prog="python -m harness.report.mission_map", description=__doc__.splitlines()[0])
-    ap.add_argument("--map", default="high", choices=("low", "medium", "high"))
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--config", type=Path, help="config whose mission section to use (default: built-in)")
-    ap.add_argument("--xml", type=Path, help="draw this mission file instead of generating one")
-    ap.add_argument("-o", "--output", type=Path, help="PNG path (default out/mission_map_<map>.png)")
-    args = ap.parse_args(argv)
-    cfg = load_config(args.config) if args.config else Config()
-    world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
-    xml = args.xml.read_bytes() if args.xml else build_mission(world, cfg.mission, map_name=args.map, seed=args.seed)
-    source = str(args.xml) if args.xml else f"{cfg.mission.world} world, seed {args.seed}"
-    out = args.output or Path("out") / f"mission_map_{args.map}.png"
-    render(top_view(xml, world.town.extent), world.town.locations(args.map), out,
-           f"Mission XML, {args.map} map ({source}), seen from above")
-    print(out)
-    return 0
+    return standalone(argv)
 
 
 if __name__ == "__main__":

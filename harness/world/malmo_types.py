@@ -18,17 +18,30 @@ from harness.world.files import DataError
 from harness.world.items import ItemTable
 
 _XS = "{http://www.w3.org/2001/XMLSchema}"
+_DEFAULT_SCHEMAS = PROJECT_ROOT.parent / "shared" / "malmo" / "Schemas"
+
+
+class SchemaPathError(DataError):
+    """``MALMO_XSD_PATH`` (or an explicit schema folder) is set but holds no Malmo schemas."""
 
 
 def schema_dir(explicit: str | os.PathLike[str] | None = None) -> Path:
-    """Malmo's Schemas folder: ``explicit``, else ``MALMO_XSD_PATH``, else ``../shared/malmo/Schemas``."""
-    candidates = [explicit, os.environ.get("MALMO_XSD_PATH"), PROJECT_ROOT.parent / "shared" / "malmo" / "Schemas"]
-    for c in candidates:
-        if c and (Path(c) / "Mission.xsd").is_file():
-            return Path(c).resolve()
-    tried = ", ".join(str(c) for c in candidates if c)
-    raise DataError(f"Malmo's schemas (Mission.xsd) not found; set MALMO_XSD_PATH to Malmo's Schemas folder "
-                    f"(tried: {tried})")
+    """Malmo's Schemas folder: ``explicit``, else ``MALMO_XSD_PATH``, else ``../shared/malmo/Schemas``.
+
+    A folder the caller or the user named is used or refused, never passed over for the default.
+    """
+    env = os.environ.get("MALMO_XSD_PATH")
+    if explicit is not None or env:
+        named = Path(explicit if explicit is not None else env)
+        what = f"schema folder {str(named)!r}" if explicit is not None else f"MALMO_XSD_PATH={str(named)!r}"
+        if not (named / "Mission.xsd").is_file():
+            raise SchemaPathError(f"{what}: no Mission.xsd there; point it at Malmo's Schemas folder "
+                                  f"(e.g. Malmo/Schemas), or unset it to use {_DEFAULT_SCHEMAS}")
+        return named.resolve()
+    if (_DEFAULT_SCHEMAS / "Mission.xsd").is_file():
+        return _DEFAULT_SCHEMAS.resolve()
+    raise DataError(f"Malmo's schemas (Mission.xsd) not found in {_DEFAULT_SCHEMAS}; set MALMO_XSD_PATH to "
+                    "Malmo's Schemas folder")
 
 
 @lru_cache(maxsize=8)

@@ -6,6 +6,7 @@ A map of complexity low, medium or high holds the locations of sets 0, 0-1 or 0-
 
 from __future__ import annotations
 
+import difflib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -13,6 +14,10 @@ from harness.world.files import DataError, data_file, header_rows
 
 MAP_SETS = {"low": 0, "medium": 1, "high": 2}
 _COLUMNS = ("set", "loc", "xmin", "xmax", "zmin", "zmax", "xent", "zent", "xmid", "zmid")
+
+
+class NotOnMap(ValueError):
+    """A location name that is not one of the chosen map's locations."""
 
 
 @dataclass(frozen=True)
@@ -61,6 +66,28 @@ class Town:
             if loc.name == name:
                 return loc
         raise KeyError(f"no location named {name!r}; known: {', '.join(l.name for l in self.all_locations)}")
+
+    def location_on(self, map_name: str, name: str) -> Location:
+        """The location called ``name`` on one map. A :class:`NotOnMap` error otherwise, saying
+        which maps have it or which name was meant (spelling compared without case)."""
+        on_map = self.locations(map_name)
+        for loc in on_map:
+            if loc.name == name:
+                return loc
+        listing = f"the {map_name} map's locations: {', '.join(l.name for l in on_map)}"
+        folded = {" ".join(l.name.split()).casefold(): l for l in self.all_locations}
+        meant = folded.get(" ".join(name.split()).casefold())
+        if meant is None:
+            close = difflib.get_close_matches(name.casefold(), list(folded), n=1, cutoff=0.6)
+            close = close or [k for k in folded if name.strip() and name.strip().casefold() in k.split()]
+            meant = folded[close[0]] if close else None
+        if meant is not None and meant.name != name:
+            where = "" if meant in on_map else f", which is not on the {map_name} map either"
+            raise NotOnMap(f"{name!r} is not a location (did you mean {meant.name!r}{where}?); {listing}")
+        if meant is not None:
+            maps = " and ".join(m for m, top in MAP_SETS.items() if meant.set <= top)
+            raise NotOnMap(f"{name!r} is not on the {map_name} map (only on {maps}); {listing}")
+        raise NotOnMap(f"{name!r} is not a location; {listing}")
 
     def location_at(self, x: float, z: float, map_name: str, margin: float = 3.0) -> Location | None:
         """The location whose rectangle, grown by ``margin``, holds (x, z); the last one in
