@@ -29,6 +29,7 @@ def test_data_check_passes_on_the_authors_files(clt_dir):
     assert "locations: low 6, medium 12, high 18" in out.stdout
     assert "1369 free" in out.stdout
     assert "Malmo 0.37 would reject 1: end crystal" in out.stdout
+    assert "the harness leaves these out of every mission (never drawn)" in out.stdout
     assert out.stdout.count(" ok\n") == 4
 
 
@@ -72,3 +73,107 @@ def test_walk_refuses_a_bad_start_naming_the_flag():
     out = clt("walk", "--config", "configs/demo.yaml", "--map", "low", "--to", "house", "--from", "1,north")
     assert out.returncode == 2
     assert out.stderr.strip() == "clt: error: --from: '1,north' should be X,Z (two numbers, e.g. 42.5,700)"
+
+
+def _raw_peer(answer: bytes):
+    """A TCP server on 127.0.0.1 that answers every connection's first bytes with ``answer``."""
+    import socket
+    import threading
+
+    server = socket.create_server(("127.0.0.1", 0))
+
+    def serve():
+        while True:
+            try:
+                conn, _ = server.accept()
+            except OSError:
+                return
+            with conn:
+                conn.recv(65536)
+                conn.sendall(answer)
+                conn.recv(65536)
+
+    threading.Thread(target=serve, daemon=True).start()
+    return server
+
+
+def test_walk_against_a_peer_that_is_not_malmo_env_says_so(tmp_path, clt_dir):
+    from loopback import Loopback
+
+    cfg = tmp_path / "malmo.yaml"
+    with Loopback({}) as http:
+        port = int(http.url.rsplit(":", 1)[1])
+        cfg.write_text(f"data: {{clt_dir: {clt_dir}}}\n"
+                       f"backend: {{kind: malmo, malmo: ['127.0.0.1:{port}'], connect_timeout_s: 2}}\n")
+        out = clt("walk", "--config", str(cfg), "--map", "low", "--to", "house", "--log-level", "WARNING")
+    assert out.returncode == 3
+    assert out.stderr.startswith(f"clt: error: 127.0.0.1:{port} is not a MalmoEnv service: it answered '<!DOCTYPE HTML")
+    assert out.stderr.count("\n") == 1
+    huge = _raw_peer(b"\x7f\xff\xff\xffHTTP/1.1 400 Bad Request\r\n\r\n")
+    try:
+        port = huge.getsockname()[1]
+        cfg.write_text(f"data: {{clt_dir: {clt_dir}}}\n"
+                       f"backend: {{kind: malmo, malmo: ['127.0.0.1:{port}'], connect_timeout_s: 2}}\n")
+        out = clt("--log-level", "WARNING", "walk", "--config", str(cfg), "--map", "low", "--to", "house")
+    finally:
+        huge.close()
+    assert out.returncode == 3 and out.stderr.count("\n") == 1
+    assert f"127.0.0.1:{port} is not a MalmoEnv service: it answered '....HTTP/1.1 400 Bad Request....' " \
+           f"(a length prefix of {0x7fffffff} bytes)" in out.stderr
+
+
+def test_log_level_before_or_after_the_command_and_tracebacks_only_with_debug(tmp_path):
+    quiet = clt("data", "check", str(tmp_path / "absent"))
+    assert quiet.returncode == 4 and "Traceback" not in quiet.stderr and quiet.stderr.count("\n") == 1
+    for argv in (("--log-level", "DEBUG", "data", "check", str(tmp_path / "absent")),
+                 ("data", "check", str(tmp_path / "absent"), "--log-level", "debug")):
+        loud = clt(*argv)
+        assert loud.returncode == 4 and "Traceback (most recent call last)" in loud.stderr
+        assert loud.stderr.splitlines()[-1] == quiet.stderr.strip()
+
+
+def test_an_unexpected_failure_is_an_internal_error_line(capsys):
+    import argparse
+
+    from harness.commands.errors import EXIT_INTERNAL, OneLineParser, add_log_level, run_main
+
+    def broken(args):
+        return {}["no such key"]
+
+    parser = OneLineParser(prog="x")
+    add_log_level(parser)
+    assert run_main("x", parser, [], broken) == EXIT_INTERNAL
+    err = capsys.readouterr().err
+    assert err == ("x: error: internal error: KeyError: 'no such key'; rerun with --log-level DEBUG for the "
+                   "traceback\n")
+    assert run_main("x", parser, ["--log-level", "DEBUG"], broken) == EXIT_INTERNAL
+    err = capsys.readouterr().err
+    assert "Traceback" in err and err.splitlines()[-1] == "x: error: internal error: KeyError: 'no such key'"
+    assert isinstance(parser, argparse.ArgumentParser)
+
+
+def test_help_documents_the_exit_codes():
+    out = clt("--help")
+    assert out.returncode == 0
+    for line in ("2    usage or configuration", "3    no game or no connection", "4    data",
+                 "1    internal error"):
+        assert line in out.stdout
+    readme = (PROJECT_ROOT / "README.md").read_text(encoding="utf-8")
+    from harness.commands.errors import EXIT_CODES_HELP
+
+    assert EXIT_CODES_HELP.split("\n", 1)[1].split("\nerrors are")[0] in readme
+
+
+def test_the_mock_uses_the_same_exit_codes():
+    import mock_minecraft.__main__ as mock_main
+    from harness.commands import errors
+
+    assert (mock_main.EXIT_INTERNAL, mock_main.EXIT_USAGE, mock_main.EXIT_NO_GAME) == \
+        (errors.EXIT_INTERNAL, errors.EXIT_USAGE, errors.EXIT_NO_GAME)
+
+
+def test_every_known_error_type_exists():
+    from harness.commands.errors import _KNOWN, known_type
+
+    for name in _KNOWN:
+        assert isinstance(known_type(name), type), name

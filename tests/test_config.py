@@ -59,6 +59,11 @@ def test_shipped_tasks_are_items(world):
     ("knowledge:\n  conceptnet_url: api.conceptnet.io\n", r"knowledge\.conceptnet_url: 'api\.conceptnet\.io' is not an http"),
     ("mission:\n  world: file\n", r"mission\.world_file: must name the saved town map"),
     ("backend:\n  malmo: [localhost]\n", r"backend\.malmo\[0\]: 'localhost' is not host:port"),
+    ("trial:\n  max_plans: 3\nname: x\ntrial:\n  max_plans: 5\n",
+     r"exp\.yaml: line 4: duplicate key 'trial' \(first given on line 1\); keep one of them"),
+    ("agent:\n  motion: teleport\n  route: listed\n  motion: continuous\n",
+     r"exp\.yaml: line 4: duplicate key 'motion' \(first given on line 2\)"),
+    ("grid:\n  tasks: [{a: 1, a: 2}]\n", r"exp\.yaml: line 2: duplicate key 'a'"),
 ])
 def test_errors_name_file_key_and_value(tmp_path, text, message):
     with pytest.raises(ConfigError, match=message):

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+
 import random
+import re
 import shutil
 
 import pytest
@@ -10,7 +12,7 @@ from mission_xml_parse import NS, drawn_items, find, parse
 
 from harness import PROJECT_ROOT
 from harness.config import ConfigError, MissionConfig
-from harness.world.malmo_types import schema_dir
+from harness.world.malmo_types import SchemaPathError, schema_dir
 from mission_xml import (GROUND_Y, MissionInvalid, agent_start, build_mission, exit_markers, item_placements,
                          validate_mission)
 from mission_xml.palette import load_palette
@@ -101,7 +103,11 @@ def test_the_schemas_come_from_MALMO_XSD_PATH(missions, tmp_path, monkeypatch):
     xsd.write_text(xsd.read_text(encoding="utf-8").replace('<xs:enumeration value="clear"/>', ""), encoding="utf-8")
     xml = missions[("high", 0, "built")]
     monkeypatch.setenv("MALMO_XSD_PATH", str(schemas))
-    with pytest.raises(MissionInvalid, match="'clear' is not an element of the set"):
+    with pytest.raises(MissionInvalid, match=f"invalid against {re.escape(str(xsd))}: .*'clear' is not an element"):
+        validate_mission(xml)
+    monkeypatch.setenv("MALMO_XSD_PATH", str(tmp_path / "absent"))    # set, but wrong: refused, not passed over
+    with pytest.raises(SchemaPathError, match=f"MALMO_XSD_PATH='{re.escape(str(tmp_path / 'absent'))}': no "
+                                              "Mission.xsd there"):
         validate_mission(xml)
     monkeypatch.delenv("MALMO_XSD_PATH")
     validate_mission(xml)  # the default, ../shared/malmo/Schemas

@@ -84,3 +84,20 @@ def test_missing_flags_unwritable_output_and_config_problems(tmp_path, capsys):
         f"{cfg}: mission.world: 'saved' is not one of built, file"
     assert _error(["mission", "--validate", str(tmp_path / "absent.xml")], capsys) == \
         f"--validate: cannot read '{tmp_path / 'absent.xml'}': No such file or directory"
+
+
+def test_a_start_in_a_blocked_cell_is_said_to_be_moved_and_by_how_much(capsys, caplog):
+    import logging
+    import math
+
+    with caplog.at_level(logging.WARNING, logger="harness.commands"):
+        assert main(["mission", "--map", "low", "--task", "cake", "--seed", "1", "--at", "7.5,719.5"]) == 0
+    placement = find(parse(capsys.readouterr().out.encode("utf-8")), "m:AgentSection/m:AgentStart/m:Placement")
+    x, z = float(placement.get("x")), float(placement.get("z"))
+    assert (x, z) != (7.5, 719.5)
+    assert (f"--at: (7.5, 719.5) is not a free maze cell; moved {math.dist((7.5, 719.5), (x, z)):.2f} blocks "
+            f"to ({x:.2f}, {z:.2f})") in caplog.text
+    with caplog.at_level(logging.WARNING, logger="harness.commands"):
+        caplog.clear()
+        assert main(["mission", "--map", "low", "--task", "cake", "--seed", "1", "--at", f"{x},{z}"]) == 0
+    assert "moved" not in caplog.text                      # a free point is used as given

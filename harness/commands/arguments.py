@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import logging
 import math
 
@@ -10,6 +11,17 @@ from harness.world import Location, World
 from harness.world.town import NotOnMap
 
 log = logging.getLogger("harness.commands")
+
+
+def positive_int(text: str) -> int:
+    """An argparse type: a whole number >= 1 (argparse's error names the flag)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} must be at least 1")
+    return value
 
 
 def point(text: str, flag: str) -> tuple[float, float]:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from harness.commands.arguments import location_on, positive_int, say_if_moved, town_point
 from harness.commands.errors import EXIT_NOT_REACHED, EXIT_OK
 
 
@@ -13,20 +14,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--config", type=Path, required=True)
     p.add_argument("--map", required=True, choices=("low", "medium", "high"))
     p.add_argument("--to", required=True, metavar="LOCATION", help="a location of --map, e.g. 'gas station'")
-    p.add_argument("--from", dest="start", metavar="X,Z", help="start position inside the town, moved to the nearest free maze cell if need be "
-                                                        "(default: the seed's start)")
+    p.add_argument("--from", dest="start", metavar="X,Z",
+                   help="start inside the town, moved to the nearest free maze cell if need be (default: the "
+                        "seed's start)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--backend", choices=("mock", "malmo"), help="override backend.kind")
     p.add_argument("--motion", choices=("continuous", "teleport"), help="override agent.motion")
     p.add_argument("--png", type=Path, help="write a top-down picture of the path over the maze")
-    p.add_argument("--every", type=int, default=1, metavar="N", help="print every Nth step of the trace")
+    p.add_argument("--every", type=positive_int, default=1, metavar="N", help="print every Nth step of the trace")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     import mission_xml
     from harness.agent.body import Body, MissionOver
-    from harness.commands.arguments import location_on, say_if_moved, town_point
     from harness.agent.session import client_for, mission_factory, navigator
     from harness.config import load_config, with_overrides
     from harness.malmo.backends import services
@@ -63,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
           f"on {address} ({cfg.backend.kind}, {cfg.agent.motion})")
     print(f"{'tick':>6} {'x':>8} {'z':>8} {'yaw':>8}  commands")
     for i, (tick, x, z, yaw, cmds) in enumerate(trace):
-        if i % max(1, args.every) == 0 and x is not None:
+        if i % args.every == 0 and x is not None:
             print(f"{tick:6d} {x:8.2f} {z:8.2f} {yaw:8.1f}  {'; '.join(cmds)}")
     final = body.obs
     dist = ((final.x - location.entrance[0]) ** 2 + (final.z - location.entrance[1]) ** 2) ** 0.5

@@ -190,6 +190,8 @@ class MalmoEnvClient:
         if self._conn is None:
             return
         try:
+            if self._conn.broken:
+                return              # nothing more can be said on it (finally closes it)
             if not self.done:
                 self.quit_mission()
             self._conn.close_token(f"{self.experiment_uid}:0:{self.resets}")

@@ -45,6 +45,7 @@ class Connection:
     def __init__(self, host: str, port: int, connect_timeout: float, read_timeout: float):
         self.address = f"{host}:{port}"
         self.read_timeout = read_timeout
+        self.broken = False   # set once the peer broke the protocol or the connection failed
         try:
             self._sock = socket.create_connection((host, port), timeout=connect_timeout)
         except OSError as exc:
@@ -59,6 +60,7 @@ class Connection:
         try:
             self._sock.sendall(payload)
         except OSError as exc:
+            self.broken = True
             raise ProtocolError(f"{self.address}: send failed: {exc}") from exc
 
     def _recv_exact(self, n: int) -> bytes:
@@ -67,10 +69,13 @@ class Connection:
             try:
                 chunk = self._sock.recv(n - len(buf))
             except socket.timeout:
+                self.broken = True
                 raise ProtocolError(f"{self.address}: no reply within {self.read_timeout:g} s") from None
             except OSError as exc:
+                self.broken = True
                 raise ProtocolError(f"{self.address}: receive failed: {exc}") from exc
             if not chunk:
+                self.broken = True
                 raise ProtocolError(f"{self.address}: connection closed by the server")
             buf += chunk
         return bytes(buf)
@@ -91,13 +96,13 @@ class Connection:
     def _not_malmo_env(self, head: bytes, what: str) -> ProtocolError:
         """The error for a peer that answers in another protocol (an HTTP server, say), quoting
         the start of what it sent."""
+        self.broken = True
         self._sock.settimeout(0.2)
         try:
             head += self._sock.recv(60)
         except OSError:
             pass
-        text = head[:64].decode("ascii", "replace")
-        quoted = "".join(ch if ch.isprintable() else "." for ch in text)
+        quoted = "".join(chr(b) if 32 <= b < 127 else "." for b in head[:64])
         return ProtocolError(f"{self.address} is not a MalmoEnv service: it answered {quoted!r} ({what}); "
                              "check the host and port (Malmo serves MalmoEnv after launchClient.sh -port P -env)")
 

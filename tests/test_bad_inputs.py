@@ -1,0 +1,170 @@
+"""Every command, every bad input: one line on stderr, the documented exit code, no traceback.
+
+Each row of :data:`BAD_INPUTS` runs one command as a user runs it (a subprocess) and checks that
+it exits with the row's code, writes exactly one line to stderr, ``PROG: error: ...``, with no
+traceback, and that the line names the row's values. To cover a new command, add rows: the
+``argv`` and ``env`` values may use the placeholders of :func:`placeholders`.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import subprocess
+import sys
+from dataclasses import dataclass, field
+
+import pytest
+
+from harness import PROJECT_ROOT
+from harness.commands.errors import EXIT_DATA, EXIT_NO_GAME, EXIT_USAGE
+
+CLT = (sys.executable, "-m", "harness")
+MOCK = (sys.executable, "-m", "mock_minecraft")
+MAP_MODULE = (sys.executable, "-m", "harness.report.mission_map")
+DISTANCES = (sys.executable, "benchmarks/paper_distances.py")
+DEMO = "configs/demo.yaml"
+WALK = ("walk", "--config", DEMO, "--map", "low", "--to", "house")
+MISSION = ("mission", "--map", "low", "--task", "cake", "--seed", "1")
+
+
+@dataclass(frozen=True)
+class Bad:
+    """One bad input: the command line, extra environment, the exit code, what the line must name."""
+    argv: tuple[str, ...]
+    code: int
+    names: tuple[str, ...]
+    env: dict[str, str] = field(default_factory=dict)
+    program: tuple[str, ...] = CLT
+
+    @property
+    def prefix(self) -> str:
+        return {CLT: "clt", MOCK: "mock_minecraft", MAP_MODULE: "mission_map", DISTANCES: "paper_distances"}[self.program]
+
+
+BAD_INPUTS: dict[str, Bad] = {
+    # clt itself
+    "unknown command": Bad(("sweeep",), EXIT_USAGE, ("'sweeep'",)),
+    "bad log level": Bad(("--log-level", "LOUD", "data", "check"), EXIT_USAGE, ("--log-level", "'LOUD'")),
+    "bad log level after the command": Bad(("data", "check", "--log-level", "LOUD"), EXIT_USAGE, ("'LOUD'",)),
+    # clt data
+    "data check: no such directory": Bad(("data", "check", "{tmp}/absent"), EXIT_DATA, ("{tmp}/absent",)),
+    "data check: duplicate key": Bad(("data", "check", "--config", "{dup_yaml}"), EXIT_USAGE,
+                                     ("{dup_yaml}", "line 4", "duplicate key 'trial'")),
+    "data check: missing config": Bad(("data", "check", "--config", "{tmp}/absent.yaml"), EXIT_USAGE,
+                                      ("{tmp}/absent.yaml",)),
+    "data check: not YAML": Bad(("data", "check", "--config", "{not_xml}"), EXIT_USAGE, ("{not_xml}",)),
+    "data check: damaged data": Bad(("data", "check", "{damaged_data}"), EXIT_DATA, ("truth.xlsx", "MISMATCH")),
+    "data fetch: unknown file": Bad(("data", "fetch", "lexvec"), EXIT_USAGE, ("'lexvec'",)),
+    "data fetch: offline": Bad(("data", "fetch", "numberbatch", "--url", "http://127.0.0.1:{closed_port}/nb.txt.gz",
+                                "--dest", "{tmp}/nb.txt.gz"), EXIT_NO_GAME,
+                               ("127.0.0.1:{closed_port}", "check the network")),
+    # clt mission
+    "mission: unknown task": Bad(("mission", "--map", "low", "--task", "caek", "--seed", "1"), EXIT_USAGE,
+                                 ("--task", "'caek'", "'cake'")),
+    "mission: task in capitals": Bad(("mission", "--map", "low", "--task", "Cake", "--seed", "1"), EXIT_USAGE,
+                                     ("--task", "'Cake'", "did you mean 'cake'")),
+    "mission: bad map": Bad(("mission", "--map", "huge", "--task", "cake", "--seed", "1"), EXIT_USAGE, ("'huge'",)),
+    "mission: bad seed": Bad(("mission", "--map", "low", "--task", "cake", "--seed", "x"), EXIT_USAGE,
+                             ("--seed", "'x'")),
+    "mission: start outside the town": Bad((*MISSION, "--at", "9999,9999"), EXIT_USAGE,
+                                           ("--at", "'9999,9999'", "outside the town")),
+    "mission: unwritable output": Bad((*MISSION, "-o", "{tmp}/no/dir/m.xml"), EXIT_USAGE, ("-o", "{tmp}/no/dir/m.xml")),
+    "mission: validate a non-mission": Bad(("mission", "--validate", "{not_mission}"), EXIT_DATA,
+                                           ("{not_mission}", "root element")),
+    "mission: validate a missing file": Bad(("mission", "--validate", "{tmp}/absent.xml"), EXIT_USAGE,
+                                            ("--validate", "{tmp}/absent.xml")),
+    "mission: MALMO_XSD_PATH wrong": Bad(MISSION, EXIT_USAGE, ("MALMO_XSD_PATH", "{tmp}/no-schemas"),
+                                         env={"MALMO_XSD_PATH": "{tmp}/no-schemas"}),
+    "mission: CLT_DATA wrong": Bad(MISSION, EXIT_DATA, ("{tmp}/no-data",), env={"CLT_DATA": "{tmp}/no-data"}),
+    # clt map (and the module it replaces)
+    "map: a non-mission": Bad(("map", "--xml", "{not_mission}"), EXIT_DATA, ("--xml", "{not_mission}", "root element")),
+    "map: not XML": Bad(("map", "--xml", "{not_xml}"), EXIT_DATA, ("--xml", "{not_xml}", "not well-formed")),
+    "map: missing file": Bad(("map", "--xml", "{tmp}/absent.xml"), EXIT_USAGE, ("--xml", "{tmp}/absent.xml")),
+    "map: bad config": Bad(("map", "--config", "{dup_yaml}"), EXIT_USAGE, ("{dup_yaml}", "duplicate key")),
+    "map: missing data": Bad(("map",), EXIT_DATA, ("{tmp}/no-data",), env={"CLT_DATA": "{tmp}/no-data"}),
+    "map: missing schemas": Bad(("map", "-o", "{tmp}/m.png"), EXIT_USAGE, ("MALMO_XSD_PATH", "{tmp}/no-schemas"),
+                                env={"MALMO_XSD_PATH": "{tmp}/no-schemas"}),
+    "map: bad seed": Bad(("map", "--seed", "x"), EXIT_USAGE, ("--seed", "'x'")),
+    "mission_map module: a non-mission": Bad(("--xml", "{not_mission}"), EXIT_DATA, ("{not_mission}",),
+                                             program=MAP_MODULE),
+    "mission_map module: bad config": Bad(("--config", "{tmp}/absent.yaml"), EXIT_USAGE, ("{tmp}/absent.yaml",),
+                                          program=MAP_MODULE),
+    # clt mock (and python -m mock_minecraft)
+    "mock: port out of range": Bad(("mock", "--port", "99999"), EXIT_USAGE, ("--port", "99999")),
+    "mock: negative lag": Bad(("mock", "--port", "0", "--lag", "-1"), EXIT_USAGE, ("--lag", "-1")),
+    "mock: negative spin": Bad(("mock", "--port", "0", "--spin-us", "-5"), EXIT_USAGE, ("--spin-us", "-5")),
+    "mock: zero ticks per step": Bad(("mock", "--port", "0", "--ticks-per-step", "0"), EXIT_USAGE,
+                                     ("--ticks-per-step", "0")),
+    "mock: bad hello timeout": Bad(("mock", "--port", "0", "--hello-timeout", "-1"), EXIT_USAGE,
+                                   ("--hello-timeout", "'-1'")),
+    "mock: port in use": Bad(("mock", "--port", "{busy_port}"), EXIT_NO_GAME, ("--port {busy_port}", "cannot listen")),
+    "mock: MALMO_XSD_PATH wrong": Bad(("mock", "--port", "0"), EXIT_USAGE, ("MALMO_XSD_PATH", "{tmp}/no-schemas"),
+                                      env={"MALMO_XSD_PATH": "{tmp}/no-schemas"}),
+    "mock module: negative lag": Bad(("--port", "0", "--lag", "-1"), EXIT_USAGE, ("--lag", "-1"), program=MOCK),
+    "mock module: no port": Bad((), EXIT_USAGE, ("--port",), program=MOCK),
+    "mock module: port in use": Bad(("--port", "{busy_port}"), EXIT_NO_GAME, ("{busy_port}",), program=MOCK),
+    # clt walk
+    "walk: location not on the map": Bad(("walk", "--config", DEMO, "--map", "low", "--to", "farm"), EXIT_USAGE,
+                                         ("--to", "'farm'", "not on the low map", "medium and high")),
+    "walk: location in capitals": Bad(("walk", "--config", DEMO, "--map", "high", "--to", "Gas Station"), EXIT_USAGE,
+                                      ("--to", "'Gas Station'", "did you mean 'gas station'")),
+    "walk: unknown location": Bad(("walk", "--config", DEMO, "--map", "low", "--to", "moon"), EXIT_USAGE,
+                                  ("--to", "'moon'", "landfill")),
+    "walk: start outside the town": Bad((*WALK, "--from", "9999,9999"), EXIT_USAGE, ("--from", "'9999,9999'")),
+    "walk: start not a point": Bad((*WALK, "--from", "1,north"), EXIT_USAGE, ("--from", "'1,north'")),
+    "walk: every zero": Bad((*WALK, "--every", "0"), EXIT_USAGE, ("--every", "0")),
+    "walk: no config": Bad(("walk", "--map", "low", "--to", "house"), EXIT_USAGE, ("--config",)),
+    "walk: duplicate key": Bad(("walk", "--config", "{dup_yaml}", "--map", "low", "--to", "house"), EXIT_USAGE,
+                               ("{dup_yaml}", "duplicate key 'trial'")),
+    "walk: CLT_DATA wrong": Bad(WALK, EXIT_DATA, ("{tmp}/no-data",), env={"CLT_DATA": "{tmp}/no-data"}),
+    # scripts
+    "paper_distances: missing vectors": Bad(("--numberbatch", "{tmp}/absent.txt.gz"), EXIT_DATA,
+                                            ("{tmp}/absent.txt.gz",), program=DISTANCES),
+    "paper_distances: not vectors": Bad(("--numberbatch", "{not_xml}"), EXIT_DATA, ("{not_xml}", "word2vec"),
+                                        program=DISTANCES),
+}
+
+
+@pytest.fixture(scope="module")
+def placeholders(tmp_path_factory, clt_dir):
+    """Values for the rows' ``{name}`` placeholders: files and ports in a bad state."""
+    tmp = tmp_path_factory.mktemp("bad-inputs")
+    (tmp / "dup.yaml").write_text("trial:\n  max_plans: 3\nname: twice\ntrial:\n  max_plans: 5\n")
+    (tmp / "not-mission.xml").write_text('<?xml version="1.0"?>\n<svg xmlns="http://www.w3.org/2000/svg"/>\n')
+    (tmp / "not-xml.txt").write_text("{ this: is not [ XML\n")
+    damaged = tmp / "damaged-data"
+    damaged.mkdir()
+    for f in clt_dir.iterdir():
+        (damaged / f.name).write_bytes(f.read_bytes() + (b"\0" if f.name == "truth.xlsx" else b""))
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        closed = s.getsockname()[1]          # nothing listens there once the block ends
+    busy = socket.create_server(("127.0.0.1", 0))
+    yield {"tmp": str(tmp), "dup_yaml": str(tmp / "dup.yaml"), "not_mission": str(tmp / "not-mission.xml"),
+           "not_xml": str(tmp / "not-xml.txt"), "damaged_data": str(damaged), "closed_port": str(closed),
+           "busy_port": str(busy.getsockname()[1])}
+    busy.close()
+
+
+@pytest.mark.parametrize("case", list(BAD_INPUTS))
+def test_a_bad_input_is_one_line_with_its_exit_code(case, placeholders):
+    row = BAD_INPUTS[case]
+    argv = [a.format(**placeholders) for a in row.argv]
+    env = dict(os.environ, **{k: v.format(**placeholders) for k, v in row.env.items()})
+    done = subprocess.run([*row.program, *argv], capture_output=True, text=True, cwd=PROJECT_ROOT, env=env,
+                          timeout=120, stdin=subprocess.DEVNULL)
+    err = done.stderr
+    assert "Traceback" not in err, err
+    assert err.count("\n") == 1 and err.endswith("\n"), err
+    assert err.startswith(f"{row.prefix}: error: "), err
+    for name in row.names:
+        assert name.format(**placeholders) in err, err
+    assert done.returncode == row.code, err
+
+
+def test_every_clt_command_has_rows():
+    from harness.cli import COMMANDS
+
+    covered = {row.argv[0] for row in BAD_INPUTS.values() if row.program == CLT}
+    assert set(COMMANDS) <= covered
