@@ -249,25 +249,80 @@ def test_search_time_limit_ends_the_search(world, mock):
     assert result.failed_searches == ((absent.name, "landfill"),)
 
 
+def grid_distances(maze, sources):
+    """Walking distances (blocks, cell centre to cell centre, 4 neighbours) from each source cell to
+    every cell, by scipy's Dijkstra over the free cells: a measure independent of the harness's A*."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    rows, cols = maze.shape
+    dx, dz = maze.cell_size
+    free = ~maze.blocked
+    a, b, w = [], [], []
+    for r in range(rows):
+        for c in range(cols):
+            for rr, cc, cost in ((r + 1, c, dz), (r, c + 1, dx)):
+                if rr < rows and cc < cols and free[r, c] and free[rr, cc]:
+                    a.append(r * cols + c)
+                    b.append(rr * cols + cc)
+                    w.append(cost)
+    graph = coo_matrix((w, (a, b)), shape=(rows * cols, rows * cols)).tocsr()
+    return dijkstra(graph, directed=False, indices=[r * cols + c for r, c in sources])
+
+
 def test_shortest_route_is_recorded_and_shortest(world, mock):
+    import itertools
+
     by_loc = placed_by_location(world, "low", SEED)
-    names = ["church", "lake", "house"]
+    names = ["restaurant", "house", "church"]          # their straight-line best order walks 17 blocks more
     plan = [PlanVisit(n, (by_loc[n][0].name,)) for n in names]
     cfg = config("teleport", route="shortest")
     result = plan_run(world, mock, cfg, plan)
     nav = navigator(world, cfg)
     ent = {n: world.town.location(n).entrance for n in names}
     start = nav.safe_point(*START)
+    maze = nav.safe.maze                               # the exit zones are kept clear, as the agent does
+    points = {"start": start, **ent}
+    cells = {k: maze.nearest_free(*p) for k, p in points.items()}
+    dist = grid_distances(maze, list(cells.values()))
+    index = {k: i for i, k in enumerate(cells)}
 
     def length(order):
-        pts = [start] + [ent[n] for n in order]
-        return sum(nav.route_distance(a, b) for a, b in zip(pts, pts[1:]))
+        legs = ["start", *order]
+        return sum(dist[index[a], cells[b][0] * maze.shape[1] + cells[b][1]] for a, b in zip(legs, legs[1:]))
 
-    import itertools
-    best = min(itertools.permutations(names), key=length)
-    assert length(result.route) == pytest.approx(length(best))
+    lengths = sorted((length(order), order) for order in itertools.permutations(names))
+    (best_length, best), (second_length, _) = lengths[0], lengths[1]
+    assert second_length > best_length + 1            # one clear best order
+    assert result.route == best
     listed = listed_route(names, ent, start)
-    assert length(listed) > length(best) + 1       # so the listed order would not pass for it
+    assert length(listed) > best_length + 1           # so the listed order would not pass for it
+
+
+def test_the_search_walks_the_authors_pattern_five_blocks_in_from_each_edge(world, mock):
+    from harness.agent.search import search_location
+    from harness.agent.sightings import SightingLog
+
+    landfill = world.town.location("landfill")
+    r, (xm, zm) = landfill.rect, landfill.middle
+    authors = {"entrance": landfill.entrance, "middle": (xm, zm), "north": (xm, r.zmin + 5),
+               "east": (r.xmax - 5, zm), "south": (xm, r.zmax - 5), "west": (r.xmin + 5, zm)}
+    by_loc = placed_by_location(world, "low", SEED)
+    at_landfill = {p.malmo_type for p in by_loc["landfill"]}
+    absent = next(p for p in by_loc["house"] if p.malmo_type not in at_landfill)
+    cfg = config("teleport")
+    nav = navigator(world, cfg)
+    build = mission_factory(world, cfg, map_name="low", seed=SEED)
+    with client_for(mock, cfg) as client:
+        sightings = SightingLog(world.items, world.town, "low")
+        body = Body(client, client.start_mission(build(nav.safe_point(*START))), sightings, keep_trace=True)
+        body.wait_for_position()
+        result = search_location(nav, body, sightings, landfill, (absent.name,), search_ticks(cfg))
+    assert result.points_visited == tuple(authors) and result.not_found == (absent.name,)
+    seen = [(x, z) for _, x, z, _, _ in body.trace if x is not None] + [body.position]
+    for label, point in authors.items():
+        closest = min(np.hypot(x - point[0], z - point[1]) for x, z in seen)
+        assert closest <= cfg.agent.waypoint_tolerance, (label, point, closest)
 
 
 def test_client_runs_missions_back_to_back_on_one_connection(world, mock):

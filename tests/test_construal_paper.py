@@ -71,14 +71,28 @@ def test_clustering_door_and_stairs_separate_at_low_one_cluster_at_high(knowledg
     np.testing.assert_allclose(high[0], (door + stairs) / 2, rtol=1e-6)
 
 
+def cosine_distance(a, b):
+    return 1 - a @ b / np.linalg.norm(a) / np.linalg.norm(b)
+
+
+def test_clustering_door_and_gate_as_one_class_leave_stairs_out_at_high(knowledge):
+    # door and gate (0.422 apart) at X form one class at 0.8. stairs is 0.734 from door, so
+    # door alone would place it at X, but the class's centroid (door and gate's mean) lies
+    # farther than 0.8 from stairs: clustering does not predict it, where similarity does.
+    known = {"door": ["X"], "gate": ["X"]}
+    assert [i for i in ITEMS if predict("clustering", knowledge, known, HIGH).locations_of(i)] == ["door", "gate"]
+    assert predict("similarity", knowledge, known, HIGH).locations_of("stairs") == ("X",)
+    (centroid,) = location_centroids(beliefs(known), knowledge, 0.8)["X"]     # why: one class, and
+    assert cosine_distance(knowledge.vector("stairs"), centroid) > 0.8         # stairs beyond its reach
+
+
 def test_clustering_gate_from_door_cluster_low_and_from_centroid_high(knowledge):
     known = {"door": ["X"], "stairs": ["X"]}
     assert predict("clustering", knowledge, known, LOW).locations_of("gate") == ("X",)
     # At 0.8 gate is compared with the centroid of door and stairs (the mean of their vectors),
     # which lies farther from gate than door does.
     centroid = location_centroids(beliefs(known), knowledge, 0.8)["X"][0]
-    gate = knowledge.vector("gate")
-    d = 1 - gate @ centroid / np.linalg.norm(gate) / np.linalg.norm(centroid)
+    d = cosine_distance(knowledge.vector("gate"), centroid)
     assert 0.422 + 0.05 < d <= 0.8
     assert predict("clustering", knowledge, known, HIGH).locations_of("gate") == ("X",)
 

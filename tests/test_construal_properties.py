@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -226,8 +228,19 @@ def test_params_from_config_carry_every_field():
 
     assert ConstrualParams.from_config(load_config(PROJECT_ROOT / "configs" / "paper.yaml").construal) \
         == ConstrualParams.authors()
-    from harness.config import ConstrualConfig
+    from harness.config import ConstrualConfig, config_from_mapping
     assert ConstrualParams.from_config(ConstrualConfig()) == ConstrualParams()
+    # a config unlike the defaults in every field: each configured value must arrive
+    changed = {"similarity_thresholds": [0.25, 0.5], "clustering_thresholds": [0.3, 0.6, 0.9, 1.2],
+               "direct_hops": [1, 2], "direct_uses_facts": False, "direct_cumulative": False,
+               "similarity_upper_triangle": True, "similarity_decimals": 2, "clustering_strict_join": True,
+               "clustering_keeps_beliefs": False}
+    section = config_from_mapping({"construal": changed}).construal
+    params = ConstrualParams.from_config(section)
+    defaults = ConstrualParams()
+    for f in dataclasses.fields(ConstrualConfig):
+        assert f.name in changed, f"add {f.name} to this test"
+        assert getattr(params, f.name) == getattr(section, f.name) != getattr(defaults, f.name), f.name
     params = ConstrualParams(similarity_thresholds=(0.5, 0.8), direct_hops=(0, 1, 2, 3))
     assert params.levels("similarity") == 2 and params.levels("direct") == 4 and params.levels("none") == 4
 
