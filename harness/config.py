@@ -311,8 +311,8 @@ def _check_together(cfg: Config, loader: "_Loader") -> None:
         loader.fail("mission.world_file", "must name the saved town map (FileWorldGenerator src) when "
                     "mission.world is 'file'")
     for i, address in enumerate(cfg.backend.malmo):
-        if not _HOST_PORT.match(address):
-            loader.fail(f"backend.malmo[{i}]", f"{address!r} is not host:port")
+        if not _HOST_PORT.match(address) or not 0 < int(address.rsplit(":", 1)[1]) < 65536:
+            loader.fail(f"backend.malmo[{i}]", f"{address!r} is not host:port (a port from 1 to 65535)")
 
 
 def unknown_item(name: str, item_names: Sequence[str]) -> str | None:

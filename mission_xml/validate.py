@@ -12,6 +12,7 @@ from pathlib import Path
 
 from lxml import etree
 
+from harness.world.files import DataError
 from harness.world.malmo_types import schema_dir as find_schema_dir
 from mission_xml.xmltree import tag
 
@@ -22,7 +23,11 @@ class MissionInvalid(ValueError):
 
 @lru_cache(maxsize=4)
 def _schema(mission_xsd: Path, _mtime: int) -> etree.XMLSchema:
-    return etree.XMLSchema(etree.parse(str(mission_xsd)))
+    try:
+        return etree.XMLSchema(etree.parse(str(mission_xsd)))
+    except (OSError, etree.XMLSyntaxError, etree.XMLSchemaParseError) as exc:
+        raise DataError(f"{mission_xsd}: not a readable Malmo schema ({exc}); point MALMO_XSD_PATH at Malmo's "
+                        "Schemas folder") from None
 
 
 def mission_schema_file(schema_dir: str | os.PathLike[str] | None = None) -> Path:

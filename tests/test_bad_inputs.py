@@ -9,6 +9,7 @@ traceback, and that the line names the row's values. To cover a new command, add
 from __future__ import annotations
 
 import os
+import shutil
 import socket
 import subprocess
 import sys
@@ -18,6 +19,7 @@ import pytest
 
 from harness import PROJECT_ROOT
 from harness.commands.errors import EXIT_DATA, EXIT_NO_GAME, EXIT_USAGE
+from harness.world.malmo_types import schema_dir
 
 CLT = (sys.executable, "-m", "harness")
 MOCK = (sys.executable, "-m", "mock_minecraft")
@@ -76,6 +78,8 @@ BAD_INPUTS: dict[str, Bad] = {
                                             ("--validate", "{tmp}/absent.xml")),
     "mission: MALMO_XSD_PATH wrong": Bad(MISSION, EXIT_USAGE, ("MALMO_XSD_PATH", "{tmp}/no-schemas"),
                                          env={"MALMO_XSD_PATH": "{tmp}/no-schemas"}),
+    "mission: a broken schema": Bad(MISSION, EXIT_DATA, ("{broken_schemas}/Mission.xsd", "not a readable Malmo schema"),
+                                    env={"MALMO_XSD_PATH": "{broken_schemas}"}),
     "mission: CLT_DATA wrong": Bad(MISSION, EXIT_DATA, ("{tmp}/no-data",), env={"CLT_DATA": "{tmp}/no-data"}),
     # clt map (and the module it replaces)
     "map: a non-mission": Bad(("map", "--xml", "{not_mission}"), EXIT_DATA, ("--xml", "{not_mission}", "root element")),
@@ -85,6 +89,7 @@ BAD_INPUTS: dict[str, Bad] = {
     "map: missing data": Bad(("map",), EXIT_DATA, ("{tmp}/no-data",), env={"CLT_DATA": "{tmp}/no-data"}),
     "map: missing schemas": Bad(("map", "-o", "{tmp}/m.png"), EXIT_USAGE, ("MALMO_XSD_PATH", "{tmp}/no-schemas"),
                                 env={"MALMO_XSD_PATH": "{tmp}/no-schemas"}),
+    "map: unwritable output": Bad(("map", "-o", "/proc/no-such/m.png"), EXIT_USAGE, ("-o", "/proc/no-such/m.png")),
     "map: bad seed": Bad(("map", "--seed", "x"), EXIT_USAGE, ("--seed", "'x'")),
     "mission_map module: a non-mission": Bad(("--xml", "{not_mission}"), EXIT_DATA, ("{not_mission}",),
                                              program=MAP_MODULE),
@@ -117,6 +122,10 @@ BAD_INPUTS: dict[str, Bad] = {
     "walk: no config": Bad(("walk", "--map", "low", "--to", "house"), EXIT_USAGE, ("--config",)),
     "walk: duplicate key": Bad(("walk", "--config", "{dup_yaml}", "--map", "low", "--to", "house"), EXIT_USAGE,
                                ("{dup_yaml}", "duplicate key 'trial'")),
+    "walk: unwritable picture": Bad((*WALK, "--png", "/proc/no-such/walk.png"), EXIT_USAGE,
+                                    ("--png", "/proc/no-such/walk.png")),
+    "walk: port out of range in the config": Bad(("walk", "--config", "{bad_port_yaml}", "--map", "low", "--to", "house"),
+                                                 EXIT_USAGE, ("{bad_port_yaml}", "backend.malmo[0]", "99999")),
     "walk: CLT_DATA wrong": Bad(WALK, EXIT_DATA, ("{tmp}/no-data",), env={"CLT_DATA": "{tmp}/no-data"}),
     # scripts
     "paper_distances: missing vectors": Bad(("--numberbatch", "{tmp}/absent.txt.gz"), EXIT_DATA,
@@ -133,6 +142,10 @@ def placeholders(tmp_path_factory, clt_dir):
     (tmp / "dup.yaml").write_text("trial:\n  max_plans: 3\nname: twice\ntrial:\n  max_plans: 5\n")
     (tmp / "not-mission.xml").write_text('<?xml version="1.0"?>\n<svg xmlns="http://www.w3.org/2000/svg"/>\n')
     (tmp / "not-xml.txt").write_text("{ this: is not [ XML\n")
+    (tmp / "bad-port.yaml").write_text("backend: {kind: malmo, malmo: ['127.0.0.1:99999']}\n")
+    broken = tmp / "broken-schemas"
+    shutil.copytree(schema_dir(), broken)
+    (broken / "Mission.xsd").write_text("<xs:schema\n")
     damaged = tmp / "damaged-data"
     damaged.mkdir()
     for f in clt_dir.iterdir():
@@ -143,7 +156,8 @@ def placeholders(tmp_path_factory, clt_dir):
     busy = socket.create_server(("127.0.0.1", 0))
     yield {"tmp": str(tmp), "dup_yaml": str(tmp / "dup.yaml"), "not_mission": str(tmp / "not-mission.xml"),
            "not_xml": str(tmp / "not-xml.txt"), "damaged_data": str(damaged), "closed_port": str(closed),
-           "busy_port": str(busy.getsockname()[1])}
+           "busy_port": str(busy.getsockname()[1]),
+           "bad_port_yaml": str(tmp / "bad-port.yaml"), "broken_schemas": str(broken)}
     busy.close()
 
 

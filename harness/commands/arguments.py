@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import logging
 import math
+import os
+from pathlib import Path
 
 from harness.config import ConfigError
 from harness.world import Location, World
@@ -51,6 +53,17 @@ def say_if_moved(flag: str, given: tuple[float, float], used: tuple[float, float
     if moved > 1e-9:
         log.warning("%s: (%g, %g) is not a free maze cell; moved %.2f blocks to (%.2f, %.2f)",
                     flag, *given, moved, *used)
+
+
+def writable(path: Path, flag: str) -> None:
+    """Refuse an output path whose folder cannot be made or written, before any work is done."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"{flag}: cannot write {str(path)!r}: {exc.strerror or exc}") from None
+    if path.is_dir() or not os.access(path.parent, os.W_OK):
+        why = "it is a directory" if path.is_dir() else "its folder is not writable"
+        raise ConfigError(f"{flag}: cannot write {str(path)!r}: {why}")
 
 
 def location_on(world: World, map_name: str, name: str, flag: str) -> Location:

@@ -29,12 +29,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from harness.commands.arguments import writable
     from harness.config import Config, ConfigError, load_config
     from harness.report.mission_map import render, top_view
     from harness.world import load_world
     from mission_xml import MissionInvalid, build_mission, validate_mission
 
     cfg = load_config(args.config) if args.config else Config()
+    out = args.output or Path("out") / f"mission_map_{args.map}.png"
+    writable(out, "-o")
     world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
     if args.xml:
         try:
@@ -49,7 +52,6 @@ def run(args: argparse.Namespace) -> int:
     else:
         xml = build_mission(world, cfg.mission, map_name=args.map, seed=args.seed).encode("utf-8")
         source = f"{cfg.mission.world} world, seed {args.seed}"
-    out = args.output or Path("out") / f"mission_map_{args.map}.png"
     try:
         render(top_view(xml, world.town.extent), world.town.locations(args.map), out,
                f"Mission XML, {args.map} map ({source}), seen from above")

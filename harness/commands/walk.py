@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from harness.commands.arguments import location_on, positive_int, say_if_moved, town_point
+from harness.commands.arguments import location_on, positive_int, say_if_moved, town_point, writable
 from harness.commands.errors import EXIT_NOT_REACHED, EXIT_OK
 
 
@@ -29,7 +29,7 @@ def run(args: argparse.Namespace) -> int:
     import mission_xml
     from harness.agent.body import Body, MissionOver
     from harness.agent.session import client_for, mission_factory, navigator
-    from harness.config import load_config, with_overrides
+    from harness.config import ConfigError, load_config, with_overrides
     from harness.malmo.backends import services
     from harness.world import load_world
 
@@ -38,6 +38,8 @@ def run(args: argparse.Namespace) -> int:
         cfg = with_overrides(cfg, backend={"kind": args.backend})
     if args.motion:
         cfg = with_overrides(cfg, agent={"motion": args.motion})
+    if args.png:
+        writable(args.png, "--png")      # before the walk, so that a typo costs no mission
     world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
     location = location_on(world, args.map, args.to, "--to")
     nav = navigator(world, cfg)
@@ -76,7 +78,10 @@ def run(args: argparse.Namespace) -> int:
         from harness.report.path_plot import plot_path
 
         waypoints = nav.waypoints(start, location.entrance)
-        plot_path(world, [(x, z) for _, x, z, _, _ in trace if x is not None], waypoints, args.png,
-                  title=f"walk to {location.name} ({cfg.agent.motion})", map_name=args.map)
+        try:
+            plot_path(world, [(x, z) for _, x, z, _, _ in trace if x is not None], waypoints, args.png,
+                      title=f"walk to {location.name} ({cfg.agent.motion})", map_name=args.map)
+        except OSError as exc:
+            raise ConfigError(f"--png: cannot write {str(args.png)!r}: {exc.strerror or exc}") from None
         print(f"wrote {args.png}")
     return EXIT_OK if outcome == "reached" else EXIT_NOT_REACHED

@@ -48,7 +48,11 @@ def schema_dir(explicit: str | os.PathLike[str] | None = None) -> Path:
 def _enumerations(types_xsd: Path) -> dict[str, tuple[str, ...]]:
     from lxml import etree
 
-    tree = etree.parse(str(types_xsd))
+    try:
+        tree = etree.parse(str(types_xsd))
+    except (OSError, etree.XMLSyntaxError) as exc:
+        raise DataError(f"{types_xsd}: not a readable Malmo schema ({exc}); point MALMO_XSD_PATH at Malmo's "
+                        "Schemas folder") from None
     out = {}
     for st in tree.iter(f"{_XS}simpleType"):
         values = [e.get("value") for e in st.iter(f"{_XS}enumeration")]
