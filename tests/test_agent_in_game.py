@@ -152,6 +152,20 @@ def test_plan_fails_at_the_first_item_not_found(world, mock):
     assert first_failure == len(result.searches) - 1   # nothing searched after the failure
 
 
+def test_a_plan_with_a_location_off_the_map_is_refused_before_any_mission(world):
+    from harness.world.town import NotOnMap
+
+    cfg = config("teleport")
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]                    # nothing listens: a mission would fail to start
+    client = MalmoEnvClient("127.0.0.1", port, connect_timeout=1)
+    with pytest.raises(NotOnMap, match="'farm' is not on the low map"):
+        run_plan(client, world, navigator(world, cfg), map_name="low", plan=[PlanVisit("farm", ("cake",))],
+                 start=START, mission_for=mission_factory(world, cfg, map_name="low", seed=SEED))
+    assert client.resets == 0
+
+
 def test_next_run_starts_where_the_search_ended(world, mock):
     by_loc = placed_by_location(world, "low", SEED)
     item = by_loc["house"][0]

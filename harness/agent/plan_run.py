@@ -67,7 +67,10 @@ def order_route(plan: Sequence[PlanVisit], here: Point, world: World, nav: Navig
 def run_plan(client: MalmoEnvClient, world: World, nav: Navigator, *, map_name: str,
              plan: Sequence[PlanVisit], start: Point, mission_for: Callable[[Point], str],
              route_mode: str = "listed", search_ticks: int = 1200) -> PlanRunResult:
-    """Run ``plan`` in a new mission built by ``mission_for(agent_position)``."""
+    """Run ``plan`` in a new mission built by ``mission_for(agent_position)``; every location of the
+    plan must be on ``map_name`` (:class:`~harness.world.town.NotOnMap` before any mission starts)."""
+    for visit in plan:
+        world.town.location_on(map_name, visit.location)
     t0 = time.perf_counter()
     wait0 = client.wait_seconds
     start = nav.safe_point(*start)

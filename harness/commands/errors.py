@@ -5,9 +5,16 @@ Every failure a user can cause or meet is reported as a single line,
     clt: error: <the file, key or flag and its value: what is wrong>; <what to do>
 
 and the process exits with one of the codes below, the same for every command. A traceback is
-printed only with ``--log-level DEBUG``. A command gets all of this by being registered in
-:data:`harness.cli.COMMANDS` and raising the harness's own errors (or :class:`CommandError`);
-:func:`run_main` gives a ``python -m`` entry point or a script the same behaviour.
+printed only with ``--log-level DEBUG``.
+
+A new ``clt`` command gets all of this by being a module ``harness/commands/NAME.py`` with
+``register(subparsers)`` (``p = subparsers.add_parser(...)``, ``p.set_defaults(func=run)``), named in
+:data:`harness.cli.COMMANDS`: its parser then turns argparse errors into the one line, takes
+``--log-level`` anywhere, and whatever ``run(args)`` raises is reported here. ``run`` raises the
+harness's own errors (:class:`~harness.config.ConfigError` naming the flag for bad values, DataError,
+MissionError, ...: see ``_KNOWN``), or :class:`CommandError` with an exit code; an error type of
+its own is listed with :func:`register`. :func:`run_main` gives a ``python -m`` entry point or a
+script the same behaviour.
 """
 
 from __future__ import annotations
