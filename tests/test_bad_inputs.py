@@ -55,6 +55,7 @@ BAD_INPUTS: dict[str, Bad] = {
                                      ("{dup_yaml}", "line 4", "duplicate key 'trial'")),
     "data check: missing config": Bad(("data", "check", "--config", "{tmp}/absent.yaml"), EXIT_USAGE,
                                       ("{tmp}/absent.yaml",)),
+    "data check: not text": Bad(("data", "check", "--config", "{binary}"), EXIT_USAGE, ("{binary}", "UTF-8")),
     "data check: not YAML": Bad(("data", "check", "--config", "{not_xml}"), EXIT_USAGE, ("{not_xml}",)),
     "data check: damaged data": Bad(("data", "check", "{damaged_data}"), EXIT_DATA, ("truth.xlsx", "MISMATCH")),
     "data fetch: unknown file": Bad(("data", "fetch", "lexvec"), EXIT_USAGE, ("'lexvec'",)),
@@ -126,6 +127,8 @@ BAD_INPUTS: dict[str, Bad] = {
                                     ("--png", "/proc/no-such/walk.png")),
     "walk: port out of range in the config": Bad(("walk", "--config", "{bad_port_yaml}", "--map", "low", "--to", "house"),
                                                  EXIT_USAGE, ("{bad_port_yaml}", "backend.malmo[0]", "99999")),
+    "walk: MALMO_XSD_PATH wrong": Bad(WALK, EXIT_USAGE, ("MALMO_XSD_PATH", "{tmp}/no-schemas"),
+                                      env={"MALMO_XSD_PATH": "{tmp}/no-schemas"}),
     "walk: CLT_DATA wrong": Bad(WALK, EXIT_DATA, ("{tmp}/no-data",), env={"CLT_DATA": "{tmp}/no-data"}),
     # scripts
     "paper_distances: missing vectors": Bad(("--numberbatch", "{tmp}/absent.txt.gz"), EXIT_DATA,
@@ -142,6 +145,7 @@ def placeholders(tmp_path_factory, clt_dir):
     (tmp / "dup.yaml").write_text("trial:\n  max_plans: 3\nname: twice\ntrial:\n  max_plans: 5\n")
     (tmp / "not-mission.xml").write_text('<?xml version="1.0"?>\n<svg xmlns="http://www.w3.org/2000/svg"/>\n')
     (tmp / "not-xml.txt").write_text("{ this: is not [ XML\n")
+    (tmp / "binary.yaml").write_bytes(b"\xff\xfe\x00\x01 not text")
     (tmp / "bad-port.yaml").write_text("backend: {kind: malmo, malmo: ['127.0.0.1:99999']}\n")
     broken = tmp / "broken-schemas"
     shutil.copytree(schema_dir(), broken)
@@ -157,7 +161,8 @@ def placeholders(tmp_path_factory, clt_dir):
     yield {"tmp": str(tmp), "dup_yaml": str(tmp / "dup.yaml"), "not_mission": str(tmp / "not-mission.xml"),
            "not_xml": str(tmp / "not-xml.txt"), "damaged_data": str(damaged), "closed_port": str(closed),
            "busy_port": str(busy.getsockname()[1]),
-           "bad_port_yaml": str(tmp / "bad-port.yaml"), "broken_schemas": str(broken)}
+           "bad_port_yaml": str(tmp / "bad-port.yaml"), "broken_schemas": str(broken),
+           "binary": str(tmp / "binary.yaml")}
     busy.close()
 
 

@@ -39,3 +39,15 @@ def test_clt_mock_serves_and_stops_on_sigint():
         if proc.poll() is None:
             proc.kill()
             proc.wait()
+
+
+def test_a_mock_that_cannot_start_is_reported_with_its_own_reason(tmp_path, monkeypatch):
+    import pytest
+
+    from harness.malmo.backends import MockServer
+    from harness.malmo.client import MalmoUnavailable
+
+    monkeypatch.setenv("MALMO_XSD_PATH", str(tmp_path))
+    with pytest.raises(MalmoUnavailable, match=r"exited with code 2 before serving: mock_minecraft: error: "
+                                               rf"MALMO_XSD_PATH='{tmp_path}': no MissionInit\.xsd there"):
+        MockServer()

@@ -51,10 +51,11 @@ def run(args: argparse.Namespace) -> int:
         start = nav.safe_point(*mission_xml.agent_start(world, args.seed))
     build = mission_factory(world, cfg, map_name=args.map, seed=args.seed, summary=f"clt walk to {location.name}")
 
+    mission = build(start)          # a mission the schema refuses is reported before any game starts
     with services(cfg.backend, 1) as (address,):
         client = client_for(address, cfg)
         with client:
-            body = Body(client, client.start_mission(build(start)), keep_trace=True)
+            body = Body(client, client.start_mission(mission), keep_trace=True)
             try:
                 body.wait_for_position()
                 leg = nav.walk_to(body, location.entrance)

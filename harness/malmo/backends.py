@@ -22,6 +22,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 
 from harness.config import BackendConfig
+from harness.malmo.client import MalmoUnavailable
 
 log = logging.getLogger(__name__)
 _LISTENING = re.compile(r"listening on ([\w.\-]+|\[[0-9a-fA-F:]+\]):(\d+)")
@@ -80,6 +81,7 @@ class MockServer:
 
     def _wait_for_address(self, timeout: float) -> Address:
         found: list[Address] = []
+        last: list[str] = []
         ready = threading.Event()
         stderr = self.process.stderr
         assert stderr is not None
@@ -87,6 +89,7 @@ class MockServer:
         def pump() -> None:  # keep draining stderr so the mock never blocks on a full pipe
             for line in stderr:
                 line = line.rstrip()
+                last[:] = [line]
                 m = _LISTENING.search(line)
                 if m and not found:
                     found.append(Address(m.group(1).strip("[]"), int(m.group(2))))
@@ -96,10 +99,17 @@ class MockServer:
 
         threading.Thread(target=pump, name=f"mock-{self.process.pid}-stderr", daemon=True).start()
         if not ready.wait(timeout) or not found:
-            code = self.process.poll()
+            try:   # stderr ended without the port: the mock is exiting, and says why on its last line
+                code = self.process.wait(5) if ready.is_set() else self.process.poll()
+            except subprocess.TimeoutExpired:
+                code = None
             self.stop()
-            raise RuntimeError(f"mock_minecraft did not announce its port within {timeout:g} s"
-                               + (f" (it exited with code {code})" if code is not None else ""))
+            if code is not None:
+                said = f": {last[0]}" if last else ""
+                raise MalmoUnavailable(f"the mock server (python -m mock_minecraft) exited with code {code} "
+                                       f"before serving{said}")
+            raise MalmoUnavailable(f"the mock server (python -m mock_minecraft) did not announce its port "
+                                   f"within {timeout:g} s")
         return found[0]
 
     def stop(self, timeout: float = 5.0) -> None:
