@@ -14,8 +14,9 @@ from mock_client import ROOT, Client
 
 def test_clt_mock_passes_its_options_through():
     args = build_parser().parse_args(["--log-level", "WARNING", "mock", "--port", "0", "--lag", "2", "--realtime",
-                                      "--spin-us", "0", "--hello-timeout", "5"])
+                                      "--spin-us", "0", "--hello-timeout", "5", "--strict"])
     argv = command_line(args)
+    assert "--strict" in argv and argv[argv.index("--error-prefix") + 1] == "clt"
     assert argv[1:3] == ["-m", "mock_minecraft"]
     assert argv[argv.index("--lag") + 1] == "2" and "--realtime" in argv
     assert argv[argv.index("--spin-us") + 1] == "0"

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from collections import Counter
 from pathlib import Path
+from typing import NoReturn
 
 from harness.config import Config, load_config
 from harness.world.files import DataError
@@ -50,12 +51,12 @@ def run_check(args: argparse.Namespace) -> int:
         if not st.ok:
             problems.append(f"{st.name}: {state}")
     if problems:
-        return _failed(directory, problems)
+        _failed(directory, problems)
 
     try:
         world = load_world(directory)
     except DataError as exc:
-        return _failed(directory, [str(exc)])
+        _failed(directory, [str(exc)])
     items = world.items.items_in_order
     draws = Counter(it.draw for it in items)
     print(f"items: {len(items)} ({draws['item']} DrawItem, {draws['block']} DrawBlock), "
@@ -95,12 +96,12 @@ def run_check(args: argparse.Namespace) -> int:
             if not maze.is_free(maze.cell_of(*point)):
                 problems.append(f"{loc.name} {label} point {point} lies in a blocked maze cell")
     if problems:
-        return _failed(directory, problems)
+        _failed(directory, problems)
     print("all checks passed")
     return 0
 
 
-def _failed(directory: Path, problems: list[str]) -> int:
+def _failed(directory: Path, problems: list[str]) -> NoReturn:
     """List the problems on stdout; the one error line says how many (exit code for data)."""
     print("PROBLEMS:\n  " + "\n  ".join(problems))
     raise DataError(f"data directory {directory}: {len(problems)} problem(s), listed above; first: {problems[0]}")
