@@ -62,6 +62,10 @@ BAD_INPUTS: dict[str, Bad] = {
     "data fetch: offline": Bad(("data", "fetch", "numberbatch", "--url", "http://127.0.0.1:{closed_port}/nb.txt.gz",
                                 "--dest", "{tmp}/nb.txt.gz"), EXIT_NO_GAME,
                                ("127.0.0.1:{closed_port}", "check the network")),
+    "data fetch: not an http URL": Bad(("data", "fetch", "numberbatch", "--url", "ftp://example.org/nb.txt.gz"),
+                                       EXIT_USAGE, ("--url", "'ftp://example.org/nb.txt.gz'")),
+    "data fetch: unwritable destination": Bad(("data", "fetch", "numberbatch", "--dest", "/proc/no-such/nb.txt.gz"),
+                                              EXIT_USAGE, ("--dest", "/proc/no-such/nb.txt.gz")),
     # clt mission
     "mission: unknown task": Bad(("mission", "--map", "low", "--task", "caek", "--seed", "1"), EXIT_USAGE,
                                  ("--task", "'caek'", "'cake'")),

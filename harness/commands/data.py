@@ -7,7 +7,7 @@ from collections import Counter
 from pathlib import Path
 from typing import NoReturn
 
-from harness.config import Config, load_config
+from harness.config import Config, ConfigError, load_config
 from harness.world.files import DataError
 
 
@@ -108,10 +108,14 @@ def _failed(directory: Path, problems: list[str]) -> NoReturn:
 
 
 def run_fetch(args: argparse.Namespace) -> int:
+    from harness.commands.arguments import writable
     from harness.knowledge.download import NUMBERBATCH_URL, fetch
 
     url = args.url or NUMBERBATCH_URL
     dest = args.dest or Path(".cache") / "numberbatch-en-19.08.txt.gz"
+    if not url.startswith(("http://", "https://")):
+        raise ConfigError(f"--url: {url!r} is not an http(s) URL")
+    writable(dest, "--dest")
     print(f"downloading {url}\n  to {dest}")
     path = fetch(url, dest)
     print(f"saved and verified {path}\n  use it with knowledge: {{vectors: numberbatch, vectors_path: {path.resolve()}}}")
