@@ -111,7 +111,7 @@ def test_clt_trial_prints_the_row_narrates_and_draws(tmp_path, clt_dir):
     png = tmp_path / "trial.png"
     proc = subprocess.run(
         [sys.executable, "-m", "harness", "--log-level", "WARNING", "trial", "--config", str(DEMO),
-         "--task", "Dark Oak Boat", "--construal", "direct", "--map", "low", "--seed", "3", "-v", "--png", str(png)],
+         "--task", "dark oak boat", "--construal", "direct", "--map", "low", "--seed", "3", "-v", "--png", str(png)],
         capture_output=True, text=True, timeout=300, env={**os.environ, "CLT_DATA": str(clt_dir)})
     assert proc.returncode == 0, proc.stderr
     row = json.loads(proc.stdout)

@@ -69,11 +69,14 @@ def run_plan(client: MalmoEnvClient, world: World, nav: Navigator, *, map_name: 
              plan: Sequence[PlanVisit], start: Point, mission_for: Callable[[Point], str],
              route_mode: str = "listed", search_ticks: int = 1200, identification: str = "narrowed",
              keep_path: bool = False) -> PlanRunResult:
-    """Run ``plan`` in a new mission built by ``mission_for(agent_position)``.
+    """Run ``plan`` in a new mission built by ``mission_for(agent_position)``; every location of the
+    plan must be on ``map_name`` (:class:`~harness.world.town.NotOnMap` before any mission starts).
 
     ``identification``: how what is seen is matched to display names (see :class:`SightingLog`);
     ``keep_path``: also return every observed position (for pictures of the run).
     """
+    for visit in plan:
+        world.town.location_on(map_name, visit.location)
     t0 = time.perf_counter()
     wait0 = client.wait_seconds
     start = nav.safe_point(*start)

@@ -3,9 +3,27 @@
 from __future__ import annotations
 
 import argparse
+import logging
 import math
+import os
+from pathlib import Path
 
 from harness.config import Config, ConfigError, load_config, with_overrides
+from harness.world import Location, World
+from harness.world.town import NotOnMap
+
+log = logging.getLogger("harness.commands")
+
+
+def positive_int(text: str) -> int:
+    """An argparse type: a whole number >= 1 (argparse's error names the flag)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} must be at least 1")
+    return value
 
 
 def point(text: str, flag: str) -> tuple[float, float]:
@@ -19,18 +37,51 @@ def point(text: str, flag: str) -> tuple[float, float]:
     return (x, z)
 
 
-def checked_task(task: str, world, flag: str = "--task") -> str:
-    """A truth.xlsx display name; otherwise an error suggesting the nearest names."""
-    import difflib
+def town_point(world: World, text: str, flag: str) -> tuple[float, float]:
+    """``X,Z`` inside the town's extent (map.xlsx's ``map`` row); outside it is refused, not moved."""
+    x, z = point(text, flag)
+    e = world.town.extent
+    if not e.contains(x, z):
+        raise ConfigError(f"{flag}: {text!r} is outside the town (x {e.xmin:g}..{e.xmax:g}, "
+                          f"z {e.zmin:g}..{e.zmax:g}); give a point inside it")
+    return (x, z)
 
-    if task in world.items:
-        return task
-    folded = {name.lower(): name for name in world.items}
-    if task.lower() in folded:
-        return folded[task.lower()]
-    close = difflib.get_close_matches(task, list(world.items), n=3)
-    hint = f" (did you mean {', '.join(repr(c) for c in close)}?)" if close else ""
-    raise ConfigError(f"{flag}: {task!r} is not an item of truth.xlsx{hint}")
+
+def say_if_moved(flag: str, given: tuple[float, float], used: tuple[float, float]) -> None:
+    """Log plainly that a given point was moved (to a free maze cell), and by how much."""
+    moved = math.dist(given, used)
+    if moved > 1e-9:
+        log.warning("%s: (%g, %g) is not a free maze cell; moved %.2f blocks to (%.2f, %.2f)",
+                    flag, *given, moved, *used)
+
+
+def writable(path: Path, flag: str) -> None:
+    """Refuse an output path whose folder cannot be made or written, before any work is done."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"{flag}: cannot write {str(path)!r}: {exc.strerror or exc}") from None
+    if path.is_dir() or not os.access(path.parent, os.W_OK):
+        why = "it is a directory" if path.is_dir() else "its folder is not writable"
+        raise ConfigError(f"{flag}: cannot write {str(path)!r}: {why}")
+
+
+def location_on(world: World, map_name: str, name: str, flag: str) -> Location:
+    """The location ``name`` on the chosen map, else a :class:`ConfigError` naming the flag."""
+    try:
+        return world.town.location_on(map_name, name)
+    except NotOnMap as exc:
+        raise ConfigError(f"{flag}: {exc}") from None
+
+
+def checked_task(task: str, world: World, flag: str = "--task") -> str:
+    """A truth.xlsx display name, else an error naming the flag and the nearest name."""
+    from harness.config import unknown_item
+
+    problem = unknown_item(task, list(world.items))
+    if problem is not None:
+        raise ConfigError(f"{flag}: {problem}")
+    return task
 
 
 def add_set_option(parser: argparse.ArgumentParser) -> None:

@@ -22,7 +22,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--task", required=True, help="the task item (a truth.xlsx id_item)")
     p.add_argument("--construal", required=True, choices=CONSTRUALS)
     p.add_argument("--map", required=True, choices=("low", "medium", "high"))
-    p.add_argument("--seed", type=int, required=True)
+    p.add_argument("--seed", type=int, required=True, help="the trial seed (an integer)")
     p.add_argument("--backend", choices=("mock", "malmo"), help="override backend.kind")
     p.add_argument("--motion", choices=("continuous", "teleport"), help="override agent.motion")
     add_set_option(p)
@@ -66,12 +66,14 @@ class Narrator:
 
 def run(args: argparse.Namespace) -> int:
     from harness.agent.session import client_for
-    from harness.commands.arguments import checked_task, configured
+    from harness.commands.arguments import checked_task, configured, writable
     from harness.experiment.trial import MapContext, TrialSpec, run_trial
     from harness.malmo.backends import services
     from harness.world import load_world
 
     cfg = configured(args)
+    if args.png:
+        writable(args.png, "--png")      # before the trial, so that a typo costs no game time
     world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
     task = checked_task(args.task, world)
     ctx = MapContext.build(cfg, world, args.map)
