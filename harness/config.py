@@ -273,8 +273,12 @@ def _read_yaml(p: Path) -> dict[str, Any]:
         raise ConfigError(f"{p}: no such config file") from None
     except OSError as exc:
         raise ConfigError(f"{p}: cannot read config file: {exc.strerror}") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{p}: not a UTF-8 text file (byte {exc.start}); a config is YAML text") from None
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_UniqueKeyLoader)
+    except _DuplicateKey as exc:
+        raise ConfigError(f"{p}: {exc}") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
@@ -356,6 +360,26 @@ def parse_override(item: str) -> dict[str, Any]:
     return nested
 
 
+class _DuplicateKey(ValueError):
+    """A mapping of a YAML file names the same key twice."""
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, except that a key given twice in one mapping is an error (the plain
+    loader keeps the last value and drops the first without a word)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        first_line: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            line = key_node.start_mark.line + 1
+            if isinstance(key, typing.Hashable) and key in first_line:
+                raise _DuplicateKey(f"line {line}: duplicate key {key!r} (first given on line {first_line[key]}); "
+                                    "keep one of them")
+            first_line.setdefault(key, line)
+        return super().construct_mapping(node, deep)
+
+
 def config_from_mapping(data: Any, source: str = "<mapping>", base_dir: Path | None = None) -> Config:
     """Build a :class:`Config` from plain data (what YAML gives)."""
     loader = _Loader(source, base_dir or Path.cwd())
@@ -414,8 +438,23 @@ def _check_together(cfg: Config, loader: "_Loader") -> None:
         loader.fail("mission.world_file", "must name the saved town map (FileWorldGenerator src) when "
                     "mission.world is 'file'")
     for i, address in enumerate(cfg.backend.malmo):
-        if not _HOST_PORT.match(address):
-            loader.fail(f"backend.malmo[{i}]", f"{address!r} is not host:port")
+        if not _HOST_PORT.match(address) or not 0 < int(address.rsplit(":", 1)[1]) < 65536:
+            loader.fail(f"backend.malmo[{i}]", f"{address!r} is not host:port (a port from 1 to 65535)")
+
+
+def unknown_item(name: str, item_names: Sequence[str]) -> str | None:
+    """Why ``name`` is not an item of truth.xlsx (with the nearest name, spelling compared without
+    case), or None when it is one."""
+    known = list(item_names)
+    if name in known:
+        return None
+    folded = {" ".join(k.split()).casefold(): k for k in known}
+    meant = folded.get(" ".join(name.split()).casefold())
+    if meant is None:
+        close = difflib.get_close_matches(name.casefold(), list(folded), n=1)
+        meant = folded[close[0]] if close else None
+    hint = f" (did you mean {meant!r}?)" if meant else ""
+    return f"{name!r} is not an item of truth.xlsx{hint}"
 
 
 #: Keys that do not change what a trial does (where files are, how many trials run at once, time-outs,
@@ -461,12 +500,10 @@ def config_hash(cfg: Config) -> str:
 
 def check_tasks(cfg: Config, item_names: Sequence[str]) -> None:
     """Every grid task must be an item of truth.xlsx; the error suggests the nearest name."""
-    known = set(item_names)
     for i, task in enumerate(cfg.grid.tasks):
-        if task not in known:
-            close = difflib.get_close_matches(task, list(known), n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
-            raise ConfigError(f"{cfg.source}: grid.tasks[{i}]: {task!r} is not an item of truth.xlsx{hint}")
+        problem = unknown_item(task, item_names)
+        if problem:
+            raise ConfigError(f"{cfg.source}: grid.tasks[{i}]: {problem}")
 
 
 class _Loader:

@@ -10,6 +10,7 @@ from mission_xml_parse import find, parse
 
 from harness import PROJECT_ROOT
 from harness.cli import main
+from harness.world.malmo_types import schema_dir
 from mission_xml import validate_mission
 
 DEMO = PROJECT_ROOT / "configs" / "demo.yaml"
@@ -35,13 +36,14 @@ def test_writes_a_valid_mission_the_same_in_every_process(tmp_path):
 def test_validate_reports_valid_and_invalid_files(tmp_path, capsys):
     good = PROJECT_ROOT.parent / "shared" / "malmo" / "missions" / "cliffwalking.xml"
     assert main(["mission", "--validate", str(good)]) == 0
-    assert capsys.readouterr().out.strip() == f"{good}: valid Malmo mission (Mission.xsd)"
+    xsd = schema_dir() / "Mission.xsd"
+    assert capsys.readouterr().out.strip() == f"{good}: valid Malmo mission (judged by {xsd})"
     bad = tmp_path / "bad.xml"
     bad.write_text(good.read_text(encoding="utf-8").replace("<Weather>clear</Weather>", "<Weather>sunny</Weather>"))
-    assert main(["mission", "--validate", str(bad)]) == 1
-    out = capsys.readouterr().out
-    assert out.startswith(f"{bad}: INVALID: invalid against Mission.xsd: line 18: ")
-    assert "'sunny' is not an element of the set" in out
+    assert main(["mission", "--validate", str(bad)]) == 4
+    err = capsys.readouterr().err
+    assert err.startswith(f"clt: error: {bad}: invalid against {xsd}: line 18: ") and err.count("\n") == 1
+    assert "'sunny' is not an element of the set" in err
 
 
 def _error(argv: list[str], capsys) -> str:
@@ -52,7 +54,9 @@ def _error(argv: list[str], capsys) -> str:
 
 
 @pytest.mark.parametrize("extra, message", [
-    (["--task", "caek"], "--task: grid.tasks[0]: 'caek' is not an item of truth.xlsx (did you mean 'cake'?)"),
+    (["--task", "caek"], "--task: 'caek' is not an item of truth.xlsx (did you mean 'cake'?)"),
+    (["--task", "Cake"], "--task: 'Cake' is not an item of truth.xlsx (did you mean 'cake'?)"),
+    (["--at", "9999,9999"], "--at: '9999,9999' is outside the town (x -7..229, z 587..797); give a point inside it"),
     (["--map", "huge"], "--map: 'huge' is not one of low, medium, high"),
     (["--seed", "three"], "--seed: 'three' is not an integer"),
     (["--at", "1,2,3"], "--at: '1,2,3' should be X,Z (two numbers, e.g. 42.5,700)"),
@@ -80,3 +84,20 @@ def test_missing_flags_unwritable_output_and_config_problems(tmp_path, capsys):
         f"{cfg}: mission.world: 'saved' is not one of built, file"
     assert _error(["mission", "--validate", str(tmp_path / "absent.xml")], capsys) == \
         f"--validate: cannot read '{tmp_path / 'absent.xml'}': No such file or directory"
+
+
+def test_a_start_in_a_blocked_cell_is_said_to_be_moved_and_by_how_much(capsys, caplog):
+    import logging
+    import math
+
+    with caplog.at_level(logging.WARNING, logger="harness.commands"):
+        assert main(["mission", "--map", "low", "--task", "cake", "--seed", "1", "--at", "7.5,719.5"]) == 0
+    placement = find(parse(capsys.readouterr().out.encode("utf-8")), "m:AgentSection/m:AgentStart/m:Placement")
+    x, z = float(placement.get("x")), float(placement.get("z"))
+    assert (x, z) != (7.5, 719.5)
+    assert (f"--at: (7.5, 719.5) is not a free maze cell; moved {math.dist((7.5, 719.5), (x, z)):.2f} blocks "
+            f"to ({x:.2f}, {z:.2f})") in caplog.text
+    with caplog.at_level(logging.WARNING, logger="harness.commands"):
+        caplog.clear()
+        assert main(["mission", "--map", "low", "--task", "cake", "--seed", "1", "--at", f"{x},{z}"]) == 0
+    assert "moved" not in caplog.text                      # a free point is used as given

@@ -14,8 +14,9 @@ from mock_client import ROOT, Client
 
 def test_clt_mock_passes_its_options_through():
     args = build_parser().parse_args(["--log-level", "WARNING", "mock", "--port", "0", "--lag", "2", "--realtime",
-                                      "--spin-us", "0", "--hello-timeout", "5"])
+                                      "--spin-us", "0", "--hello-timeout", "5", "--strict"])
     argv = command_line(args)
+    assert "--strict" in argv and argv[argv.index("--error-prefix") + 1] == "clt"
     assert argv[1:3] == ["-m", "mock_minecraft"]
     assert argv[argv.index("--lag") + 1] == "2" and "--realtime" in argv
     assert argv[argv.index("--spin-us") + 1] == "0"
@@ -39,3 +40,15 @@ def test_clt_mock_serves_and_stops_on_sigint():
         if proc.poll() is None:
             proc.kill()
             proc.wait()
+
+
+def test_a_mock_that_cannot_start_is_reported_with_its_own_reason(tmp_path, monkeypatch):
+    import pytest
+
+    from harness.malmo.backends import MockServer
+    from harness.malmo.client import MalmoUnavailable
+
+    monkeypatch.setenv("MALMO_XSD_PATH", str(tmp_path))
+    with pytest.raises(MalmoUnavailable, match=r"exited with code 2 before serving: mock_minecraft: error: "
+                                               rf"MALMO_XSD_PATH='{tmp_path}': no MissionInit\.xsd there"):
+        MockServer()

@@ -20,6 +20,7 @@ import mission_xml
 from harness import PROJECT_ROOT
 from harness.agent.plan_run import PlanVisit, run_plan
 from harness.agent.session import client_for, mission_factory, navigator, search_ticks
+from harness.commands.errors import EXIT_DATA, EXIT_NO_GAME, EXIT_NOT_REACHED, EXIT_USAGE
 from harness.config import load_config, with_overrides
 from harness.experiment.recording import finish_record, open_trial_record, record_mode, record_path
 from harness.malmo.backends import MockServer
@@ -132,7 +133,7 @@ def test_clt_replay_starts_its_own_mock_and_finds_no_divergence(recorded):
     assert f"run 1, mission 1: identical over {results[0].steps}/{results[0].steps} steps" in out.stdout
     assert "summary: 2 mission(s) replayed, 2 identical, 0 diverged" in out.stdout
     lagged = clt("replay", str(path), "--lag", "3")       # the same commands on a mock whose observations lag
-    assert lagged.returncode == 1 and "on mock (ticks per step 1, lag 3)" in lagged.stdout
+    assert lagged.returncode == EXIT_NOT_REACHED and "on mock (ticks per step 1, lag 3)" in lagged.stdout
     assert "run 1, mission 1: DIVERGES at step" in lagged.stdout
 
 
@@ -151,7 +152,7 @@ def test_a_changed_command_is_reported_at_its_step(recorded, tmp_path):
 
     rewrite(path, changed, move_east)
     out = clt("replay", str(changed))
-    assert out.returncode == 1, out.stdout + out.stderr
+    assert out.returncode == EXIT_NOT_REACHED, out.stdout + out.stderr
     assert "run 1, mission 1: identical" in out.stdout
     assert f"run 2, mission 2: DIVERGES at step {step.index} (record line {step.line}): position:" in out.stdout
     assert "4.000 blocks apart" in out.stdout
@@ -165,10 +166,9 @@ def test_a_cut_record_is_one_clear_error_and_partial_reads_what_is_there(recorde
     cut.write_bytes(data[:len(data) // 2])
     for command in ("show", "replay"):
         out = clt(command, str(cut))
-        assert out.returncode == 2, out.stdout + out.stderr
-        lines = [l for l in out.stderr.splitlines() if l.startswith("clt: error:")]
-        assert len(lines) == 1 and f"{cut}: line " in lines[0], out.stderr
-        assert "(--partial uses them)" in lines[0]
+        assert out.returncode == EXIT_DATA, out.stdout + out.stderr
+        (line,) = out.stderr.splitlines()
+        assert line.startswith(f"clt: error: {cut}: line ") and line.endswith("(--partial uses them)")
     with pytest.raises(RecordIncomplete) as exc:
         read_record(cut)
     partial = read_record(cut, partial=True)
@@ -319,7 +319,7 @@ def test_clt_show_prints_the_timeline_and_draws_the_runs(recorded, tmp_path):
     only = clt("show", str(path), "--run", "2")
     assert only.returncode == 0 and "run 2: plan lake" in only.stdout and "run 1:" not in only.stdout
     bad = clt("show", str(path), "--run", "3")
-    assert bad.returncode == 2 and "--run: 3 is not a plan run" in bad.stderr
+    assert bad.returncode == EXIT_USAGE and "--run: 3 is not a plan run" in bad.stderr
 
 
 def test_replay_says_when_the_game_refuses_the_mission_or_is_not_there(recorded, tmp_path):
@@ -335,7 +335,7 @@ def test_replay_says_when_the_game_refuses_the_mission_or_is_not_there(recorded,
 
     rewrite(path, refused, saved_world)
     out = clt("replay", str(refused), "--start-timeout", "2")
-    assert out.returncode == 1, out.stdout + out.stderr
+    assert out.returncode == EXIT_NOT_REACHED, out.stdout + out.stderr
     assert "run 1, mission 1: DIVERGES at its start" in out.stdout and "refused to start the mission" in out.stdout
     assert "run 2, mission 2: identical" in out.stdout
     with socket.socket() as s:
@@ -344,7 +344,7 @@ def test_replay_says_when_the_game_refuses_the_mission_or_is_not_there(recorded,
     conf = tmp_path / "quick.yaml"
     conf.write_text("backend: {connect_timeout_s: 1}\n")
     out = clt("replay", str(path), "--backend", "malmo", "--malmo", f"127.0.0.1:{port}", "--config", str(conf))
-    assert out.returncode == 3 and f"no Malmo at 127.0.0.1:{port}" in out.stderr
+    assert out.returncode == EXIT_NO_GAME and f"no Malmo at 127.0.0.1:{port}" in out.stderr
 
 
 def test_record_keys_load_from_yaml_and_bad_values_name_the_key(tmp_path):

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from harness.commands.errors import EXIT_NOT_REACHED, EXIT_OK
+
 MOCK_START_TIMEOUT = 15.0   # seconds: a mock starts a mission at once, or refuses it
 
 
@@ -12,7 +14,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("replay", help="re-send a record's commands to a game and compare what comes back",
                        description="Start each recorded mission afresh, re-send the recorded commands step by "
                                    "step and report, per plan run, the first step where position, sightings, "
-                                   "inventory or mission end differ. Exit 0 with no divergence, 1 with some.")
+                                   "inventory or mission end differ. Exit 0 with no divergence, 5 with some.")
     p.add_argument("record", type=Path, help="a trial record (.jsonl.gz)")
     p.add_argument("--backend", choices=("mock", "malmo"), default="mock",
                    help="mock: a mock_minecraft started for the replay (with the recorded mock options); "
@@ -92,4 +94,4 @@ def run(args: argparse.Namespace) -> int:
     print(f"summary: {len(results)} mission(s) replayed, {len(results) - len(diverged)} identical, "
           f"{len(diverged)} diverged" + (f" (first: mission {first.mission}, step {first.divergence.step}, "
                                          f"{first.divergence.what})" if first and first.divergence else ""))
-    return 1 if diverged else 0
+    return EXIT_NOT_REACHED if diverged else EXIT_OK

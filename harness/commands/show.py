@@ -20,10 +20,13 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from harness.commands.arguments import writable
     from harness.commands.records import open_record
     from harness.config import Config, ConfigError, load_config
     from harness.report.record_view import plot_record, timeline
 
+    if args.png:
+        writable(args.png, "--png")
     record = open_record(args.record, args.partial)
     if args.run is not None and not 1 <= args.run <= len(record.runs()):
         raise ConfigError(f"--run: {args.run} is not a plan run of {args.record} (it has {len(record.runs())})")

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from harness.commands.arguments import add_set_option
+from harness.commands.arguments import add_set_option, positive_int
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -17,7 +17,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--config", type=Path, required=True)
     p.add_argument("--backend", choices=("mock", "malmo"), help="override backend.kind")
     p.add_argument("--motion", choices=("continuous", "teleport"), help="override agent.motion")
-    p.add_argument("--workers", type=int, help="override experiment.workers")
+    p.add_argument("--workers", type=positive_int, help="override experiment.workers")
     p.add_argument("--executor", choices=("local", "ray"), help="override experiment.executor")
     p.add_argument("--out", type=Path, help="results directory (default experiment.out)")
     add_set_option(p)
@@ -26,20 +26,22 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from harness.commands.arguments import configured
+    from harness.commands.arguments import configured, writable
     from harness.experiment.sweep import run_sweep
+    from harness.experiment.store import FILE_NAME
 
     cfg = configured(args)
-    if args.workers is not None and args.workers < 1:
-        from harness.config import ConfigError
-
-        raise ConfigError(f"--workers: {args.workers} should be at least 1")
     out = args.out or cfg.experiment.out
+    writable(out / FILE_NAME, "--out")
     workers = args.workers or cfg.experiment.workers
-    print(f"sweep {cfg.name}: {cfg.source} -> {out} ({workers} {args.executor or cfg.experiment.executor} "
-          f"worker(s), {cfg.backend.kind} backend, {cfg.agent.motion} motion)", file=sys.stderr)
+
+    def starting(summary) -> None:
+        print(f"sweep {cfg.name}: {cfg.source} -> {out}: {summary.total} trials, {summary.skipped} already "
+              f"stored; {workers} {args.executor or cfg.experiment.executor} worker(s), {cfg.backend.kind} "
+              f"backend, {cfg.agent.motion} motion", file=sys.stderr)
+
     bar = None if args.no_progress else _Progress()
-    summary = run_sweep(cfg, out, workers=workers, executor=args.executor, progress=bar)
+    summary = run_sweep(cfg, out, workers=workers, executor=args.executor, progress=bar, on_start=starting)
     if bar is not None:
         bar.close()
     remember_last(out)

@@ -62,15 +62,18 @@ def addresses_for(cfg: Config, workers: int) -> list[str | None]:
     """Per worker: its Malmo client (malmo backend), or None (the worker starts a mock)."""
     if cfg.backend.kind == "mock":
         return [None] * workers
-    if workers > len(cfg.backend.malmo):
-        raise ConfigError(f"{cfg.source}: experiment.workers: {workers} workers need {workers} Malmo clients; "
-                          f"backend.malmo lists {len(cfg.backend.malmo)}")
+    listed = len(cfg.backend.malmo)
+    if workers > listed:
+        raise ConfigError(f"workers: {workers} workers need {workers} Malmo clients, but backend.malmo lists "
+                          f"{listed} in {cfg.source} (give --workers {listed} or list more clients)")
     return list(cfg.backend.malmo[:workers])
 
 
 def run_sweep(cfg: Config, out: Path, *, workers: int | None = None, executor: str | None = None,
-              progress: Callable[[SweepSummary], None] | None = None) -> SweepSummary:
-    """Run every trial of ``cfg``'s grid not yet in ``out``'s store."""
+              progress: Callable[[SweepSummary], None] | None = None,
+              on_start: Callable[[SweepSummary], None] | None = None) -> SweepSummary:
+    """Run every trial of ``cfg``'s grid not yet in ``out``'s store; ``on_start`` hears how many
+    once everything is checked, ``progress`` after every trial."""
     world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
     check_tasks(cfg, list(world.items))
     workers = workers or cfg.experiment.workers
@@ -82,8 +85,10 @@ def run_sweep(cfg: Config, out: Path, *, workers: int | None = None, executor: s
         done = store.done_keys(digest)
         todo = [s for s in grid(cfg) if trial_key(digest, s.task, s.construal, s.map, s.seed) not in done]
         summary = SweepSummary(total=len(grid(cfg)), skipped=len(grid(cfg)) - len(todo))
-        log.info("sweep %s: %d trials, %d already stored, %d to run on %d %s worker(s)", cfg.name,
-                 summary.total, summary.skipped, len(todo), workers, executor)
+        log.debug("sweep %s: %d trials, %d already stored, %d to run on %d %s worker(s)", cfg.name,
+                  summary.total, summary.skipped, len(todo), workers, executor)
+        if on_start is not None:
+            on_start(summary)
         if todo:
             run = _run_local if executor == "local" else _run_ray
             for spec, attempts, result in run(cfg, todo, addresses):

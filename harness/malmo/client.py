@@ -104,6 +104,7 @@ class MalmoEnvClient:
     def connect(self) -> None:
         if self._conn is not None:
             return
+        log.info("connecting to a MalmoEnv service at %s (waiting up to %g s)", self.address, self.connect_timeout)
         try:
             for attempt in Retrying(stop=stop_after_delay(self.connect_timeout),
                                     wait=wait_exponential(multiplier=0.1, max=3.0),
@@ -210,6 +211,8 @@ class MalmoEnvClient:
         if self._conn is None:
             return
         try:
+            if self._conn.broken:
+                return              # nothing more can be said on it (finally closes it)
             if not self.done:
                 self.quit_mission()
             self._conn.close_token(f"{self.experiment_uid}:0:{self.resets}")

@@ -45,6 +45,7 @@ class Connection:
     def __init__(self, host: str, port: int, connect_timeout: float, read_timeout: float):
         self.address = f"{host}:{port}"
         self.read_timeout = read_timeout
+        self.broken = False   # set once the peer broke the protocol or the connection failed
         try:
             self._sock = socket.create_connection((host, port), timeout=connect_timeout)
         except OSError as exc:
@@ -59,6 +60,7 @@ class Connection:
         try:
             self._sock.sendall(payload)
         except OSError as exc:
+            self.broken = True
             raise ProtocolError(f"{self.address}: send failed: {exc}") from exc
 
     def _recv_exact(self, n: int) -> bytes:
@@ -67,25 +69,42 @@ class Connection:
             try:
                 chunk = self._sock.recv(n - len(buf))
             except socket.timeout:
+                self.broken = True
                 raise ProtocolError(f"{self.address}: no reply within {self.read_timeout:g} s") from None
             except OSError as exc:
+                self.broken = True
                 raise ProtocolError(f"{self.address}: receive failed: {exc}") from exc
             if not chunk:
+                self.broken = True
                 raise ProtocolError(f"{self.address}: connection closed by the server")
             buf += chunk
         return bytes(buf)
 
     def _recv(self) -> bytes:
-        (length,) = struct.unpack("!I", self._recv_exact(4))
+        head = self._recv_exact(4)
+        (length,) = struct.unpack("!I", head)
         if length > MAX_MESSAGE:
-            raise ProtocolError(f"{self.address}: message of {length} bytes exceeds the {MAX_MESSAGE} limit")
+            raise self._not_malmo_env(head, f"a length prefix of {length} bytes")
         return self._recv_exact(length) if length else b""
 
     def _recv_int(self) -> int:
         body = self._recv()
         if len(body) != 4:
-            raise ProtocolError(f"{self.address}: expected a 4-byte int, got {len(body)} bytes")
+            raise self._not_malmo_env(body, f"a {len(body)}-byte reply where a 4-byte int belongs")
         return struct.unpack("!i", body)[0]
+
+    def _not_malmo_env(self, head: bytes, what: str) -> ProtocolError:
+        """The error for a peer that answers in another protocol (an HTTP server, say), quoting
+        the start of what it sent."""
+        self.broken = True
+        self._sock.settimeout(0.2)
+        try:
+            head += self._sock.recv(60)
+        except OSError:
+            pass
+        quoted = "".join(chr(b) if 32 <= b < 127 else "." for b in head[:64])
+        return ProtocolError(f"{self.address} is not a MalmoEnv service: it answered {quoted!r} ({what}); "
+                             "check the host and port (Malmo serves MalmoEnv after launchClient.sh -port P -env)")
 
     # -- requests ------------------------------------------------------------------------
     def mission_init(self, mission_init_xml: bytes, token: str) -> tuple[bool, str]:
