@@ -152,3 +152,22 @@ def test_the_ray_executor_gives_the_rows_of_the_local_one(tmp_path):
             return sorted((comparable(r) for r in store.rows()), key=lambda r: r["trial_id"])
 
     assert rows(tmp_path / "local") == rows(tmp_path / "ray")
+
+
+def test_records_of_failed_trials_only_are_kept_and_named_in_their_rows(tmp_path, clt_dir):
+    path = small(tmp_path, "grid: {maps: [low], tasks: [dark oak boat, lava], construals: [direct], seeds: [3]}")
+    out = tmp_path / "out"
+    env = {**os.environ, "CLT_DATA": str(clt_dir)}
+    done = subprocess.run([sys.executable, "-m", "harness", "--log-level", "WARNING", "sweep", "--config", str(path),
+                           "--out", str(out), "--workers", "1", "--no-progress", "--record", "failures"],
+                          env=env, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    with ResultStore(out, readonly=True) as store:
+        rows = {r["task"]: r for r in store.rows()}
+    assert rows["dark oak boat"]["result"] == "success" and rows["dark oak boat"]["record"] is None
+    assert rows["lava"]["result"] == "failure"
+    record = out / rows["lava"]["record"]
+    assert [p.name for p in (out / "records").iterdir()] == [record.name]
+    shown = subprocess.run([sys.executable, "-m", "harness", "show", str(record)], env=env, capture_output=True,
+                           text=True, timeout=120)
+    assert shown.returncode == 0 and "run 5: plan" in shown.stdout and "lava" in shown.stdout

@@ -20,6 +20,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--workers", type=positive_int, help="override experiment.workers")
     p.add_argument("--executor", choices=("local", "ray"), help="override experiment.executor")
     p.add_argument("--out", type=Path, help="results directory (default experiment.out)")
+    p.add_argument("--record", choices=("none", "trials", "failures"),
+                   help="override experiment.record: keep every trial's game traffic, only failed ones', or none "
+                        "(default: trials on malmo, none on the mock)")
     add_set_option(p)
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -27,10 +30,13 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from harness.commands.arguments import configured, writable
+    from harness.config import with_overrides
     from harness.experiment.sweep import run_sweep
     from harness.experiment.store import FILE_NAME
 
     cfg = configured(args)
+    if args.record:
+        cfg = with_overrides(cfg, experiment={"record": args.record})
     out = args.out or cfg.experiment.out
     writable(out / FILE_NAME, "--out")
     workers = args.workers or cfg.experiment.workers

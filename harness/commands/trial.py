@@ -28,6 +28,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_set_option(p)
     p.add_argument("-v", "--verbose", action="store_true", help="narrate the planning and the runs on stderr")
     p.add_argument("--png", type=Path, help="draw the trial over the town: paths, locations searched, items found")
+    p.add_argument("--record", type=Path, metavar="FILE",
+                   help="record the trial's game traffic to FILE (.jsonl.gz) for clt show and clt replay")
     p.set_defaults(func=run)
 
 
@@ -72,16 +74,20 @@ def run(args: argparse.Namespace) -> int:
     from harness.world import load_world
 
     cfg = configured(args)
-    if args.png:
-        writable(args.png, "--png")      # before the trial, so that a typo costs no game time
+    for flag, path in (("--png", args.png), ("--record", args.record)):
+        if path:
+            writable(path, flag)        # before the trial, so that a typo costs no game time
     world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
     task = checked_task(args.task, world)
     ctx = MapContext.build(cfg, world, args.map)
     spec = TrialSpec(task, args.construal, args.map, args.seed)
+    narrator = Narrator() if args.verbose else None
     with services(cfg.backend, 1) as (address,):
         with client_for(address, cfg) as client:
-            outcome = run_trial(ctx, spec, client, observer=Narrator() if args.verbose else None,
-                                keep_paths=args.png is not None)
+            if args.record:
+                outcome = _recorded(cfg, ctx, spec, client, narrator, args)
+            else:
+                outcome = run_trial(ctx, spec, client, observer=narrator, keep_paths=args.png is not None)
     json.dump(outcome.row.to_dict(), sys.stdout, indent=1)
     sys.stdout.write("\n")
     if args.png:
@@ -90,3 +96,26 @@ def run(args: argparse.Namespace) -> int:
         plot_trial(world, outcome, args.png)
         print(f"wrote {args.png}", file=sys.stderr)
     return 0
+
+
+def _recorded(cfg, ctx, spec, client, narrator, args):
+    """The trial with its game traffic written to ``--record`` (kept whatever the outcome)."""
+    from harness.experiment.recording import RecordingObserver, header_meta
+    from harness.experiment.trial import run_trial
+    from harness.malmo.record import Recorder
+
+    meta = header_meta(cfg, task=spec.task, construal=spec.construal, map=spec.map, seed=spec.seed)
+    rec = Recorder(args.record, trial=f"{spec.task}/{spec.construal}/{spec.map}/{spec.seed}",
+                   frames=cfg.experiment.record_frames, meta=meta)
+    client.recorder = rec
+    try:
+        outcome = run_trial(ctx, spec, client, observer=RecordingObserver(rec, then=narrator),
+                            keep_paths=args.png is not None)
+    except BaseException as exc:
+        rec.close(success=False, error=f"{type(exc).__name__}: {exc}")
+        raise
+    finally:
+        client.recorder = None
+    rec.close(success=outcome.row.result == "success")
+    print(f"recorded {args.record}", file=sys.stderr)
+    return outcome

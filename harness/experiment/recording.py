@@ -55,10 +55,16 @@ def open_trial_record(cfg: Config, out_dir: Path, key: str, **meta: Any) -> Reco
         return None
     final = record_path(out_dir, key)
     final.unlink(missing_ok=True)    # a re-run trial's record is rewritten whole, never mixed with an old one
+    return Recorder(final.with_name(final.name + PART), trial=key, frames=cfg.experiment.record_frames,
+                    meta=header_meta(cfg, **meta))
+
+
+def header_meta(cfg: Config, **meta: Any) -> dict[str, Any]:
+    """What a record's header says of the trial: the config's name and source, the backend (a
+    replay on the mock uses its options), and ``meta`` (task, construal, map, seed)."""
     b = cfg.backend
-    header = {"config": cfg.name, "source": cfg.source,
-              "backend": {"kind": b.kind, "ticks_per_step": b.ticks_per_step, "lag_ticks": b.lag_ticks}, **meta}
-    return Recorder(final.with_name(final.name + PART), trial=key, frames=cfg.experiment.record_frames, meta=header)
+    return {"config": cfg.name, "source": cfg.source,
+            "backend": {"kind": b.kind, "ticks_per_step": b.ticks_per_step, "lag_ticks": b.lag_ticks}, **meta}
 
 
 def finish_record(rec: Recorder | None, success: bool, mode: str, **summary: Any) -> Path | None:

@@ -91,7 +91,7 @@ def run_sweep(cfg: Config, out: Path, *, workers: int | None = None, executor: s
             on_start(summary)
         if todo:
             run = _run_local if executor == "local" else _run_ray
-            for spec, attempts, result in run(cfg, todo, addresses):
+            for spec, attempts, result in run(cfg, Path(out), todo, addresses):
                 _store(store, cfg, digest, spec, attempts, result, summary)
                 if progress is not None:
                     progress(summary)
@@ -112,13 +112,13 @@ def _store(store: ResultStore, cfg: Config, digest: str, spec: TrialSpec, attemp
 
 # --------------------------------------------------------------------------- local processes
 
-def _worker_process(cfg: Config, address: str | None, tasks: mp.Queue, results: mp.Queue, wid: int,
+def _worker_process(cfg: Config, out: Path, address: str | None, tasks: mp.Queue, results: mp.Queue, wid: int,
                     log_level: int) -> None:
     """A worker process: trials from ``tasks`` until None; results (and a first 'ready') to ``results``."""
     logging.basicConfig(level=log_level, format=f"%(asctime)s %(levelname)s worker {wid} %(name)s: %(message)s")
     from harness.experiment.worker import TrialWorker, WorkerOut
 
-    worker = TrialWorker(cfg, address)
+    worker = TrialWorker(cfg, out, address)
     try:
         while True:
             spec = tasks.get()
@@ -134,11 +134,11 @@ def _worker_process(cfg: Config, address: str | None, tasks: mp.Queue, results: 
 
 
 class _LocalWorker:
-    def __init__(self, ctx, cfg: Config, address: str | None, results: mp.Queue, wid: int):
+    def __init__(self, ctx, cfg: Config, out: Path, address: str | None, results: mp.Queue, wid: int):
         self.address, self.wid = address, wid
         self.tasks: mp.Queue = ctx.Queue()
         self.process = ctx.Process(target=_worker_process, name=f"clt-worker-{wid}",
-                                   args=(cfg, address, self.tasks, results, wid, logging.getLogger().level),
+                                   args=(cfg, out, address, self.tasks, results, wid, logging.getLogger().level),
                                    daemon=True)
         self.process.start()
         self.current: _Pending | None = None
@@ -157,13 +157,13 @@ class _LocalWorker:
             self.process.join(5)
 
 
-def _run_local(cfg: Config, todo: list[TrialSpec], addresses: list[str | None]) -> Iterator:
+def _run_local(cfg: Config, out: Path, todo: list[TrialSpec], addresses: list[str | None]) -> Iterator:
     from harness.experiment.worker import TrialResult
 
     ctx = mp.get_context("spawn")
     results: mp.Queue = ctx.Queue()
     pending = deque(_Pending(s) for s in todo)
-    workers = {wid: _LocalWorker(ctx, cfg, a, results, wid) for wid, a in enumerate(addresses)}
+    workers = {wid: _LocalWorker(ctx, cfg, out, a, results, wid) for wid, a in enumerate(addresses)}
     next_id = len(workers)
     timeout = cfg.experiment.trial_timeout_s
 
@@ -213,7 +213,7 @@ def _run_local(cfg: Config, todo: list[TrialSpec], addresses: list[str | None]) 
                 w.current = None
                 w.stop()
                 del workers[wid]
-                workers[next_id] = _LocalWorker(ctx, cfg, w.address, results, next_id)
+                workers[next_id] = _LocalWorker(ctx, cfg, out, w.address, results, next_id)
                 next_id += 1
                 if item is not None:
                     given_up = retry_or_give_up(item, TrialResult("error", error=why, backend_failed=True))
@@ -226,7 +226,7 @@ def _run_local(cfg: Config, todo: list[TrialSpec], addresses: list[str | None]) 
 
 # --------------------------------------------------------------------------- ray
 
-def _run_ray(cfg: Config, todo: list[TrialSpec], addresses: list[str | None]) -> Iterator:
+def _run_ray(cfg: Config, out: Path, todo: list[TrialSpec], addresses: list[str | None]) -> Iterator:
     try:
         import ray
     except ImportError:
@@ -238,7 +238,7 @@ def _run_ray(cfg: Config, todo: list[TrialSpec], addresses: list[str | None]) ->
         ray.init(address=cfg.experiment.ray_address, include_dashboard=False, log_to_driver=False,
                  ignore_reinit_error=True)
     Actor = ray.remote(num_cpus=1, max_restarts=3)(TrialWorker)
-    actors = {wid: Actor.remote(cfg, a) for wid, a in enumerate(addresses)}
+    actors = {wid: Actor.remote(cfg, out, a) for wid, a in enumerate(addresses)}
     pending = deque(_Pending(s) for s in todo)
     running: dict = {}       # object ref -> (wid, item)
     try:

@@ -9,12 +9,16 @@ the next trial. A Malmo client that cannot be reached again takes the worker out
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import traceback
 from dataclasses import dataclass
+from pathlib import Path
 
 from harness.agent.session import client_for
-from harness.config import Config
+from harness.config import Config, config_hash
+from harness.experiment.recording import record_trial
+from harness.experiment.store import trial_key
 from harness.experiment.trial import MapContext, TrialSpec, run_trial
 from harness.malmo.backends import Address, MockServer, parse_address
 from harness.malmo.client import MalmoEnvClient, MalmoUnavailable, MissionError
@@ -40,8 +44,9 @@ class TrialResult:
 
 
 class TrialWorker:
-    def __init__(self, cfg: Config, malmo_address: str | None = None):
-        self.cfg = cfg
+    def __init__(self, cfg: Config, out: Path, malmo_address: str | None = None):
+        self.cfg, self.out = cfg, Path(out)
+        self.digest = config_hash(cfg)
         self.world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
         self.malmo = parse_address(malmo_address) if malmo_address else None
         self.server: MockServer | None = None
@@ -94,8 +99,12 @@ class TrialWorker:
                 raise WorkerOut(str(exc)) from None
             self.reset_backend()
             return TrialResult("error", error=f"backend: {exc}", backend_failed=True)
+        key = trial_key(self.digest, spec.task, spec.construal, spec.map, spec.seed)
         try:
-            outcome = run_trial(self.context(spec.map), spec, client)
+            with record_trial(self.cfg, self.out, client, key, task=spec.task, construal=spec.construal,
+                              map=spec.map, seed=spec.seed) as recording:
+                outcome = run_trial(self.context(spec.map), spec, client, observer=recording.observer)
+                recording.success = outcome.row.result == "success"
         except BACKEND_ERRORS as exc:
             log.warning("trial %s/%s/%s/%d: the backend failed: %s", spec.task, spec.construal, spec.map,
                         spec.seed, exc)
@@ -106,4 +115,5 @@ class TrialWorker:
                         traceback.format_exc())
             self.reset_backend()
             return TrialResult("error", error=f"{type(exc).__name__}: {exc}")
-        return TrialResult("done", row=outcome.row.to_dict())
+        row = dataclasses.replace(outcome.row, record=recording.relative_to(self.out))
+        return TrialResult("done", row=row.to_dict())
