@@ -200,6 +200,14 @@ class BackendConfig:
     malmo: tuple[str, ...] = _spec(("127.0.0.1:9000",), nonempty=True, doc="host:port of MalmoEnv services")
     ticks_per_step: int = _spec(1, ge=1, doc="mock: game ticks per Step")
     lag_ticks: int = _spec(0, ge=0, doc="mock: observations this many ticks old")
+    mock_clock: Literal["stepped", "free"] = _spec(
+        "stepped", doc="mock: stepped (each Step advances ticks_per_step ticks; deterministic) or free (the world "
+                       "ticks on the wall clock at mission.ms_per_tick and a Step returns the latest observation, "
+                       "as a real client does: a rehearsal under real-client timing)")
+    mock_start_delay_s: float = _spec(0.0, ge=0.0, doc="mock, free clock: seconds from a MissionInit to the "
+                                                        "mission's first frame (a real client's world generation)")
+    mock_tick_jitter: float = _spec(0.0, ge=0.0, le=0.9, doc="mock, free clock: each tick lasts ms_per_tick x "
+                                                              "(1 + u), u uniform in [-jitter, jitter]")
     connect_timeout_s: float = _spec(30.0, gt=0.0)
     read_timeout_s: float = _spec(60.0, gt=0.0)
     start_timeout_s: float = _spec(180.0, gt=0.0, doc="seconds a mission may take to start (world generation)")

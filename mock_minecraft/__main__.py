@@ -16,6 +16,7 @@ import traceback
 from collections.abc import Callable, Sequence
 from typing import NoReturn
 
+from mock_minecraft.clock import FreeClockOptions
 from mock_minecraft.mission import schema_path_problem
 from mock_minecraft.server import MockServer
 from mock_minecraft.simulation import RunOptions
@@ -58,6 +59,16 @@ def _seconds(text: str) -> float:
     return value
 
 
+def _fraction(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (0.0 <= value < 1.0):
+        raise argparse.ArgumentTypeError(f"{text!r} must be at least 0 and below 1")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="python -m mock_minecraft",
@@ -77,6 +88,15 @@ def add_arguments(parser: argparse.ArgumentParser, log_level_default: str | None
                              "observations lag (NearbyEntities stays current; default 0)")
     parser.add_argument("--realtime", action="store_true",
                         help="pace ticks at the mission's MsPerTick instead of running flat out")
+    parser.add_argument("--clock", choices=("stepped", "free"), default="stepped",
+                        help="stepped (default): the world moves one Step at a time (--ticks-per-step); free: "
+                             "it ticks on the wall clock at the mission's MsPerTick, as a real client does, "
+                             "and a Step returns the latest observation")
+    parser.add_argument("--start-delay", type=_seconds, default=0.0, metavar="S",
+                        help="free clock: a mission's first frame comes S seconds after its MissionInit, and a "
+                             "MissionInit within S/2 s of the last mission's end is refused (default 0)")
+    parser.add_argument("--tick-jitter", type=_fraction, default=0.0, metavar="F",
+                        help="free clock: each tick lasts MsPerTick x (1 + u), u uniform in [-F, F] (default 0)")
     parser.add_argument("--strict", action="store_true",
                         help="refuse (started flag 0) a mission with anything the mock does not simulate "
                              "(a MazeDecorator, DrawEntity, a default world...), naming it; by default such a "
@@ -118,8 +138,10 @@ def _serve(args: argparse.Namespace) -> int:
         return EXIT_USAGE
     logging.basicConfig(level=args.log_level, stream=sys.stderr,
                         format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+    free = FreeClockOptions(args.start_delay, args.tick_jitter) if args.clock == "free" else None
     options = RunOptions(ticks_per_step=args.ticks_per_step, lag=args.lag, realtime=args.realtime,
-                         spin_us=args.spin_us, hello_timeout=args.hello_timeout, strict=args.strict)
+                         spin_us=args.spin_us, hello_timeout=args.hello_timeout, strict=args.strict,
+                         free_clock=free)
     received: list[str] = []
     server: MockServer | None = None
 

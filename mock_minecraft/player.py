@@ -65,6 +65,8 @@ class Player(FeetPosition):
         self.sneaking = False
         self.yaw_scale = 0.0
         self.pitch_scale = 0.0
+        #: this tick's wall time over MsPerTick: continuous turns integrate wall time (free clock)
+        self.turn_factor = 1.0
         # Stats (FullStats):
         self.walked_cm = 0
         self.fallen_cm = 0
@@ -108,9 +110,9 @@ class Player(FeetPosition):
             self.move_strafe = to_float32(self.move_strafe * CROUCH_FACTOR)   # Malmo compounds strafe
             forward = to_float32(forward * CROUCH_FACTOR)
         if self.yaw_scale:
-            self.yaw = to_float32(self.yaw + self.yaw_scale * self.turn_speed_degs / 20.0)
+            self.yaw = to_float32(self.yaw + self.yaw_scale * self.turn_speed_degs / 20.0 * self.turn_factor)
         if self.pitch_scale:
-            self.pitch = to_float32(min(90.0, max(-90.0, self.pitch + self.pitch_scale * self.turn_speed_degs / 20.0)))
+            self.pitch = to_float32(min(90.0, max(-90.0, self.pitch + self.pitch_scale * self.turn_speed_degs / 20.0 * self.turn_factor)))
         return forward
 
     # -- one tick -------------------------------------------------------------------------------------

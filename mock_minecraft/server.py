@@ -34,8 +34,13 @@ class MockServer:
     def serve_forever(self) -> None:
         """Accept until ``request_stop``; every connection gets its own daemon thread."""
         o = self.context.options
-        log.log(max(logging.INFO, log.getEffectiveLevel()), "listening on %s:%d (%d tick(s) per step, lag %d%s)",
-                self.host, self.port, o.ticks_per_step, o.lag, ", realtime" if o.realtime else "")
+        if o.free_clock is not None:
+            clock = (f"free clock, start delay {o.free_clock.start_delay:g} s, "
+                     f"tick jitter {o.free_clock.tick_jitter:g}")
+        else:
+            clock = f"{o.ticks_per_step} tick(s) per step" + (", realtime" if o.realtime else "")
+        log.log(max(logging.INFO, log.getEffectiveLevel()), "listening on %s:%d (%s, lag %d)",
+                self.host, self.port, clock, o.lag)
         failures = 0
         while not self._stopping:
             try:

@@ -15,9 +15,11 @@ from __future__ import annotations
 import logging
 import socket
 import struct
+import time
 from dataclasses import dataclass
 
 from mock_minecraft.blocks import BlockRegistry
+from mock_minecraft.clock import FreeClock
 from mock_minecraft.framing import HelloTimeout, MessageReader, PeerClosed, ProtocolError, frame, int_message
 from mock_minecraft.mission import MissionRefused, NotAMission, parse_mission_init
 from mock_minecraft.simulation import Mission, RunOptions, not_simulated
@@ -68,6 +70,8 @@ class EnvState:
     done: bool = False
     #: True while the world holds a frame and JSON that no Step has returned yet.
     unconsumed: bool = False
+    #: The wall-clock ticker with ``--clock free``; None: the world moves one Step at a time.
+    clock: FreeClock | None = None
 
 
 class Session:
@@ -79,6 +83,8 @@ class Session:
         self.reader = MessageReader(sock, spin=context.options.spin_us / 1e6)
         self.state = EnvState()
         self.aborted = False
+        #: free clock: until then a MissionInit is refused, as a client still ending its last mission
+        self._dormant_at = 0.0
 
     # -- lifetime -----------------------------------------------------------------------------------
     def run(self) -> None:
@@ -192,6 +198,10 @@ class Session:
 
     def _start(self, spec, token: str, experiment: str, role: int, reset: int, agent_count: int) -> bool:
         self._end_mission("a new MissionInit replaced it")
+        if time.monotonic() < self._dormant_at:
+            log.info("%s: mission refused (started flag 0): the last mission is still ending (Malmo's "
+                     "MALMOBUSY); the client retries", self.name)
+            return False
         tokens = self.context.tokens
         if role == 0:
             tokens.discard(f"{experiment}:0:{reset - 1}")
@@ -209,7 +219,9 @@ class Session:
             # Only a mission that skipped schema validation (no MALMO_XSD_PATH) gets here.
             log.warning("%s: mission refused (started flag 0): cannot build it: %r", self.name, exc)
             return False
-        self.state = EnvState(mission=mission, token=token, unconsumed=True)
+        free = self.context.options.free_clock
+        clock = FreeClock(mission, free, seed=token) if free is not None else None
+        self.state = EnvState(mission=mission, token=token, unconsumed=True, clock=clock)
         tokens.mission_started(experiment, role, reset, agent_count)
         p = mission.player
         log.info("%s: mission started: %r, agent %s (role %d of %d) at (%.2f, %.2f, %.2f), %s, "
@@ -233,9 +245,13 @@ class Session:
         mission = self.state.mission
         self.state.done = True
         self.context.tokens.discard(self.state.token)
+        free = self.context.options.free_clock
+        if free is not None:
+            self._dormant_at = time.monotonic() + free.start_delay / 2
         log.info("%s: mission ended after %d ticks: %s", self.name, mission.tick, mission.ended or "(no description)")
 
     def _quit(self) -> None:
+        self._run_clock()
         state = self.state
         was_done = state.done
         if state.mission is not None and not state.done:
@@ -249,9 +265,21 @@ class Session:
         state = self.state
         if state.mission is None or (state.done and not state.unconsumed):
             return _EMPTY
+        if state.clock is not None and not state.clock.running:
+            return _EMPTY                    # the world is still being generated
         return state.mission.frames.message
 
+    def _run_clock(self) -> None:
+        """Free clock: wait (up to 3 s) for a starting mission's first frame, then run the ticks due."""
+        state = self.state
+        if state.clock is None or state.done or not state.clock.wait_for_first_frame():
+            return
+        state.clock.catch_up()
+        if state.mission is not None and state.mission.ended is not None:
+            self._mission_over()
+
     def _peek(self) -> None:
+        self._run_clock()
         self._send(self._frame_now() + frame(b"\x01" if self.state.done else b"\x00"))
 
     def _step(self, text: str) -> None:
@@ -262,14 +290,17 @@ class Session:
         with_turn_key = option < 2
         with_info = option in (0, 2)
         step_key = self.reader.read() if with_turn_key else b""
+        self._run_clock()
         state, mission = self.state, self.state.mission
         reward, info, sent, done, next_key = 0.0, "", 0, state.done, b""
         frame_message = self._frame_now()
         if mission is not None and not state.done:
             if step_key:
                 next_key = step_key          # out of turn: no turn scheduler, so never its turn
+            elif state.clock is not None and not state.clock.running:
+                pass                         # no frame yet: sent 0, as Malmo after its 3 s wait
             else:
-                info = mission.step(actions)
+                info = mission.step(actions) if state.clock is None else state.clock.step(actions)
                 sent = 1
                 reward = mission.take_reward()
                 state.unconsumed = False
@@ -279,7 +310,9 @@ class Session:
                     self._mission_over()
         elif mission is not None:            # the mission is over: hand over what is left
             reward = mission.take_reward()
-            if state.unconsumed:
+            if state.clock is not None:
+                info = state.clock.take_unseen()
+            elif state.unconsumed:
                 info = mission.observation()
                 state.unconsumed = False
         parts = [frame_message, _STEP_REPLY.pack(10, reward, 1 if done else 0, sent)]

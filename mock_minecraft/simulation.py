@@ -18,6 +18,7 @@ from collections import Counter, deque
 from dataclasses import dataclass
 
 from mock_minecraft.blocks import BlockRegistry
+from mock_minecraft.clock import FreeClockOptions
 from mock_minecraft.commands import HANDLERS as COMMAND_HANDLERS
 from mock_minecraft.commands import CommandSet
 from mock_minecraft.frames import BlackFrames
@@ -70,6 +71,8 @@ class RunOptions:
     hello_timeout: float = 30.0
     #: Refuse missions with anything :func:`not_simulated` names, instead of running them.
     strict: bool = False
+    #: The world runs on the wall clock (clock.py) instead of one Step at a time; None: stepped.
+    free_clock: FreeClockOptions | None = None
 
 
 class Mission:
@@ -153,16 +156,24 @@ class Mission:
     # -- running ----------------------------------------------------------------------------------
     def step(self, actions: str) -> str:
         """Run one Step's commands and ticks; returns the observation JSON ("" if none)."""
-        for line in actions.split("\n"):
-            if line and self.commands.execute(line, self):
-                for producer in self.rewards:
-                    self.reward += producer.per_command()
+        self.execute(actions)
         for _ in range(self.options.ticks_per_step):
             if self.ended is not None:
                 break
             self._pace()
             self._tick()
         return self.observation()
+
+    def execute(self, actions: str) -> None:
+        """One Step's commands (``\n``-separated), acting from the next tick on."""
+        for line in actions.split("\n"):
+            if line and self.commands.execute(line, self):
+                for producer in self.rewards:
+                    self.reward += producer.per_command()
+
+    def advance_tick(self) -> None:
+        """One game tick, as the free clock (clock.py) runs them."""
+        self._tick()
 
     def _pace(self) -> None:
         if not self.options.realtime:

@@ -4,6 +4,12 @@ The body is the one place that talks to the MalmoEnv client during a plan run. I
 newest observation, hands each fresh one to the sightings log, and accounts for game ticks
 (``TotalTime``), distance walked (``DistanceTravelled``, and the path length from observed
 positions, which also counts teleports) and steps.
+
+Time is the game's, read from the observations: a real client's world runs on its own clock, so a
+Step may come back before any tick passed (the same observation again) or several ticks on. Waits
+are therefore counted in ticks (:class:`TickWindow`, :func:`wait_ticks`), bounded in wall seconds
+should the game's clock stop, and a Step that brought nothing new is followed by a short pause, so
+that waiting for a tick costs a few Steps, not thousands.
 """
 
 from __future__ import annotations
@@ -15,6 +21,13 @@ from dataclasses import dataclass
 
 from harness.malmo.client import MalmoEnvClient
 from harness.malmo.observation import Observation
+
+
+#: Pause after a Step that brought no new observation: the first, doubled on each repeat up to the last.
+REPEAT_PAUSE_S = (0.001, 0.016)
+#: Wall seconds a wait for a few game ticks may last: a real client ticks every 50 ms (less with a
+#: lowered MsPerTick), so a wait this long means the game's clock has stopped.
+TICK_WAIT_WALL_S = 10.0
 
 
 class MissionOver(Exception):
@@ -58,6 +71,7 @@ class Body:
         self.trace: list[tuple[int, float | None, float | None, float | None, tuple[str, ...]]] | None = \
             [] if keep_trace else None
         self._t0 = time.perf_counter()
+        self._repeats = 0           # Steps in a row that brought no new observation
         self._account(first)
         if on_observation is not None:
             on_observation(first)
@@ -104,15 +118,44 @@ class Body:
             self._account(obs)
             if self.on_observation is not None:
                 self.on_observation(obs)
+            self._repeats = 0
+        elif not result.done:
+            first, last = REPEAT_PAUSE_S
+            time.sleep(min(last, first * 2 ** self._repeats))
+            self._repeats += 1
         if result.done:
             self.done = True
             raise MissionOver("the mission has ended")
         return self.obs
 
-    def wait_for_position(self, max_steps: int = 200) -> None:
+    def wait_for_position(self, max_ticks: int = 200, max_wall_s: float = 3 * TICK_WAIT_WALL_S) -> None:
         """Step with no command until FullStats has reported a position (real Malmo sends it late)."""
-        for _ in range(max_steps):
-            if self.obs.has_position:
-                return
+        window = TickWindow(self, max_ticks, max_wall_s=max_wall_s)
+        while not self.obs.has_position:
+            if not window.open():
+                raise MissionOver("no position in the observations (is ObservationFromFullStats enabled?)")
             self.act([])
-        raise MissionOver("no position in the observations (is ObservationFromFullStats enabled?)")
+
+
+class TickWindow:
+    """Open until ``ticks`` game ticks have passed since ``since`` (default: now), or, should the
+    game's clock stop, until ``max_wall_s`` wall seconds have."""
+
+    def __init__(self, body: Body, ticks: int, since: int | None = None, max_wall_s: float = TICK_WAIT_WALL_S):
+        self.body, self.ticks = body, ticks
+        self.since = body.ticks if since is None else since
+        self.deadline = time.monotonic() + max_wall_s
+
+    @property
+    def elapsed(self) -> int:
+        return self.body.ticks - self.since
+
+    def open(self) -> bool:
+        return self.elapsed < self.ticks and time.monotonic() < self.deadline
+
+
+def wait_ticks(body: Body, ticks: int, since: int | None = None, max_wall_s: float = TICK_WAIT_WALL_S) -> None:
+    """Step with no command until ``ticks`` game ticks have passed since ``since`` (default: now)."""
+    window = TickWindow(body, ticks, since, max_wall_s)
+    while window.open():
+        body.act([])

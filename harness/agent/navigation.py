@@ -22,7 +22,7 @@ from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from harness.agent.body import Body
+from harness.agent.body import Body, TickWindow, wait_ticks
 from harness.agent.controller import STOP, ControlGains, steer
 from harness.agent.local_map import detour
 from harness.world import PathFinder, World
@@ -134,8 +134,10 @@ class Navigator:
                     return LegResult("timeout", body.ticks - start_ticks)
                 x = a[0] + (b[0] - a[0]) * k / n
                 z = a[1] + (b[1] - a[1]) * k / n
+                before = body.ticks
                 body.act([f"tp {x:.3f} {y:g} {z:.3f}"])
-        body.act([])  # observe where the last hop landed
+                wait_ticks(body, 1, since=before)   # a free-running world may not have ticked yet
+        wait_ticks(body, 1)  # observe where the last hop landed: a tick after it
         return LegResult("reached", body.ticks - start_ticks)
 
     def _drive_to(self, body: Body, target: Point, stop_when, budget: int, avoid_exits: bool) -> LegResult:
@@ -216,10 +218,8 @@ class Navigator:
         s = self.settings
         for k, (tx, tz) in enumerate(route):
             final = k == len(route) - 1
-            start = body.ticks
-            for _ in range(8 * s.stall_ticks):    # bounded in steps too, should the clock stop
-                if body.ticks - start >= s.stall_ticks * 2:
-                    break
+            window = TickWindow(body, 2 * s.stall_ticks)
+            while window.open():
                 x, z = body.position
                 if math.hypot(tx - x, tz - z) < 0.5:
                     break
@@ -230,8 +230,5 @@ class Navigator:
     def _hold(body: Body, commands: list[str], ticks: int) -> None:
         start = body.ticks
         body.act(commands)
-        for _ in range(4 * ticks):  # bounded even if the clock stops
-            if body.ticks - start >= ticks:
-                return
-            body.act([])
+        wait_ticks(body, ticks, since=start)
 

@@ -64,6 +64,14 @@ def wait_until_answering(address: Address, timeout: float = 10.0) -> None:
             time.sleep(0.1)
 
 
+def mock_clock_args(cfg: BackendConfig) -> list[str]:
+    """The mock's clock options for ``backend.mock_clock`` and its companions."""
+    if cfg.mock_clock == "stepped":
+        return []
+    return ["--clock", "free", "--start-delay", repr(cfg.mock_start_delay_s),
+            "--tick-jitter", repr(cfg.mock_tick_jitter)]
+
+
 class MockServer:
     """One ``mock_minecraft`` process on 127.0.0.1."""
 
@@ -133,12 +141,13 @@ def _stop_leftovers() -> None:
 
 
 @contextmanager
-def mock_servers(n: int, ticks_per_step: int = 1, lag_ticks: int = 0) -> Iterator[list[Address]]:
+def mock_servers(n: int, ticks_per_step: int = 1, lag_ticks: int = 0,
+                 extra_args: Sequence[str] = ()) -> Iterator[list[Address]]:
     """Start ``n`` mock servers; stop them all when the block ends, whatever happens."""
     servers: list[MockServer] = []
     try:
         for _ in range(n):
-            servers.append(MockServer(ticks_per_step, lag_ticks))
+            servers.append(MockServer(ticks_per_step, lag_ticks, extra_args=extra_args))
         yield [s.address for s in servers]
     finally:
         for s in servers:
@@ -149,7 +158,7 @@ def mock_servers(n: int, ticks_per_step: int = 1, lag_ticks: int = 0) -> Iterato
 def services(cfg: BackendConfig, n: int = 1) -> Iterator[list[Address]]:
     """The MalmoEnv addresses for ``n`` parallel workers under the configured backend."""
     if cfg.kind == "mock":
-        with mock_servers(n, cfg.ticks_per_step, cfg.lag_ticks) as addresses:
+        with mock_servers(n, cfg.ticks_per_step, cfg.lag_ticks, mock_clock_args(cfg)) as addresses:
             yield addresses
         return
     addresses = [parse_address(a) for a in cfg.malmo]
