@@ -85,6 +85,7 @@ def main() -> None:
         t0 = time.perf_counter()
         stepped = oracle_found(world, base, args.map, args.seed, items)
         t1 = time.perf_counter()
+        print(f"stepped: {len(items)} oracle plan runs, {sum(stepped)} found, {t1 - t0:.0f} s wall", flush=True)
         freed = oracle_found(world, free(base, args.ms_per_tick, args.jitter), args.map, args.seed, items)
         t2 = time.perf_counter()
         for p, a, b in zip(items, stepped, freed):

@@ -72,7 +72,8 @@ def _fraction(text: str) -> float:
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="python -m mock_minecraft",
-        description="A MalmoEnv (Malmo 0.37) server that runs missions in a simulated, stepped world.")
+        description="A MalmoEnv (Malmo 0.37) server that runs missions in a simulated world, stepped or on the "
+                    "wall clock (--clock).")
     add_arguments(parser)
     return parser
 

@@ -4,7 +4,10 @@ Message handling follows ``MalmoEnvServer.java`` (REFERENCE.md section 7): the h
 dispatch on the message's leading tag. Each connection holds its own mission, where Malmo has one
 per Minecraft client; the token table (``tokens.py``) is shared as Malmo shares it.
 
-Departures, all because the mock's world only moves when stepped: a Step runs its commands and
+With ``--clock free`` the world runs on the wall clock (``clock.py``): every message first runs
+the ticks due, a Step returns the latest observation and a starting mission has no frame yet.
+
+Departures of the stepped clock, all because its world only moves when stepped: a Step runs its commands and
 ticks before it answers, so its frame and JSON describe the world after them; Peek and Step
 answer at once where Malmo waits up to 3 s for a frame that a stepped world cannot produce
 meanwhile (no mission yet, or a mission already over).

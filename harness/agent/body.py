@@ -72,6 +72,9 @@ class Body:
             [] if keep_trace else None
         self._t0 = time.perf_counter()
         self._repeats = 0           # Steps in a row that brought no new observation
+        #: game ticks between the last two observations (1 on a stepped mock; more when the agent
+        #: is slower than a free-running world), for the controller's gain
+        self.tick_gap = 1
         self._account(first)
         if on_observation is not None:
             on_observation(first)
@@ -112,6 +115,8 @@ class Body:
         self.stats.wall_s = time.perf_counter() - self._t0
         if result.fresh:
             obs = result.observation
+            if obs.total_time is not None and before.total_time is not None:
+                self.tick_gap = max(1, obs.total_time - before.total_time)
             if before.has_position and obs.has_position:
                 self.stats.path_blocks += math.hypot(obs.x - before.x, obs.z - before.z)  # type: ignore[operator]
             self.obs = obs

@@ -3,9 +3,10 @@
 Every step the controller reads ``XPos``/``ZPos``/``Yaw`` and commands
 
 - ``turn`` proportional to the heading error, scaled so that the gain is the fraction of the
-  error removed per game tick (``turnSpeedDegs / 20`` degrees per tick at ``turn 1``). A gain
-  well below 1 keeps the loop stable when observations arrive a few ticks late, as they do from
-  a real Minecraft client;
+  error removed per game tick (``turnSpeedDegs / 20`` degrees per tick at ``turn 1``), divided by
+  the ticks the command will be held (the ticks between observations: a real client's world
+  runs on while the agent thinks). A gain well below 1 keeps the loop stable when observations
+  arrive a few ticks late, as they do from a real Minecraft client;
 - ``move`` proportional to the distance near the final target and to the cosine of the heading
   error, and zero while the error is large (turn in place first).
 
@@ -54,10 +55,11 @@ STOP = Command(0.0, 0.0)
 
 
 def steer(x: float, z: float, yaw: float, tx: float, tz: float, final: bool,
-          gains: ControlGains = ControlGains()) -> Command:
-    """The command that drives from pose (x, z, yaw) towards target (tx, tz)."""
+          gains: ControlGains = ControlGains(), held_ticks: int = 1) -> Command:
+    """The command that drives from pose (x, z, yaw) towards target (tx, tz), to be held for
+    ``held_ticks`` game ticks until the next observation."""
     error = wrap180(heading_to(x, z, tx, tz) - yaw)
-    per_tick = gains.turn_speed_degs / 20.0
+    per_tick = gains.turn_speed_degs / 20.0 * max(1, held_ticks)
     turn = max(-1.0, min(1.0, gains.turn_gain * error / per_tick))
     if abs(error) >= gains.turn_in_place_deg:
         return Command(turn, 0.0)

@@ -173,7 +173,7 @@ class Navigator:
                 history.clear()
                 path, i = self.waypoints(body.position, target, avoid_exits), 0
                 continue
-            cmd = steer(x, z, body.yaw, tx, tz, final, s.gains)
+            cmd = steer(x, z, body.yaw, tx, tz, final, s.gains, body.tick_gap)
             history.append((body.ticks, x, z, cmd.move))
             body.act(cmd.as_malmo())
 
@@ -223,7 +223,7 @@ class Navigator:
                 x, z = body.position
                 if math.hypot(tx - x, tz - z) < 0.5:
                     break
-                body.act(steer(x, z, body.yaw, tx, tz, final, s.gains).as_malmo())
+                body.act(steer(x, z, body.yaw, tx, tz, final, s.gains, body.tick_gap).as_malmo())
         body.act(STOP.as_malmo())
 
     @staticmethod
