@@ -254,7 +254,7 @@ class Session:
         log.info("%s: mission ended after %d ticks: %s", self.name, mission.tick, mission.ended or "(no description)")
 
     def _quit(self) -> None:
-        self._run_clock()
+        self._run_clock(wait=False)
         state = self.state
         was_done = state.done
         if state.mission is not None and not state.done:
@@ -272,10 +272,13 @@ class Session:
             return _EMPTY                    # the world is still being generated
         return state.mission.frames.message
 
-    def _run_clock(self) -> None:
-        """Free clock: wait (up to 3 s) for a starting mission's first frame, then run the ticks due."""
+    def _run_clock(self, wait: bool = True) -> None:
+        """Free clock: wait (up to 3 s, as Malmo waits for a frame) for a starting mission's first
+        frame, then run the ticks due."""
         state = self.state
-        if state.clock is None or state.done or not state.clock.wait_for_first_frame():
+        if state.clock is None or state.done:
+            return
+        if not (state.clock.wait_for_first_frame() if wait else state.clock.running):
             return
         state.clock.catch_up()
         if state.mission is not None and state.mission.ended is not None:

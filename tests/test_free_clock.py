@@ -147,6 +147,29 @@ def test_a_starting_mission_has_no_frame_and_a_busy_client_refuses_a_mission(wor
         server.stop()
 
 
+def repeats_an_observation(world, address, cfg) -> bool:
+    """Does a Step right after the first observation bring it back again (no tick passed)?"""
+    build = mission_factory(world, cfg, map_name="low", seed=SEED)
+    with client_for(address, cfg) as client:
+        client.start_mission(build(START))
+        return not client.step([]).fresh
+
+
+def test_walk_trial_and_sweep_backends_start_the_mock_on_the_configured_clock(world, tmp_path):
+    from harness.experiment.worker import TrialWorker
+    from harness.malmo.backends import services
+
+    for clock, repeats in (("free", True), ("stepped", False)):
+        cfg = config_from_mapping({"mission": {"ms_per_tick": 500}, "backend": {"kind": "mock", "mock_clock": clock}})
+        with services(cfg.backend, 1) as (address,):             # clt walk, clt trial
+            assert repeats_an_observation(world, address, cfg) == repeats, clock
+        worker = TrialWorker(cfg, tmp_path)                      # the sweep's workers
+        try:
+            assert repeats_an_observation(world, worker._address(), cfg) == repeats, clock
+        finally:
+            worker.close()
+
+
 def test_the_backend_passes_the_clock_options_to_the_mock():
     cfg = config(50, mock_start_delay_s=1.5, mock_tick_jitter=0.2)
     assert mock_clock_args(cfg.backend) == ["--clock", "free", "--start-delay", "1.5", "--tick-jitter", "0.2"]

@@ -24,6 +24,15 @@ def test_clt_mock_passes_its_options_through():
     assert argv[argv.index("--log-level") + 1] == "WARNING"
 
 
+def test_clt_mock_passes_its_clock_options_through():
+    args = build_parser().parse_args(["mock", "--port", "0", "--clock", "free", "--start-delay", "2.5",
+                                      "--tick-jitter", "0.25"])
+    argv = command_line(args)
+    assert argv[argv.index("--clock") + 1] == "free"
+    assert argv[argv.index("--start-delay") + 1] == "2.5"
+    assert argv[argv.index("--tick-jitter") + 1] == "0.25"
+
+
 def test_clt_mock_serves_and_stops_on_sigint():
     proc = subprocess.Popen([sys.executable, "-m", "harness", "mock", "--port", "0"], cwd=ROOT,
                             stderr=subprocess.PIPE, text=True)

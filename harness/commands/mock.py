@@ -23,6 +23,7 @@ def command_line(args: argparse.Namespace) -> list[str]:
     """The ``python -m mock_minecraft`` command line for these options."""
     argv = [sys.executable, "-m", "mock_minecraft", "--port", str(args.port), "--host", args.host,
             "--ticks-per-step", str(args.ticks_per_step), "--lag", str(args.lag),
+            "--clock", args.clock, "--start-delay", repr(args.start_delay), "--tick-jitter", repr(args.tick_jitter),
             "--spin-us", str(args.spin_us), "--hello-timeout", str(args.hello_timeout),
             "--log-level", args.log_level, "--error-prefix", "clt"]
     argv += [flag for flag, on in (("--realtime", args.realtime), ("--strict", args.strict)) if on]
