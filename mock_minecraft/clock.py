@@ -43,7 +43,7 @@ class FreeClockOptions:
 class FreeClock:
     """One mission's wall-clock ticker."""
 
-    def __init__(self, mission: "Mission", options: FreeClockOptions, seed: str = "",
+    def __init__(self, mission: Mission, options: FreeClockOptions, seed: str = "",
                  now: Callable[[], float] = time.monotonic, sleep: Callable[[float], None] = time.sleep):
         self.mission = mission
         self.jitter = options.tick_jitter
@@ -91,8 +91,7 @@ class FreeClock:
     def step(self, actions: str) -> str:
         """The latest observation not yet returned ("" if none), then this Step's commands
         (call :meth:`catch_up` first)."""
-        info = self.mission.observation() if self._unseen else ""
-        self._unseen = False
+        info = self.take_unseen()
         if self.mission.ended is None:
             self.mission.execute(actions)
         return info
