@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import sqlite3
 import subprocess
@@ -171,3 +172,10 @@ def test_records_of_failed_trials_only_are_kept_and_named_in_their_rows(tmp_path
     shown = subprocess.run([sys.executable, "-m", "harness", "show", str(record)], env=env, capture_output=True,
                            text=True, timeout=120)
     assert shown.returncode == 0 and "run 5: plan" in shown.stdout and "lava" in shown.stdout
+    report = subprocess.run([sys.executable, "-m", "harness", "report", str(out)], env=env, capture_output=True,
+                            text=True, timeout=300)
+    assert report.returncode == 0, report.stderr
+    text = (out / "report" / "report.md").read_text(encoding="utf-8")
+    links = re.findall(r"^- \[small: (.*?)\]\((failed/[^)]+\.png)\)$", text, flags=re.M)
+    assert [what for what, _ in links] == ["lava / direct / low / seed 3"]
+    assert (out / "report" / links[0][1]).read_bytes()[:4] == b"\x89PNG"

@@ -9,6 +9,7 @@ and writes the files.
 from __future__ import annotations
 
 import logging
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -105,12 +106,59 @@ def build_report(directories: Sequence[Path], out: Path, *, compare_paper: bool 
         s.numeric.to_csv(out / FILES[s.key], index_label=s.numeric.index.names if s.key == "ttests" else s.index_title)
     write_figure5(by_map_and_construal, by_construal, compared, paper.construal_names, out / FILES["figure5"])
     write_authors_xlsx(per_condition, conditions, paper.task_order, out / FILES["xlsx"])
-    text = report_markdown(sections, conditions, sources, compare_paper)
+    failed = failed_trial_pictures(rows, out)
+    text = report_markdown(sections, conditions, sources, compare_paper) + failed_section(failed)
     (out / FILES["report"]).write_text(text, encoding="utf-8")
     log.info("report of %d trials in %d condition(s) written to %s", len(rows), len(conditions), out)
     headline = sections[2]
     return Report(out=out, headline=markdown_table(headline.cells, headline.index_title), conditions=conditions,
                   sources=sources)
+
+
+#: At most this many failed trials are drawn (each from its record); the rest are listed.
+MAX_FAILED_PICTURES = 200
+
+
+def failed_trial_pictures(rows: pd.DataFrame, out: Path) -> list[tuple[str, str | None]]:
+    """Each failed trial that has a record: (what it was, its picture relative to ``out``, drawn from
+    the record alone by :mod:`harness.report.record_view`), at most :data:`MAX_FAILED_PICTURES` drawn."""
+    from harness.malmo.record import RecordError, read_record
+    from harness.report.record_view import plot_record
+    from harness.world import load_world
+
+    failed = rows[(rows["result"] == "failure") & rows["record"].notna()]
+    found: list[tuple[str, str | None]] = []
+    world = None
+    for n, row in enumerate(failed.itertuples(index=False)):
+        record = Path(row.source) / row.record
+        what = f"{row.condition}: {row.task} / {row.construal} / {row.map} / seed {row.seed}"
+        if not record.is_file() or n >= MAX_FAILED_PICTURES:
+            found.append((what, None))
+            continue
+        slug = re.sub(r"[^A-Za-z0-9.-]+", "_", f"{row.task}_{row.construal}_{row.map}_{row.seed}")
+        picture = Path("failed") / f"{slug}_{row.config_hash[:8]}.png"
+        try:
+            if world is None:
+                from harness.config import Config
+
+                world = load_world(Config().clt_dir)
+            (out / picture).parent.mkdir(parents=True, exist_ok=True)
+            plot_record(world, read_record(record, partial=True), out / picture)
+        except RecordError as exc:
+            log.warning("failed trial %s: its record cannot be drawn: %s", what, exc)
+            found.append((what, None))
+            continue
+        found.append((what, picture.as_posix()))
+    return found
+
+
+def failed_section(failed: list[tuple[str, str | None]]) -> str:
+    if not failed:
+        return ""
+    lines = ["## Failed trials", "", "Each drawn from its record (`clt show RECORD` for the timeline).", ""]
+    lines += [f"- [{what}]({picture})" if picture else f"- {what} (no picture: record missing or not drawn)"
+              for what, picture in failed]
+    return "\n".join(lines) + "\n"
 
 
 def write_figure5(rates: Mapping[str, pd.DataFrame], by_construal: Mapping[str, pd.DataFrame],

@@ -37,6 +37,8 @@ ROW_FIELDS: dict[str, tuple[type, ...]] = {
     "distance_cm": (int,), "observations": (int,), "planning_sessions": (int,), "no_plan_runs": (int,),
     "plan_runs": (int,), "result": (str,), "last_plan": (list,),
 }
+#: Fields a row may lack (rows of older stores): the trial's game-traffic record, relative to its store.
+OPTIONAL_FIELDS: dict[str, tuple[type, ...]] = {"record": (str, type(None))}
 CHOICES = {"construal": CONSTRUALS, "map": MAPS, "result": RESULTS}
 
 
@@ -88,7 +90,7 @@ def read_store(directory: Path) -> tuple[pd.DataFrame, Source]:
     source = Source(directory, path, done=len(rows), errors=sum(1 for _, s, _ in stored if s != "done"))
     if not rows:
         raise ResultsError(f"{path}: no finished trials (status 'done') to report ({source.errors} stored with an error)")
-    frame = pd.DataFrame(rows, columns=list(ROW_FIELDS))
+    frame = pd.DataFrame(rows, columns=[*ROW_FIELDS, *OPTIONAL_FIELDS])
     frame["source"] = str(directory)
     frame["store_key"] = [key for key, status, _ in stored if status == "done"]
     return frame, source
@@ -112,7 +114,11 @@ def parse_row(path: Path, key: str, text: str | None) -> dict:
         if name in CHOICES and value not in CHOICES[name]:
             raise ResultsError(f"{path}: trial {key}: {name} = {value!r} should be one of "
                                + ", ".join(CHOICES[name]))
-    return {name: row[name] for name in ROW_FIELDS}
+    for name, types in OPTIONAL_FIELDS.items():
+        if not isinstance(row.get(name), types):
+            raise ResultsError(f"{path}: trial {key}: {name} = {row[name]!r} should be "
+                               + " or ".join(t.__name__ for t in types))
+    return {name: row.get(name) for name in (*ROW_FIELDS, *OPTIONAL_FIELDS)}
 
 
 def read_results(directories: list[Path]) -> tuple[pd.DataFrame, list[Source]]:
