@@ -48,7 +48,8 @@ class Narrator:
             self.say(f"  no plan: searching {chosen[0].visits[0][0]} for the task item (a no-plan run)")
             return
         for d in session.depths:
-            what = (f"{d.plans} plan(s){' (cap reached)' if d.capped else ''}" if not d.unpredicted
+            note = " (cap reached)" if d.capped else " (the rest score too low to run)" if d.below_bar else ""
+            what = (f"{d.plans} plan(s){note}" if not d.unpredicted
                     else f"no plan: {', '.join(d.unpredicted)} predicted nowhere")
             self.say(f"  level {d.level} depth {d.depth}: needs {', '.join(d.needed)} -> {what}")
         self.say(f"  {len(session.ranked)} distinct plan(s); top:")

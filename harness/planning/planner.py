@@ -53,6 +53,7 @@ class DepthReport:
     unpredicted: tuple[str, ...]    # needed items with no predicted location (no plan then)
     plans: int
     capped: bool
+    below_bar: bool = False         # the rest of its plans could not rank among those that run
 
 
 @dataclass(frozen=True)
@@ -130,7 +131,8 @@ def _plans(level: Level, needed: tuple[str, ...], depth: int, settings: PlannerS
 
     found, ended = enumerate_plans(needed, options, b.locations, settings.plan_cap,
                                    wanted=lambda n: not bar.low(score(n)))
-    reports.append(DepthReport(level.index, report_depth, needed, (), len(found), ended == "capped"))
+    reports.append(DepthReport(level.index, report_depth, needed, (), len(found), ended == "capped",
+                               ended == "unwanted"))
     scores = {n: score(n) for n in {a.n_locations for a in found}}
     plans = [Plan(needed, a.where, b.locations, a.n_locations, depth, level.index, scores[a.n_locations])
              for a in found]
