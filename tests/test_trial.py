@@ -98,13 +98,19 @@ def test_plans_per_replan_runs_several_plans_per_session(low, mock):
     assert len({r.sought for r in row.runs[:3]}) == 3            # three distinct plans in one session
 
 
-def test_the_same_trial_twice_gives_the_same_row_but_wall_clock(world, mock):
-    cfg = with_overrides(load_config(PAPER), backend={"kind": "mock"}, agent={"motion": "teleport"},
-                         trial={"max_plans": 4})
-    ctx = MapContext.build(cfg, world, "low")
-    a, b = (trial(ctx, mock, "cake", "clustering", 2).row.to_dict() for _ in range(2))
+def test_the_same_command_twice_gives_the_same_row_but_wall_clock(clt_dir):
+    cmd = [sys.executable, "-m", "harness", "--log-level", "WARNING", "trial", "--config", str(PAPER),
+           "--backend", "mock", "--motion", "teleport", "--set", "trial.max_plans=4", "--task", "cake",
+           "--construal", "clustering", "--map", "low", "--seed", "2"]
+    rows = []
+    for _ in range(2):
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env={**os.environ, "CLT_DATA": str(clt_dir)})
+        assert proc.returncode == 0, proc.stderr
+        rows.append(json.loads(proc.stdout))
+    a, b = rows
     assert comparable(a) == comparable(b)
     assert a["expansion"] == "authors" and a["identification"] == "type" and a["negative_facts"] == "observation"
+    assert a["plan_runs"] >= 1 and a["runs"][0]["ticks"] > 0
 
 
 def test_clt_trial_prints_the_row_narrates_and_draws(tmp_path, clt_dir):
