@@ -1,0 +1,139 @@
+"""Oracle plan runs: a one-location plan to where the mission really put an item, in both motion modes.
+
+For each map, ``--items`` drawn items (a fixed sample by ``--seed``) are looked for one after the
+other, each in its own plan run that starts where the last one ended, on one mock server, with
+the paper config (backend mock). Prints per mode how many were found, how often the two modes
+agree item by item, wall milliseconds per plan run, and how a plan run's time splits: building
+the mission, starting it on the mock, walking and searching, and the walk to the exit.
+
+    python benchmarks/oracle_search.py [--items 40] [--seed 0] [--maps low medium high]
+"""
+
+from __future__ import annotations
+
+import argparse
+import random
+import statistics
+import time
+from collections import defaultdict
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mission_xml
+from harness import PROJECT_ROOT
+from harness.agent.plan_run import PlanVisit, run_plan
+from harness.agent.session import client_for, mission_factory, navigator, search_ticks
+from harness.config import load_config, with_overrides
+from harness.malmo.backends import mock_servers
+from harness.world import load_world
+
+MODES = ("continuous", "teleport")
+PHASES = ("build", "start", "walk/search", "exit")
+
+
+@dataclass
+class Phases:
+    """Wall seconds per phase of the plan runs of one mode, marked by wrapping the run's parts."""
+    totals: dict[str, float] = field(default_factory=lambda: defaultdict(float))
+    mark: float = 0.0
+    phase: str = ""
+
+    def enter(self, phase: str) -> None:
+        now = time.perf_counter()
+        if self.phase:
+            self.totals[self.phase] += now - self.mark
+        self.phase, self.mark = phase, now
+
+
+def instrument(phases: Phases, client, nav, build):
+    """Wrap the mission builder, the client's start and the navigator's exit lookup so that the
+    phases of a plan run can be timed without changing ``run_plan``."""
+    start_mission, nearest_exit = client.start_mission, nav.nearest_exit
+
+    def timed_build(at):
+        phases.enter("build")
+        return build(at)
+
+    def timed_start(xml):
+        phases.enter("start")
+        obs = start_mission(xml)
+        phases.enter("walk/search")
+        return obs
+
+    def timed_exit(x, z):
+        phases.enter("exit")
+        return nearest_exit(x, z)
+
+    client.start_mission, nav.nearest_exit = timed_start, timed_exit
+    return timed_build
+
+
+def sample(world, cfg, map_name: str, trial_seed: int, n: int, rng: random.Random):
+    placed = [p for p in mission_xml.item_placements(world, map_name, trial_seed, cfg.mission.placement)
+              if p.malmo_type != "air"]
+    return rng.sample(placed, min(n, len(placed)))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--config", type=Path, default=PROJECT_ROOT / "configs" / "paper.yaml")
+    ap.add_argument("--items", type=int, default=40, help="items per map")
+    ap.add_argument("--seed", type=int, default=0, help="trial seed (item placement) and sample seed")
+    ap.add_argument("--maps", nargs="+", default=["low", "medium", "high"])
+    args = ap.parse_args()
+
+    base = with_overrides(load_config(args.config), backend={"kind": "mock"})
+    world = load_world(base.clt_dir)
+    found: dict[str, dict[tuple[str, int], bool]] = {m: {} for m in MODES}
+    walls: dict[str, list[float]] = {m: [] for m in MODES}
+    phases = {m: Phases() for m in MODES}
+    ticks: dict[str, list[int]] = {m: [] for m in MODES}
+    dist: dict[str, list[int]] = {m: [] for m in MODES}
+    with mock_servers(1) as (address,):
+        for map_name in args.maps:
+            items = sample(world, base, map_name, args.seed, args.items, random.Random(f"{args.seed}:{map_name}"))
+            per_map = {}
+            for motion in MODES:
+                cfg = with_overrides(base, agent={"motion": motion})
+                nav = navigator(world, cfg)
+                with client_for(address, cfg) as client:
+                    build = instrument(phases[motion], client, nav,
+                                       mission_factory(world, cfg, map_name=map_name, seed=args.seed,
+                                                       summary="oracle search"))
+                    here = mission_xml.agent_start(world, args.seed)
+                    hits = 0
+                    for k, p in enumerate(items):
+                        t0 = time.perf_counter()
+                        r = run_plan(client, world, nav, map_name=map_name,
+                                     plan=[PlanVisit(p.location, (p.name,))], start=here, mission_for=build,
+                                     route_mode=cfg.agent.route, search_ticks=search_ticks(cfg))
+                        phases[motion].enter("")
+                        walls[motion].append(time.perf_counter() - t0)
+                        ok = r.found().get(p.name, False)
+                        found[motion][(map_name, k)] = ok
+                        ticks[motion].append(r.ticks)
+                        dist[motion].append(r.distance_cm)
+                        hits += ok
+                        here = r.end
+                per_map[motion] = hits
+            print(f"{map_name:<7} {len(items)} items: " +
+                  ", ".join(f"{m} found {per_map[m]}" for m in MODES), flush=True)
+
+    keys = list(found[MODES[0]])
+    agree = sum(found["continuous"][k] == found["teleport"][k] for k in keys)
+    print(f"\n{len(keys)} oracle plan runs per mode (paper config, backend mock, seed {args.seed})")
+    print(f"{'mode':<11} {'found %':>8} {'ms/run':>8} {'median ms':>9} {'ticks/run':>9} {'cm/run':>8}  "
+          + "  ".join(f"{ph + ' ms':>14}" for ph in PHASES))
+    for m in MODES:
+        n = len(walls[m])
+        split = "  ".join(f"{phases[m].totals[ph] / n * 1e3:>14.1f}" for ph in PHASES)
+        print(f"{m:<11} {100 * sum(found[m].values()) / n:>8.1f} {1e3 * sum(walls[m]) / n:>8.1f} "
+              f"{1e3 * statistics.median(walls[m]):>9.1f} {sum(ticks[m]) / n:>9.0f} {sum(dist[m]) / n:>8.0f}  {split}")
+    c, t = sum(found["continuous"].values()), sum(found["teleport"].values())
+    print(f"agreement item by item: {100 * agree / len(keys):.1f} %; continuous finds "
+          f"{100 * c / max(t, 1):.1f} % as many as teleport; teleport is "
+          f"{sum(walls['continuous']) / sum(walls['teleport']):.1f}x faster per plan run")
+
+
+if __name__ == "__main__":
+    main()
