@@ -7,6 +7,8 @@ and validated against Malmo's Mission.xsd before it is returned.
 from __future__ import annotations
 
 import logging
+from dataclasses import dataclass
+from functools import lru_cache
 
 from lxml import etree
 
@@ -20,7 +22,8 @@ from mission_xml.placement import item_placements
 from mission_xml.terrain import authors_terrain
 from mission_xml.town_drawing import town_cuboids
 from mission_xml.validate import validate_mission
-from mission_xml.xmltree import MALMO_NS, child, tag
+from mission_xml.geometry import GROUND_Y
+from mission_xml.xmltree import MALMO_NS, child, decimal_text, tag
 
 log = logging.getLogger(__name__)
 
@@ -40,10 +43,22 @@ def build_mission(world: World, cfg: MissionConfig, *, map_name: str, seed: int,
     ``agent_at`` None starts the agent where a trial's first mission starts
     (:func:`~mission_xml.agent_start.agent_start`); otherwise it is snapped to the nearest free
     maze cell.
+
+    A trial's plan runs differ only in where the agent starts (and the summary), so the rest of
+    the document is written and validated once per (map, seed, config) and those two are filled
+    in: the same bytes as :func:`write_mission` writes from scratch.
     """
     x, z = agent_start(world, seed) if agent_at is None else start_position(world, agent_at)
+    summary = summary or f"CLT mission: map {map_name}, seed {seed}"
+    template = _template(world, cfg, map_name, seed)
+    return template.fill(summary, x, z)
+
+
+def write_mission(world: World, cfg: MissionConfig, *, map_name: str, seed: int, x: float, z: float,
+                  summary: str, validate: bool = True) -> str:
+    """The whole document written from scratch (no cached part), agent at (x, z)."""
     mission = etree.Element(tag("Mission"), nsmap={None: MALMO_NS})
-    child(child(mission, "About"), "Summary", summary or f"CLT mission: map {map_name}, seed {seed}")
+    child(child(mission, "About"), "Summary", summary)
     mod_settings(mission, cfg)
     server = child(mission, "ServerSection")
     server_initial_conditions(server)
@@ -55,9 +70,49 @@ def build_mission(world: World, cfg: MissionConfig, *, map_name: str, seed: int,
     server_quits(handlers, cfg)
     agent_section(mission, cfg, x, z)
     xml = XML_DECLARATION + etree.tostring(mission, pretty_print=True, encoding="UTF-8")
-    validate_mission(xml)
+    if validate:
+        validate_mission(xml)
     log.debug("mission for map %s seed %d: %d bytes, %d items", map_name, seed, len(xml), len(placed))
     return xml.decode("utf-8")
+
+
+@dataclass(frozen=True)
+class _Template:
+    """A mission document cut around its only per-run parts: the summary text and the agent's x, z."""
+    parts: tuple[str, ...]     # before summary, after it up to x, between x and z, after z
+
+    def fill(self, summary: str, x: float, z: float) -> str:
+        a, b, c, d = self.parts
+        return f"{a}{_text_content(summary)}{b}{decimal_text(x)}{c}{decimal_text(z)}{d}"
+
+
+_X, _Z = 987654.25, -987654.75    # stand-ins for the agent's x and z (no other number is written so)
+
+
+@lru_cache(maxsize=16)
+def _template(world: World, cfg: MissionConfig, map_name: str, seed: int) -> _Template:
+    """Write the document once with stand-ins, validated with real values in their place (a
+    decimal and a string put where a decimal and a string stood keep it valid)."""
+    start = agent_start(world, seed)
+    doc = write_mission(world, cfg, map_name=map_name, seed=seed, x=_X, z=_Z, summary="summary",
+                        validate=False)
+    summary_at = f"<Summary>{_text_content('summary')}</Summary>"
+    placement = f'x="{decimal_text(_X)}" y="{decimal_text(GROUND_Y)}" z="{decimal_text(_Z)}"'
+    if doc.count(summary_at) != 1 or doc.count(placement) != 1:
+        raise AssertionError("mission template: the summary or the placement is not where it was expected")
+    head, tail = doc.split(summary_at)
+    middle, rest = tail.split(placement)
+    between = f'" y="{decimal_text(GROUND_Y)}" z="'
+    template = _Template((head + "<Summary>", "</Summary>" + middle + 'x="', between, '"' + rest))
+    validate_mission(template.fill(f"CLT mission: map {map_name}, seed {seed}", *start))
+    return template
+
+
+def _text_content(text: str) -> str:
+    """``text`` escaped as lxml writes an element's text (so the filled document is byte-identical)."""
+    el = etree.Element("s")
+    el.text = text
+    return etree.tostring(el, encoding="unicode")[3:-4]
 
 
 def _world(handlers: etree._Element, world: World, cfg: MissionConfig, map_name: str) -> etree._Element:

@@ -12,6 +12,7 @@ When ``MALMO_XSD_PATH`` names Malmo's schema folder, the document is also valida
 
 from __future__ import annotations
 
+import hashlib
 import logging
 import math
 import os
@@ -110,6 +111,9 @@ class MissionSpec:
     agent_count: int
     #: Every child of ServerHandlers, in document order.
     server_handlers: tuple[Handler, ...] = field(default=())
+    #: A digest of the world-defining XML (the generator and the DrawingDecorators): missions
+    #: with the same key draw the same world.
+    world_key: str | None = None
 
 
 def _strip(tag: object) -> str:
@@ -172,6 +176,7 @@ def parse_mission_init(xml: bytes, role: int) -> MissionSpec:
     if root.tag != _Q + "MissionInit":
         raise NotAMission(f"the document's root is {root.tag!r}, not {{{NS}}}MissionInit")
     _validate_schema(root)
+    world_key = _world_key(root)
     init = _tree(root)
     mission = _need(init, "Mission")
     for tag in ("ExperimentUID", "ClientRole", "ClientAgentConnection"):
@@ -212,7 +217,18 @@ def parse_mission_init(xml: bytes, role: int) -> MissionSpec:
     return MissionSpec(summary=summary, experiment_uid=uid, role=role, ms_per_tick=ms_per_tick,
                        start_time=start_time, time_passes=time_passes, generator=generator,
                        drawing=drawing, server_quits=quits, agent=_agent(agents[role]),
-                       agent_count=len(agents), server_handlers=server.children)
+                       agent_count=len(agents), server_handlers=server.children, world_key=world_key)
+
+
+def _world_key(root: etree._Element) -> str:
+    """sha256 over the serialized world generator and DrawingDecorators (lxml writes a parsed
+    element back the same way every time)."""
+    digest = hashlib.sha256()
+    for handlers in root.iter(_Q + "ServerHandlers"):
+        for el in handlers:
+            if isinstance(el.tag, str) and (el.tag.endswith("Generator") or el.tag == _Q + "DrawingDecorator"):
+                digest.update(etree.tostring(el, with_tail=False))
+    return digest.hexdigest()
 
 
 def _int_text(element: Handler) -> int:

@@ -77,7 +77,7 @@ class Mission:
         self.options = options
         self._clock, self._sleep = clock, sleep   # real time, for --realtime pacing only
         self.items = ItemStore(seed)
-        self.world = WorldBuilder(registry).build(spec.generator, spec.drawing, self.items)
+        self.world = WorldBuilder(registry).build(spec.generator, spec.drawing, self.items, spec.world_key)
         agent = spec.agent
         self.player = self._place_player()
         self.player_name_json = json_string(agent.name)

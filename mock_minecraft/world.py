@@ -42,6 +42,14 @@ class VoxelWorld:
         self.version = 0
         self._regions: dict[tuple[int, ...], list[Box]] = {}
 
+    def copy(self) -> "VoxelWorld":
+        """Another world with the same blocks (drawing a town takes far longer than copying it)."""
+        other = VoxelWorld.__new__(VoxelWorld)
+        other.registry, other.states, other.air = self.registry, self.states, self.air
+        other.layers, other.edits = list(self.layers), dict(self.edits)
+        other.version, other._regions = 0, {}
+        return other
+
     def get(self, x: int, y: int, z: int) -> int:
         if not 0 <= y < WORLD_HEIGHT:
             return self.air

@@ -10,6 +10,8 @@ flat ground, bedrock at y=0, stone to y=59, dirt to y=62 and grass at y=63 (stan
 from __future__ import annotations
 
 import logging
+import threading
+from collections import OrderedDict
 
 from mock_minecraft.blocks import BlockRegistry, UnknownBlock
 from mock_minecraft.inventory import item_stack
@@ -58,13 +60,49 @@ def flat_layers(registry: BlockRegistry, generator_string: str) -> list[int]:
         return flat_layers(registry, FLAT_DEFAULT)
 
 
+#: Worlds already drawn, by (registry, world key): missions of one trial draw the same town.
+_DRAWN: OrderedDict[tuple[int, str], VoxelWorld] = OrderedDict()
+_DRAWN_MAX = 4
+_DRAWN_LOCK = threading.Lock()
+
+
 class WorldBuilder:
-    """Applies a mission's generator and drawing objects to a new VoxelWorld."""
+    """Applies a mission's generator and drawing objects to a new VoxelWorld.
+
+    Blocks and items are drawn apart: drawing an item spawns an entity and touches no block, so
+    the blocks of a world are drawn once per distinct world-defining XML (``key``, a digest of the
+    generator and the DrawingDecorators) and copied for each mission, while every mission spawns
+    its own items (their ids and yaws come from the mission's random stream).
+    """
 
     def __init__(self, registry: BlockRegistry):
         self.registry = registry
 
-    def build(self, generator: Handler, drawing: tuple[Handler, ...], items: ItemStore) -> VoxelWorld:
+    def build(self, generator: Handler, drawing: tuple[Handler, ...], items: ItemStore,
+              key: str | None = None) -> VoxelWorld:
+        world = self._blocks(generator, drawing, key)
+        for obj in drawing:
+            if obj.tag == "DrawItem":
+                self._draw_DrawItem(world, obj, items)
+        return world
+
+    def _blocks(self, generator: Handler, drawing: tuple[Handler, ...], key: str | None) -> VoxelWorld:
+        if key is None:
+            return self._draw_blocks(generator, drawing)
+        slot = (id(self.registry), key)
+        with _DRAWN_LOCK:
+            drawn = _DRAWN.get(slot)
+            if drawn is not None and drawn.registry is self.registry:
+                _DRAWN.move_to_end(slot)
+                return drawn.copy()
+        drawn = self._draw_blocks(generator, drawing)
+        with _DRAWN_LOCK:
+            _DRAWN[slot] = drawn
+            while len(_DRAWN) > _DRAWN_MAX:
+                _DRAWN.popitem(last=False)
+        return drawn.copy()
+
+    def _draw_blocks(self, generator: Handler, drawing: tuple[Handler, ...]) -> VoxelWorld:
         if generator.tag == "FlatWorldGenerator":
             layers = flat_layers(self.registry, generator.attrs.get("generatorString", "3;7,2*3,2;1;village"))
         else:
@@ -72,8 +110,9 @@ class WorldBuilder:
         world = VoxelWorld(self.registry, layers)
         for obj in drawing:
             draw = getattr(self, f"_draw_{obj.tag}", None)
-            if draw is not None:               # the others are named in the mission's "not simulated" line
-                draw(world, obj, items)
+            # DrawItem is drawn by build; the others are named in the mission's "not simulated" line
+            if draw is not None and obj.tag != "DrawItem":
+                draw(world, obj, None)
         return world
 
     @classmethod
@@ -88,13 +127,13 @@ class WorldBuilder:
         except UnknownBlock as exc:
             raise MissionRefused(f"<{obj.tag}>: {exc}") from None
 
-    def _draw_DrawBlock(self, world: VoxelWorld, obj: Handler, items: ItemStore) -> None:
+    def _draw_DrawBlock(self, world: VoxelWorld, obj: Handler, items: ItemStore | None) -> None:
         world.set(obj.integer("x"), obj.integer("y"), obj.integer("z"), self._block(obj))
 
     _draw_DrawSign = _draw_DrawBlock
     _draw_DrawContainer = _draw_DrawBlock   # the block only; its contents are not modelled
 
-    def _draw_DrawCuboid(self, world: VoxelWorld, obj: Handler, items: ItemStore) -> None:
+    def _draw_DrawCuboid(self, world: VoxelWorld, obj: Handler, items: ItemStore | None) -> None:
         state = self._block(obj)
         x1, x2 = sorted((obj.integer("x1"), obj.integer("x2")))
         y1, y2 = sorted((obj.integer("y1"), obj.integer("y2")))
@@ -104,7 +143,7 @@ class WorldBuilder:
                 for y in range(max(y1, 0), min(y2, WORLD_HEIGHT - 1) + 1):
                     world.set(x, y, z, state)
 
-    def _draw_DrawSphere(self, world: VoxelWorld, obj: Handler, items: ItemStore) -> None:
+    def _draw_DrawSphere(self, world: VoxelWorld, obj: Handler, items: ItemStore | None) -> None:
         state = self._block(obj)
         cx, cy, cz, r = (obj.integer(a) for a in ("x", "y", "z", "radius"))
         for x in range(cx - r, cx + r + 1):
@@ -113,7 +152,7 @@ class WorldBuilder:
                     if (x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2 <= r * r:
                         world.set(x, y, z, state)
 
-    def _draw_DrawLine(self, world: VoxelWorld, obj: Handler, items: ItemStore) -> None:
+    def _draw_DrawLine(self, world: VoxelWorld, obj: Handler, items: ItemStore | None) -> None:
         """A straight run of blocks: one per step along the longest axis (``steptype`` ignored)."""
         state = self._block(obj)
         a = [obj.integer(k) for k in ("x1", "y1", "z1")]
