@@ -21,7 +21,7 @@ from math import floor
 
 from mock_minecraft.inventory import Stack, max_stack
 from mock_minecraft.jsonfmt import java_double, java_float, json_string, to_float32
-from mock_minecraft.physics import FeetPosition, move
+from mock_minecraft.physics import FeetPosition, clip_y, move
 from mock_minecraft.world import VoxelWorld
 
 ITEM_HALF_WIDTH = 0.125
@@ -33,6 +33,20 @@ DROPPED_PICKUP_DELAY = 40
 MERGE_EVERY = 25
 MERGE_REACH = 0.5
 CELL = 8
+
+
+def _fall(world: VoxelWorld, box: list[float], m: list[float]) -> bool:
+    """``move`` for a straight vertical motion (every drawn item's first ticks), the same numbers
+    without the x and z passes: clipping x and z by 0 moves nothing. True when it landed."""
+    dy = m[1]
+    boxes = world.collision_boxes(box[0], box[1] + min(dy, 0.0), box[2], box[3], box[4] + max(dy, 0.0), box[5])
+    clipped = clip_y(boxes, box, dy)
+    box[1] += clipped
+    box[4] += clipped
+    if clipped != dy:
+        m[1] = 0.0
+        return dy < 0.0
+    return False
 
 
 class ItemEntity(FeetPosition):
@@ -89,9 +103,12 @@ class ItemEntity(FeetPosition):
         """``EntityItem.onUpdate``: gravity, collision move, friction, a small bounce."""
         m = self.motion
         m[1] -= ITEM_GRAVITY
-        result = move(world, self.box, m[0], m[1], m[2])
-        result.stop_clipped(m)
-        self.on_ground = result.on_ground
+        if m[0] == 0.0 and m[2] == 0.0:
+            self.on_ground = _fall(world, self.box, m)
+        else:
+            result = move(world, self.box, m[0], m[1], m[2])
+            result.stop_clipped(m)
+            self.on_ground = result.on_ground
         friction = 0.98
         if self.on_ground:
             below = world.states[world.get(floor(self.x), floor(self.box[1]) - 1, floor(self.z))]

@@ -97,7 +97,7 @@ class VoxelWorld:
                   floor(minz), ceil(maxz))
         boxes = self._regions.get(region)
         if boxes is None:
-            if len(self._regions) >= 256:
+            if len(self._regions) >= 4096:
                 self._regions.clear()
             boxes = self._regions[region] = self._region_boxes(*region)
         return [b for b in boxes
