@@ -193,26 +193,40 @@ def with_extra_blocks(xml: str, cuboids: list[tuple[str, int, int, int, int, int
     return out
 
 
-@pytest.mark.parametrize("obstacle, expect_recovery", [
-    # a one-block step across the whole street: the agent has to jump it
-    ([("stone", 115, 4, 684, 125, 4, 684)], "jump"),
-    # a fence (1.5 high, cannot be jumped) across most of the street: back off, side-step, re-plan
-    ([("fence", 115, 4, 684, 122, 4, 684)], "side-step"),
+@pytest.mark.parametrize("obstacle", [
+    # a fence (1.5 high, cannot be jumped) across most of the street, open at its east end
+    [("fence", 115, 4, 684, 122, 4, 684)],
+    # a stone wall two high across the street but for a one-block gap at x 119
+    [("stone", 115, 4, 684, 118, 5, 684), ("stone", 120, 4, 684, 125, 5, 684)],
 ])
-def test_stalls_are_recovered(world, mock, obstacle, expect_recovery):
-    cfg = config("continuous")
-    nav = navigator(world, cfg)
-    build = mission_factory(world, cfg, map_name="high", seed=SEED)
+def test_both_motions_detour_round_what_blocks_the_street_the_same_way(world, mock, obstacle):
     start, target = (120.0, 690.0), (120.0, 678.0)    # north along the street at x 116..124
-    xml = with_extra_blocks(build(start), obstacle)
-    with client_for(mock, cfg) as client:
-        body = Body(client, client.start_mission(xml))
-        body.wait_for_position()
-        leg = nav.walk_to(body, target)
-    assert leg.outcome == "reached" and leg.recoveries >= 1
-    if expect_recovery == "side-step":
-        assert leg.recoveries >= 2     # the jump (first recovery) cannot clear a fence
-    assert np.hypot(body.position[0] - target[0], body.position[1] - target[1]) < cfg.agent.waypoint_tolerance
+    blocked = {(x, z) for _t, x1, _y1, z1, x2, _y2, z2 in obstacle
+               for x in range(x1, x2 + 1) for z in range(z1, z2 + 1)}
+    assert (120, 684) in blocked                        # the straight way is shut
+    runs = {}
+    for motion in ("continuous", "teleport"):
+        cfg = config(motion)
+        nav = navigator(world, cfg)
+        xml = with_extra_blocks(mission_factory(world, cfg, map_name="high", seed=SEED)(start), obstacle)
+        trace = []
+        with client_for(mock, cfg) as client:
+            body = Body(client, client.start_mission(xml), trace.append)
+            body.wait_for_position()
+            leg = nav.walk_to(body, target)
+        assert leg.outcome == "reached", motion
+        assert np.hypot(body.position[0] - target[0], body.position[1] - target[1]) < cfg.agent.waypoint_tolerance
+        points = [(o.x, o.z) for o in trace if o.has_position]
+        # the body (0.6 wide) never overlaps a blocked column, at any observed position
+        for x, z in points:
+            cols = {(int(np.floor(x + dx)), int(np.floor(z + dz))) for dx in (-0.3, 0.3) for dz in (-0.3, 0.3)}
+            assert not cols & blocked, (motion, x, z)
+        # where the path crosses the obstacle's row
+        crossing = next(x for (x, z), (_, z2) in zip(points, points[1:]) if z >= 685 and z2 < 685)
+        runs[motion] = (leg.ticks, body.stats.distance_cm, crossing)
+    (walk_ticks, walk_cm, walk_x), (hop_ticks, hop_cm, hop_x) = runs["continuous"], runs["teleport"]
+    assert abs(walk_x - hop_x) < 1.5                    # through the same gap
+    assert hop_ticks == pytest.approx(walk_ticks, rel=0.25) and hop_cm == pytest.approx(walk_cm, rel=0.15)
 
 
 def test_legs_keep_away_from_the_exit_markers(world, mock):

@@ -1,10 +1,10 @@
-"""Detours at block resolution from what the agent sees (its 7 x 3 x 7 block_obs grid)."""
+"""The block map: what the agent sees (its 7 x 3 x 7 block_obs grid) over what it was told, and paths on it."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from harness.agent.local_map import detour, standable
+from harness.agent.local_map import BlockMap, standable
 
 
 def grid_with(obstacles: dict[tuple[int, int, int], str], floor: str = "double_stone_slab") -> list[str]:
@@ -30,24 +30,67 @@ def test_standable_reads_feet_and_head_levels():
     assert free[3, 3]
 
 
-def test_detour_goes_round_a_wall_through_its_gap():
-    # a wall along dz = -1 from dx = -3 to 1, the gap at dx = 2, 3; the goal is due north
-    wall = {(dx, 0, -1): "cobblestone_wall" for dx in range(-3, 2)}
-    route = detour(grid_with(wall), 10.5, 20.5, goal=(10.5, 14.5))
-    assert route is not None
-    cells = [(int(np.floor(x)) - 10, int(np.floor(z)) - 20) for x, z in route]
-    assert all((dx, dz) not in {(c[0], c[2]) for c in wall} for dx, dz in cells)
-    assert any(dx >= 2 and dz == -1 for dx, dz in cells)         # through the gap
-    assert route[-1][1] < 20.5 - 2                                 # ends well north of the start
+def open_map(blocked: set[tuple[int, int]] = frozenset(), size: int = 20) -> BlockMap:
+    """A size x size map with column (0, 0) at world (0, 0), open but for ``blocked`` (x, z)."""
+    prior = np.ones((size, size), dtype=bool)
+    for x, z in blocked:
+        prior[z, x] = False
+    return BlockMap(prior, 0, 0, np.zeros_like(prior), ground_y=4.0)
 
 
-def test_no_detour_when_nothing_visible_is_nearer():
-    wall = {(dx, 0, -1): "stone" for dx in range(-3, 4)}
-    assert detour(grid_with(wall), 10.5, 20.5, goal=(10.5, 10.5)) is None
+def columns(points, start):
+    """Every column a body of the player's half-width overlaps along the straight pieces."""
+    out, a = set(), start
+    for b in points:
+        for k in range(41):
+            x, z = a[0] + (b[0] - a[0]) * k / 40, a[1] + (b[1] - a[1]) * k / 40
+            out |= {(int(np.floor(x + dx)), int(np.floor(z + dz))) for dx in (-0.3, 0.3) for dz in (-0.3, 0.3)}
+        a = b
+    return out
 
 
-def test_an_agent_beside_a_fence_post_starts_on_its_own_side():
-    # the agent's floored position is the fence's column (it stands just south of the post)
-    fence = {(dx, 0, 0): "fence" for dx in range(-3, 4)}
-    route = detour(grid_with(fence), 10.5, 20.95, goal=(10.5, 15.5))
-    assert route is None           # the fence spans the whole view: no way north that it can see
+def test_a_path_goes_round_a_wall_through_its_gap():
+    wall = {(x, 10) for x in range(0, 20) if x != 9}                 # one open column at x = 9
+    m = open_map(wall)
+    start, goal = (5.5, 15.5), (5.5, 4.5)
+    assert not m.clear(start, goal)
+    points, reached = m.path(start, goal)
+    assert reached and points[-1] == goal
+    assert all(m.clear(a, b) for a, b in zip([start, *points], points))
+    assert not columns(points, start) & wall
+    assert any(abs(x - 9.5) < 0.01 for x, _ in points)             # through the gap
+
+
+def test_no_corner_is_cut_between_two_diagonal_blocks():
+    m = open_map({(5, 5), (6, 6)})
+    assert not m.clear((5.5, 6.5), (6.5, 5.5))                       # squeezing between them
+    assert m.clear((4.5, 6.5), (4.5, 3.5))
+
+
+def test_a_blocked_goal_is_stood_in_for_by_the_nearest_open_column():
+    m = open_map({(10, 10)})
+    points, reached = m.path((3.5, 10.5), (10.5, 10.5))
+    assert reached and points[-1] == (9.5, 10.5)
+
+
+def test_a_walled_in_goal_is_unreachable_and_the_path_ends_nearest_to_it():
+    ring = {(x, z) for x in range(8, 15) for z in range(8, 15) if max(abs(x - 11), abs(z - 11)) == 3}
+    m = open_map(ring)
+    points, reached = m.path((2.5, 11.5), (11.5, 11.5))
+    assert not reached
+    assert np.hypot(points[-1][0] - 11.5, points[-1][1] - 11.5) == 4.0  # just outside the ring
+    assert not columns(points, (2.5, 11.5)) & ring
+
+
+def test_what_is_seen_overrides_the_prior_and_what_was_walked_into_stays_blocked():
+    m = open_map({(10, 10)})
+    before = m.version
+    # standing at (10.5, 12.5): the grid's (dx, dz) = (0, -2) is column (10, 10), seen open now
+    m.observe(10.5, 4.0, 12.5, grid_with({(1, 0, 0): "stone"}))
+    assert m.passable(m.index(10.5, 10.5)) and not m.passable(m.index(11.5, 12.5))
+    assert m.version > before
+    m.mark_blocked(9.5, 12.5)
+    m.observe(10.6, 4.0, 12.4, grid_with({}))
+    assert not m.passable(m.index(9.5, 12.5))
+    m.observe(10.5, 5.0, 12.5, grid_with({(0, 0, 1): "stone"}))      # not from the ground: ignored
+    assert m.passable(m.index(10.5, 13.5))

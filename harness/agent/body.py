@@ -13,8 +13,13 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
+from harness.agent.controller import ControlGains, heading_to, turn_ticks
 from harness.malmo.client import MalmoEnvClient
 from harness.malmo.observation import Observation
+
+
+#: Minecraft's steady walking speed (4.317 blocks/s), at which teleport hops are charged.
+WALK_BLOCKS_PER_TICK = 0.2159
 
 
 class MissionOver(Exception):
@@ -30,29 +35,44 @@ class BodyStats:
     last_distance: int | None = None
     path_blocks: float = 0.0
     wall_s: float = 0.0
+    #: Teleport hops are charged the game time and distance walking them would take: the ticks
+    #: beyond those the server ran for the hop, and the centimetres DistanceTravelled leaves out.
+    hop_ticks: float = 0.0
+    hop_cm: float = 0.0
 
     @property
-    def ticks(self) -> int:
+    def server_ticks(self) -> int:
         """Game ticks from TotalTime; a mission without it counts one tick per step."""
         if self.first_ticks is None or self.last_ticks is None:
             return self.steps
         return self.last_ticks - self.first_ticks
 
     @property
+    def ticks(self) -> int:
+        """Game ticks of the mission as walking reads them (the server's plus those charged to hops)."""
+        return self.server_ticks + math.floor(self.hop_ticks + 1e-9)
+
+    @property
     def distance_cm(self) -> int:
-        """Centimetres walked in this mission according to Minecraft's own statistic."""
-        if self.first_distance is None or self.last_distance is None:
-            return 0
-        return self.last_distance - self.first_distance
+        """Centimetres walked in this mission: Minecraft's own statistic plus the hops charged."""
+        walked = 0 if self.first_distance is None or self.last_distance is None \
+            else self.last_distance - self.first_distance
+        return walked + round(self.hop_cm)
 
 
 class Body:
     def __init__(self, client: MalmoEnvClient, first: Observation,
-                 on_observation: Callable[[Observation], None] | None = None, keep_trace: bool = False):
+                 on_observation: Callable[[Observation], None] | None = None, keep_trace: bool = False,
+                 time_limit_ticks: int | None = None):
         self.client = client
         self.obs = first
         self.stats = BodyStats()
         self.on_observation = on_observation
+        self.watchers: list[Callable[[Observation], None]] = []
+        #: The mission's ServerQuitFromTimeUp in ticks: teleport hops charged past it end the mission.
+        self.time_limit_ticks = time_limit_ticks
+        #: The navigator's block-level knowledge of this mission (harness.agent.local_map.BlockMap).
+        self.block_map = None
         self.done = False
         #: (ticks, x, z, yaw, commands) per step, when asked for (``clt walk`` prints it)
         self.trace: list[tuple[int, float | None, float | None, float | None, tuple[str, ...]]] | None = \
@@ -104,9 +124,28 @@ class Body:
             self._account(obs)
             if self.on_observation is not None:
                 self.on_observation(obs)
+            for watch in self.watchers:
+                watch(obs)
         if result.done:
             self.done = True
             raise MissionOver("the mission has ended")
+        return self.obs
+
+    def teleport(self, x: float, y: float, z: float, gains: ControlGains = ControlGains()) -> Observation:
+        """``tp`` to (x, y, z), facing the way it went, charged the game time and distance walking
+        there straight takes (the caller checks that the way is clear): turning towards it as the
+        controller does, then walking at Minecraft's speed. Past the mission's time limit the
+        mission is over, as walking would have found it."""
+        (ax, az), before = self.position, self.stats.server_ticks
+        blocks = math.dist((ax, az), (x, z))
+        heading = heading_to(ax, az, x, z) if blocks > 1e-6 else self.yaw
+        charge = blocks / WALK_BLOCKS_PER_TICK + turn_ticks(heading - self.yaw, gains)
+        self.act([f"tp {x:.3f} {y:g} {z:.3f}", f"setYaw {heading:.3f}"])
+        self.stats.hop_ticks += charge - (self.stats.server_ticks - before)
+        self.stats.hop_cm += blocks * 100.0
+        if self.time_limit_ticks is not None and self.ticks >= self.time_limit_ticks:
+            self.done = True
+            raise MissionOver("the mission's time limit is up (teleport hops charged as walking)")
         return self.obs
 
     def wait_for_position(self, max_steps: int = 200) -> None:

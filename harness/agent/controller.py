@@ -64,3 +64,19 @@ def steer(x: float, z: float, yaw: float, tx: float, tz: float, final: bool,
     dist = math.hypot(tx - x, tz - z)
     speed = 1.0 if not final else max(gains.min_move, min(1.0, dist / gains.slow_radius))
     return Command(turn, speed * math.cos(math.radians(error)))
+
+
+#: Ticks a walker loses getting back to speed after turning in place (Minecraft's ground
+#: friction lets walking speed build up over a few ticks: about half a block lost).
+RESTART_TICKS = 2
+
+
+def turn_ticks(error_deg: float, gains: ControlGains = ControlGains()) -> int:
+    """Game ticks the controller spends turning in place before it walks off on a heading
+    ``error_deg`` away (0 below ``turn_in_place_deg``), and getting back to speed after."""
+    per_tick = gains.turn_speed_degs / 20.0
+    error, ticks = abs(wrap180(error_deg)), 0
+    while error >= gains.turn_in_place_deg and ticks < 1000:
+        error -= min(per_tick, gains.turn_gain * error)
+        ticks += 1
+    return ticks + RESTART_TICKS if ticks else 0

@@ -1,28 +1,50 @@
-"""The agent's surroundings at block resolution, read from its ``block_obs`` grid.
+"""What the agent knows of the town at block resolution, and short paths through what it knows.
 
 The coarse maze (cells of 4.72 x 4.2 blocks) knows the town's walls but not the blocks drawn
-inside a location or a fence across a street. When the agent is stuck, it looks at the 7 x 3 x 7
-blocks around it (Malmo's Grid: x fastest, then z, then y; here y = -1..1 relative to its feet),
-marks the columns it can stand in (the block at its feet no higher than a step, nothing at head
-height) and searches a short detour, within what it sees, to the visible column nearest to where
-it is going. Pure: block names in, world points out.
+inside a location or a fence across a street. The :class:`BlockMap` of one mission starts from
+what the agent is told: a column is open where its centre lies in a free maze cell or inside one
+of the map's location rectangles (the places its search pattern walks through). Every
+observation then overwrites the 7 x 7 columns of its ``block_obs`` grid (Malmo's Grid: x fastest,
+then z, then y; here y = -1..1 relative to the feet) with what the agent sees: a column is
+standable when the block at its feet is no higher than a step and nothing is at head height.
+The agent plans and checks its moves on this map only, in both motion modes, so a teleport hop
+crosses no column the walker would have found blocked.
+
+Paths are A* over block columns inside a window around the leg, 8-connected with no corner cut,
+smoothed to straight pieces that a body of half-width :data:`HALF_WIDTH` can follow. Pure apart
+from numpy: block names in, world points out.
 """
 
 from __future__ import annotations
 
+import heapq
 import math
-from collections import deque
 from collections.abc import Sequence
 
 import numpy as np
 
 from harness.world.blocks import collision_top
+from harness.world.maze import Maze
+from harness.world.town import Rect
 from mission_xml.geometry import BLOCK_OBS_MAX, BLOCK_OBS_MIN
 
 STEP_HEIGHT = 0.6       # a player walks up this much without jumping
+BODY_HALF_WIDTH = 0.3   # the player's box is 0.6 wide
+HALF_WIDTH = 0.4        # what planned pieces keep clear: the body with room for steering
 GRID_MIN, GRID_MAX = BLOCK_OBS_MIN, BLOCK_OBS_MAX   # the missions' block_obs grid
+_SQRT2 = math.sqrt(2.0)
+_STEPS = ((1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0),
+          (1, 1, _SQRT2), (1, -1, _SQRT2), (-1, 1, _SQRT2), (-1, -1, _SQRT2))
 
 Point = tuple[float, float]
+_TOPS: dict[str, float] = {}
+
+
+def _top(name: str) -> float:
+    top = _TOPS.get(name)
+    if top is None:
+        top = _TOPS[name] = collision_top(name) if name else 0.0
+    return top
 
 
 def standable(grid: Sequence[str], gmin: tuple[int, int, int] = GRID_MIN,
@@ -31,51 +53,251 @@ def standable(grid: Sequence[str], gmin: tuple[int, int, int] = GRID_MIN,
     nx, ny, nz = (gmax[i] - gmin[i] + 1 for i in range(3))
     if len(grid) != nx * ny * nz or not gmin[1] <= 0 < gmax[1]:
         raise ValueError(f"a grid of {len(grid)} blocks does not match {gmin}..{gmax} with feet and head levels")
-    layers = np.array(grid, dtype=object).reshape(ny, nz, nx)
-    feet, head = layers[-gmin[1]], layers[1 - gmin[1]]
-    tops = np.vectorize(lambda n: collision_top(n) if n else 0.0, otypes=[float])
-    return (tops(feet) <= STEP_HEIGHT) & (tops(head) == 0.0)
+    layer = nx * nz
+    feet, head = -gmin[1] * layer, (1 - gmin[1]) * layer
+    free = [_top(grid[feet + i]) <= STEP_HEIGHT and _top(grid[head + i]) == 0.0 for i in range(layer)]
+    return np.array(free, dtype=bool).reshape(nz, nx)
 
 
-def detour(grid: Sequence[str], x: float, z: float, goal: Point, min_gain: float = 1.0,
-           gmin: tuple[int, int, int] = GRID_MIN, gmax: tuple[int, int, int] = GRID_MAX) -> list[Point] | None:
-    """Block-centre waypoints from the agent's column to the visible standable column nearest to
-    ``goal``, or None when no such column is at least ``min_gain`` blocks nearer than where it is.
-    Steps are 4-connected, or diagonal where both sides are free (so corners are not cut)."""
-    free = standable(grid, gmin, gmax)
-    fx, fz = math.floor(x), math.floor(z)
-    nz, nx = free.shape
+def open_columns(maze: Maze, open_rects: Sequence[Rect] = ()) -> tuple[np.ndarray, int, int]:
+    """(open [z, x], x0, z0): the columns whose centre lies in a free maze cell or in one of
+    ``open_rects`` (bounds inclusive), over the maze's extent; x0, z0 is column [0, 0]."""
+    e = maze.extent
+    x0, z0 = math.floor(e.xmin), math.floor(e.zmin)
+    xs = np.arange(x0, math.ceil(e.xmax)) + 0.5
+    zs = np.arange(z0, math.ceil(e.zmax)) + 0.5
+    dx, dz = maze.cell_size
+    rows, cols = maze.shape
+    col = np.clip(np.floor((xs - e.xmin) / dx).astype(int), 0, cols - 1)
+    row = np.clip(np.floor((zs - e.zmin) / dz).astype(int), 0, rows - 1)
+    free = ~maze.blocked[np.ix_(row, col)]
+    for r in open_rects:
+        free[np.ix_((zs - 0.5 >= r.zmin) & (zs - 0.5 <= r.zmax), (xs - 0.5 >= r.xmin) & (xs - 0.5 <= r.xmax))] = True
+    return free, x0, z0
 
-    def centre(cell: tuple[int, int]) -> Point:
-        return (fx + cell[1] + gmin[0] + 0.5, fz + cell[0] + gmin[2] + 0.5)
 
-    start = (-gmin[2], -gmin[0])            # the agent's own column: row dz, column dx
-    if not free[start]:
-        # it shares its column with a thin obstacle (a fence post): it stands in the free
-        # neighbouring column nearest to its real position
-        around = [(start[0] + dr, start[1] + dc) for dr in (-1, 0, 1) for dc in (-1, 0, 1) if dr or dc]
-        around = [n for n in around if free[n]]
-        if not around:
-            return None
-        start = min(around, key=lambda n: (math.dist(centre(n), (x, z)), n))
+def near_exits(shape: tuple[int, int], x0: int, z0: int, exits: Sequence[tuple[float, float, float]],
+               margin: float) -> np.ndarray:
+    """Boolean [z, x]: columns some point of which comes within an exit's tolerance (+margin)."""
+    nz, nx = shape
+    xs, zs = np.arange(nx) + x0, np.arange(nz) + z0
+    zone = np.zeros(shape, dtype=bool)
+    for ex, ez, tol in exits:
+        px = np.clip(ex, xs, xs + 1.0)
+        pz = np.clip(ez, zs, zs + 1.0)
+        zone |= np.hypot(px[None, :] - ex, pz[:, None] - ez) < tol + margin
+    return zone
 
-    parent = {start: start}
-    queue = deque([start])
-    while queue:
-        r, c = queue.popleft()
-        for dr, dc in ((1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)):
-            n = (r + dr, c + dc)
-            if not (0 <= n[0] < nz and 0 <= n[1] < nx) or n in parent or not free[n]:
+
+def _meets(ax: float, az: float, dx: float, dz: float, x0: float, z0: float, x1: float, z1: float) -> bool:
+    """Whether the segment a + t (dx, dz), t in [0, 1], meets the open box (x0, x1) x (z0, z1)."""
+    lo, hi = 0.0, 1.0
+    for p, d, low, high in ((ax, dx, x0, x1), (az, dz, z0, z1)):
+        if abs(d) < 1e-12:
+            if not low < p < high:
+                return False
+            continue
+        t0, t1 = (low - p) / d, (high - p) / d
+        if t0 > t1:
+            t0, t1 = t1, t0
+        lo, hi = max(lo, t0), min(hi, t1)
+        if lo >= hi:
+            return False
+    return True
+
+
+class BlockMap:
+    """One mission's knowledge of the block columns: open, blocked, or not yet seen (the prior)."""
+
+    def __init__(self, prior: np.ndarray, x0: int, z0: int, exit_zone: np.ndarray, ground_y: float,
+                 gmin: tuple[int, int, int] = GRID_MIN, gmax: tuple[int, int, int] = GRID_MAX):
+        self.nz, self.nx = prior.shape
+        self.x0, self.z0 = x0, z0
+        self.ground_y = math.floor(ground_y)
+        self.gmin, self.gmax = gmin, gmax
+        # flat row-major bytes: 1 = the agent may walk there; with the exit zones taken out
+        self.open = bytearray(prior.astype(np.uint8).tobytes())
+        zone = exit_zone.ravel()
+        self.safe = bytearray((prior.ravel() & ~zone).astype(np.uint8).tobytes())
+        self._zone = bytes(zone.astype(np.uint8).tobytes())
+        self.seen = bytearray(self.nz * self.nx)
+        self.learned: set[int] = set()   # columns found blocked by walking into them
+        self.version = 0         # bumped whenever a column changes from what was assumed
+        self._last: tuple[int, int, tuple[str, ...]] | None = None
+
+    # -- knowledge -----------------------------------------------------------------------------
+    def index(self, x: float, z: float) -> int | None:
+        c, r = math.floor(x) - self.x0, math.floor(z) - self.z0
+        return r * self.nx + c if 0 <= r < self.nz and 0 <= c < self.nx else None
+
+    def passable(self, i: int | None, avoid_exits: bool = True) -> bool:
+        return i is not None and bool((self.safe if avoid_exits else self.open)[i])
+
+    def set_column(self, i: int, is_open: bool) -> None:
+        if self.open[i] != is_open:
+            self.open[i] = is_open
+            self.safe[i] = is_open and not self._zone[i]
+            self.version += 1
+        self.seen[i] = 1
+
+    def observe(self, x: float | None, y: float | None, z: float | None, grid: Sequence[str] | None) -> None:
+        """Take in one observation's ``block_obs`` (only from the ground: the grid is relative to the feet)."""
+        if grid is None or x is None or y is None or z is None or math.floor(y) != self.ground_y:
+            return
+        fx, fz = math.floor(x), math.floor(z)
+        key = (fx, fz, tuple(grid))
+        if key == self._last:
+            return
+        self._last = key
+        free = standable(grid, self.gmin, self.gmax)
+        nz, nx = free.shape
+        c0 = fx + self.gmin[0] - self.x0
+        if c0 < 0 or c0 + nx > self.nx:
+            for dz in range(nz):
+                for dx in range(nx):
+                    i = self.index(fx + dx + self.gmin[0], fz + dz + self.gmin[2])
+                    if i is not None and i not in self.learned:
+                        self.set_column(i, bool(free[dz, dx]))
+            return
+        rows = free.astype(np.uint8)
+        for dz in range(nz):
+            r = fz + dz + self.gmin[2] - self.z0
+            if not 0 <= r < self.nz:
                 continue
-            if dr and dc and not (free[r + dr, c] and free[r, c + dc]):
+            i0 = r * self.nx + c0
+            new = rows[dz].tobytes()
+            self.seen[i0:i0 + nx] = b"\x01" * nx
+            if self.open[i0:i0 + nx] == new:
                 continue
-            parent[n] = (r, c)
-            queue.append(n)
-    here = math.dist((x, z), goal)
-    best = min(parent, key=lambda cell: (math.dist(centre(cell), goal), cell))
-    if math.dist(centre(best), goal) > here - min_gain:
-        return None
-    path = [best]
-    while path[-1] != start:
-        path.append(parent[path[-1]])
-    return [centre(cell) for cell in reversed(path[:-1])]
+            for k in range(nx):      # a change: column by column (learned blocks stay blocked)
+                if i0 + k not in self.learned:
+                    self.set_column(i0 + k, bool(new[k]))
+
+    def mark_blocked(self, x: float, z: float) -> None:
+        """A column the agent found it could not walk into, whatever the grid said."""
+        i = self.index(x, z)
+        if i is not None:
+            self.learned.add(i)
+            self.set_column(i, False)
+
+    # -- geometry ------------------------------------------------------------------------------
+    def clear(self, a: Point, b: Point, avoid_exits: bool = True, half: float = HALF_WIDTH) -> bool:
+        """Whether a body of half-width ``half`` moving straight from a to b stays on passable
+        columns (those its body already overlaps at a aside: it is standing there). A column is
+        crossed when the segment meets the column's square grown by ``half``."""
+        grid = self.safe if avoid_exits else self.open
+        (ax, az), (bx, bz) = a, b
+        here = self.overlapped(a)
+        dx, dz = bx - ax, bz - az
+        for cz in range(math.floor(min(az, bz) - half), math.floor(max(az, bz) + half) + 1):
+            for cx in range(math.floor(min(ax, bx) - half), math.floor(max(ax, bx) + half) + 1):
+                i = self.index(cx, cz)
+                if i is not None and (i in here or grid[i]):
+                    continue
+                if _meets(ax, az, dx, dz, cx - half, cz - half, cx + 1 + half, cz + 1 + half):
+                    return False
+        return True
+
+    def overlapped(self, at: Point) -> set[int | None]:
+        """The columns the player's body overlaps, standing at ``at``."""
+        h = BODY_HALF_WIDTH
+        return {self.index(at[0] + sx, at[1] + sz) for sx in (-h, h) for sz in (-h, h)}
+
+    def centre(self, i: int) -> Point:
+        return (self.x0 + i % self.nx + 0.5, self.z0 + i // self.nx + 0.5)
+
+    def path(self, start: Point, goal: Point, avoid_exits: bool = True, margin: int = 6,
+             reach: float = 1.5) -> tuple[list[Point], bool]:
+        """(points, reached): straight pieces from ``start`` towards ``goal`` inside a window
+        ``margin`` columns around the two. When the goal's column is blocked the nearest
+        passable column within ``reach`` of it stands in for it; when none can be reached the
+        path leads to the reachable column nearest to the goal and ``reached`` is False."""
+        grid = self.safe if avoid_exits else self.open
+        s, g = self.index(*start), self.index(*goal)
+        if s is None:
+            return [], False
+        if not grid[s]:     # the agent shares its column with a thin obstacle: start from its open side
+            s = min((i for i in self.overlapped(start) if i is not None and grid[i]),
+                    key=lambda i: (math.dist(self.centre(i), start), i), default=s)
+        nx = self.nx
+        sr, sc = divmod(s, nx)
+        gx, gz = math.floor(goal[0]) - self.x0, math.floor(goal[1]) - self.z0
+        r0, r1 = max(0, min(sr, gz) - margin), min(self.nz - 1, max(sr, gz) + margin)
+        c0, c1 = max(0, min(sc, gx) - margin), min(nx - 1, max(sc, gx) + margin)
+        targets = self._goal_columns(goal, g, grid, reach)
+        tr, tc = divmod(targets[0], nx) if targets else (gz, gx)
+
+        def h(r: int, c: int) -> float:
+            dr, dc = abs(r - tr), abs(c - tc)
+            return max(dr, dc) + (_SQRT2 - 1.0) * min(dr, dc)
+
+        best = {s: 0.0}
+        parent = {s: s}
+        heap = [(h(sr, sc), 0, s)]
+        counter = 0
+        found = None
+        goal_set = set(targets)
+        while heap:
+            _, _, i = heapq.heappop(heap)
+            if i in goal_set:
+                found = i
+                break
+            r, c = divmod(i, nx)
+            gi = best[i]
+            for dr, dc, cost in _STEPS:
+                rr, cc = r + dr, c + dc
+                if not (r0 <= rr <= r1 and c0 <= cc <= c1):
+                    continue
+                j = rr * nx + cc
+                if not grid[j] or (dr and dc and not (grid[rr * nx + c] and grid[r * nx + cc])):
+                    continue
+                gj = gi + cost
+                if gj < best.get(j, math.inf) - 1e-9:
+                    best[j] = gj
+                    parent[j] = i
+                    counter += 1
+                    heapq.heappush(heap, (gj + h(rr, cc), counter, j))
+        reached = found is not None
+        if found is None:
+            found = min(best, key=lambda i: (math.dist(self.centre(i), goal), i))
+        cells = [found]
+        while cells[-1] != s:
+            cells.append(parent[cells[-1]])
+        cells.reverse()
+        # from the start column's centre on: smoothing drops it where the body can go straight
+        points = [self.centre(i) for i in cells]
+        if reached and found == g:
+            # end on the goal itself where a body can stand there, else on its column's centre
+            before = points[-2] if len(points) > 1 else start
+            if not points:
+                points = [goal]
+            elif self.clear(before, goal, avoid_exits, half=BODY_HALF_WIDTH):
+                points[-1] = goal
+        return self.smooth(start, points, avoid_exits), reached
+
+    def _goal_columns(self, goal: Point, g: int | None, grid: bytearray, reach: float) -> list[int]:
+        if g is not None and grid[g]:
+            return [g]
+        fx, fz = math.floor(goal[0]), math.floor(goal[1])
+        span = math.ceil(reach)
+        near = []
+        for dz in range(-span, span + 1):
+            for dx in range(-span, span + 1):
+                i = self.index(fx + dx, fz + dz)
+                if i is not None and grid[i]:
+                    d = math.dist(self.centre(i), goal)
+                    if d <= reach:
+                        near.append((d, i))
+        return [i for _, i in sorted(near)]
+
+    def smooth(self, start: Point, points: list[Point], avoid_exits: bool = True, lookahead: int = 10) -> list[Point]:
+        """Drop the points a straight piece can skip (line of sight on the map)."""
+        out: list[Point] = []
+        here, k = start, 0
+        while k < len(points):
+            j = min(len(points) - 1, k + lookahead)
+            while j > k and not self.clear(here, points[j], avoid_exits):
+                j -= 1
+            out.append(points[j])
+            here, k = points[j], j + 1
+        return out

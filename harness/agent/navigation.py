@@ -1,17 +1,25 @@
-"""Walking from where the agent is to a target point: A* waypoints driven by the controller.
+"""Walking from where the agent is to a target point, or teleporting there as walking would.
 
-A leg is planned on the coarse maze (A* from [A]) and followed waypoint by waypoint with
-position feedback, observing every step. When progress stalls (a block drawn in the way, a fence
-across a street) the agent looks at the blocks it sees (``block_obs``) for a detour at block
-resolution (:mod:`harness.agent.local_map`); without one it jumps forward (a one-block obstacle
-can be climbed), or backs off and side-steps, and then re-plans from where it is. A leg ends when
-the target is reached, when a ``stop_when`` test says so (e.g. every item looked for has been
-seen), when its game-time budget runs out, or after too many recoveries.
+A leg is planned on the coarse maze (A*) across the town, and each of its pieces is checked on the
+mission's block map (:mod:`harness.agent.local_map`: the maze and location rectangles as a prior,
+overwritten by every ``block_obs`` seen). A piece that crosses a column known to be blocked (a
+block drawn in a location, a fence across a street) is replaced by a block-level path; inside a
+location the whole leg is planned at block level. The route is re-checked whenever the map
+changes and re-planned when its next pieces are no longer clear. A target whose column is
+blocked is stood in for by the nearest open column within 1.5 blocks; a target that cannot be
+reached at all on what the agent knows ends the leg at the nearest reachable column
+(``unreachable``) instead of spending the budget against a block.
 
+``continuous`` motion follows the route with position feedback, observing every step; when it
+stalls anyway, the column it was pushing into is marked blocked and it backs off and re-plans.
+``teleport`` motion follows the same route in ``tp`` hops of at most ``teleport_hop`` blocks,
+each checked clear for the body first, and charged the game time and distance walking it takes
+(:meth:`~harness.agent.body.Body.teleport`), so budgets run out where walking's would.
+
+A leg ends when the target is reached, when a ``stop_when`` test says so (e.g. every item
+looked for has been seen), when its game-time budget runs out, or after too many recoveries.
 The nine exit markers end the mission when the agent comes within their tolerance, so legs other
-than the final walk to an exit are planned on a maze where the cells near the markers count as
-blocked. ``teleport`` motion replaces walking with ``tp`` hops of at most ``teleport_hop`` blocks
-along the same waypoints, observing after each hop, for quick sweeps.
+than the final walk to an exit keep away from them, on the maze and on the block map.
 """
 
 from __future__ import annotations
@@ -22,16 +30,15 @@ from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from harness.agent.body import Body
+from harness.agent.body import WALK_BLOCKS_PER_TICK, Body
 from harness.agent.controller import STOP, ControlGains, steer
-from harness.agent.local_map import detour
+from harness.agent.local_map import BODY_HALF_WIDTH, HALF_WIDTH, BlockMap, near_exits, open_columns
 from harness.world import PathFinder, World
 from harness.world.maze import Maze
 
 log = logging.getLogger(__name__)
 
 Point = tuple[float, float]
-WALK_BLOCKS_PER_TICK = 0.2159   # Minecraft's steady walking speed (4.317 blocks/s)
 
 
 @dataclass(frozen=True)
@@ -43,7 +50,7 @@ class NavigationSettings:
     stall_ticks: int = 20               # window in which too little progress means stalled
     stall_distance: float = 0.35        # blocks of progress expected in that window
     max_recoveries: int = 6             # per leg, then the leg is abandoned
-    teleport_hop: float = 2.0           # blocks per tp in teleport mode
+    teleport_hop: float = 2.6           # blocks per tp: the body (half-width 0.3) then lands on columns block_obs (reach 3) has shown
     ground_y: float = 4.0               # feet height for tp
     exit_margin: float = 0.5            # blocks kept between the agent and an exit's tolerance
     grid_name: str = "block_obs"        # the mission's ObservationFromGrid, read to find detours
@@ -52,7 +59,7 @@ class NavigationSettings:
 
 @dataclass(frozen=True)
 class LegResult:
-    outcome: str      # reached | stopped | timeout | stuck
+    outcome: str      # reached | stopped | timeout | stuck | unreachable
     ticks: int
     recoveries: int = 0
 
@@ -77,6 +84,9 @@ class Navigator:
         self.exits = tuple(exits)
         self.plain = world.paths
         self.safe = PathFinder(_exit_zone_maze(world.maze, self.exits, settings.exit_margin))
+        self._rects = tuple(loc.rect for loc in world.town.all_locations)
+        prior, x0, z0 = open_columns(world.maze, self._rects)
+        self._prior = (prior, x0, z0, near_exits(prior.shape, x0, z0, self.exits, settings.exit_margin))
 
     # -- planning ------------------------------------------------------------------------
     def safe_point(self, x: float, z: float) -> Point:
@@ -102,6 +112,70 @@ class Navigator:
     def nearest_exit(self, x: float, z: float) -> tuple[float, float, float]:
         return min(self.exits, key=lambda e: math.hypot(e[0] - x, e[1] - z))
 
+    def block_map(self, body: Body) -> BlockMap:
+        """The mission's block map, kept on its body and fed every observation from now on."""
+        if body.block_map is None:
+            prior, x0, z0, zone = self._prior
+            bmap = BlockMap(prior, x0, z0, zone, self.settings.ground_y)
+            grid = self.settings.grid_name
+
+            def watch(obs) -> None:
+                bmap.observe(obs.x, obs.y, obs.z, obs.grids.get(grid))
+
+            watch(body.obs)
+            body.watchers.append(watch)
+            body.block_map = bmap
+        return body.block_map
+
+    def _same_location(self, a: Point, b: Point, margin: float = 3.0) -> bool:
+        return any(r.contains(*a, margin) and r.contains(*b, margin) for r in self._rects)
+
+    def route(self, bmap: BlockMap, start: Point, target: Point, avoid_exits: bool = True,
+              lookahead: int = 6) -> tuple[list[Point], bool]:
+        """(points, reachable): straight pieces, each clear on the block map, from ``start``
+        towards ``target``; when the target cannot be reached they end as near it as can be.
+
+        The coarse waypoints are pulled taut: from each point the route goes straight to the
+        furthest of the next ``lookahead`` waypoints in clear sight; when none is, a block-level
+        path leads to the waypoint after next (past what is in the way)."""
+        coarse = [target] if self._same_location(start, target) else self.waypoints(start, target, avoid_exits)
+        out: list[Point] = []
+        here, k = start, 0
+        while k < len(coarse):
+            j = next((j for j in range(min(len(coarse), k + lookahead) - 1, k - 1, -1)
+                      if bmap.clear(here, coarse[j], avoid_exits)), None)
+            if j is not None:
+                out.append(coarse[j])
+                here, k = coarse[j], j + 1
+                continue
+            m = min(len(coarse) - 1, k + 1)
+            piece, ok = bmap.path(here, coarse[m], avoid_exits)
+            if not ok:
+                piece, ok = bmap.path(here, coarse[m], avoid_exits, margin=16)
+            out += piece
+            here = out[-1] if out else here
+            if not ok:
+                if m == len(coarse) - 1:
+                    return out, False
+                k = m + 1           # make for the waypoints after it instead
+                continue
+            k = m + 1
+        return out, True
+
+    @staticmethod
+    def _still_clear(bmap: BlockMap, here: Point, route: list[Point], i: int, avoid_exits: bool,
+                     ahead: float = 8.0) -> bool:
+        """Whether the next pieces of the route (those the agent can have seen change) are clear."""
+        a, length = here, 0.0
+        for b in route[i:]:
+            if not bmap.clear(a, b, avoid_exits):
+                return False
+            length += math.dist(a, b)
+            if length > ahead:
+                return True
+            a = b
+        return True
+
     # -- acting --------------------------------------------------------------------------
     def walk_to(self, body: Body, target: Point, *, stop_when: Callable[[], bool] | None = None,
                 max_ticks: int | None = None, avoid_exits: bool = True) -> LegResult:
@@ -122,28 +196,55 @@ class Navigator:
         return self._drive_to(body, target, stop_when, budget, avoid_exits)
 
     def _hop_to(self, body: Body, target: Point, stop_when, budget: int, avoid_exits: bool) -> LegResult:
+        s = self.settings
+        bmap = self.block_map(body)
         start_ticks = body.ticks
-        points = [body.position, *self.waypoints(body.position, target, avoid_exits)]
-        y = self.settings.ground_y
-        for a, b in zip(points, points[1:]):
-            n = max(1, math.ceil(math.dist(a, b) / self.settings.teleport_hop))
-            for k in range(1, n + 1):
-                if stop_when is not None and stop_when():
-                    return LegResult("stopped", body.ticks - start_ticks)
-                if body.ticks - start_ticks >= budget:
-                    return LegResult("timeout", body.ticks - start_ticks)
-                x = a[0] + (b[0] - a[0]) * k / n
-                z = a[1] + (b[1] - a[1]) * k / n
-                body.act([f"tp {x:.3f} {y:g} {z:.3f}"])
-        body.act([])  # observe where the last hop landed
-        return LegResult("reached", body.ticks - start_ticks)
+        route, ok = self.route(bmap, body.position, target, avoid_exits)
+        version, i, replans = bmap.version, 0, 0
+        while True:
+            if stop_when is not None and stop_when():
+                return LegResult("stopped", body.ticks - start_ticks, replans)
+            if body.ticks - start_ticks >= budget:
+                return LegResult("timeout", body.ticks - start_ticks, replans)
+            if i >= len(route):
+                return LegResult("reached" if ok else "unreachable", body.ticks - start_ticks, replans)
+            here, q = body.position, route[i]
+            d = math.dist(here, q)
+            if i == len(route) - 1 and ok:
+                # the walker's leg ends as soon as it is within the tolerance: so does the hop
+                if d < s.waypoint_tolerance:
+                    i += 1
+                    continue
+                d -= 0.9 * s.waypoint_tolerance
+                q = (here[0] + (q[0] - here[0]) * d / (d + 0.9 * s.waypoint_tolerance),
+                     here[1] + (q[1] - here[1]) * d / (d + 0.9 * s.waypoint_tolerance))
+            if d < 1e-3:
+                i += 1
+                continue
+            f = min(1.0, s.teleport_hop / d)
+            hop = (here[0] + (q[0] - here[0]) * f, here[1] + (q[1] - here[1]) * f)
+            if not bmap.clear(here, hop, avoid_exits, half=BODY_HALF_WIDTH):
+                replans += 1
+                if replans > s.max_recoveries:
+                    return LegResult("stuck", body.ticks - start_ticks, replans)
+                route, ok = self.route(bmap, here, target, avoid_exits)
+                version, i = bmap.version, 0
+                continue
+            body.teleport(hop[0], s.ground_y, hop[1], s.gains)
+            if f == 1.0:
+                i += 1
+            if bmap.version != version:
+                version = bmap.version
+                if not self._still_clear(bmap, body.position, route, i, avoid_exits):
+                    route, ok = self.route(bmap, body.position, target, avoid_exits)
+                    i = 0
 
     def _drive_to(self, body: Body, target: Point, stop_when, budget: int, avoid_exits: bool) -> LegResult:
         s = self.settings
+        bmap = self.block_map(body)
         start_ticks = body.ticks
-        path = self.waypoints(body.position, target, avoid_exits)
-        i = 0
-        recoveries = 0
+        route, ok = self.route(bmap, body.position, target, avoid_exits)
+        version, i, recoveries = bmap.version, 0, 0
         history: deque[tuple[int, float, float, float]] = deque()  # (ticks, x, z, commanded move)
         while True:
             elapsed = body.ticks - start_ticks
@@ -154,12 +255,21 @@ class Navigator:
                 body.act(STOP.as_malmo())
                 return LegResult("timeout", elapsed, recoveries)
             x, z = body.position
-            final = i == len(path) - 1
-            tx, tz = path[i]
-            if math.hypot(tx - x, tz - z) < (s.waypoint_tolerance if final else s.pass_tolerance):
-                if final:
-                    body.act(STOP.as_malmo())
-                    return LegResult("reached", body.ticks - start_ticks, recoveries)
+            if bmap.version != version:
+                version = bmap.version
+                if not self._still_clear(bmap, (x, z), route, i, avoid_exits):
+                    route, ok = self.route(bmap, (x, z), target, avoid_exits)
+                    i = 0
+            if i >= len(route):
+                body.act(STOP.as_malmo())
+                return LegResult("reached" if ok else "unreachable", body.ticks - start_ticks, recoveries)
+            final = i == len(route) - 1
+            tx, tz = route[i]
+            d = math.hypot(tx - x, tz - z)
+            if final and d < s.waypoint_tolerance:
+                i += 1
+                continue
+            if not final and (d < 0.5 or (d < s.pass_tolerance and bmap.clear((x, z), route[i + 1], avoid_exits))):
                 i += 1
                 continue
             if self._stalled(history, body.ticks):
@@ -167,9 +277,10 @@ class Navigator:
                 if recoveries > s.max_recoveries:
                     body.act(STOP.as_malmo())
                     return LegResult("stuck", body.ticks - start_ticks, recoveries)
-                self._recover(body, recoveries, path[min(i + 1, len(path) - 1)])
+                self._recover(body, bmap, (tx, tz))
                 history.clear()
-                path, i = self.waypoints(body.position, target, avoid_exits), 0
+                route, ok = self.route(bmap, body.position, target, avoid_exits)
+                version, i = bmap.version, 0
                 continue
             cmd = steer(x, z, body.yaw, tx, tz, final, s.gains)
             history.append((body.ticks, x, z, cmd.move))
@@ -187,43 +298,18 @@ class Navigator:
         x1, z1 = history[-1][1], history[-1][2]
         return math.hypot(x1 - x0, z1 - z0) < s.stall_distance
 
-    def _recover(self, body: Body, attempt: int, goal: Point) -> None:
-        """A detour around what the agent sees in its way, if there is one. Else, on odd
-        attempts, jump forward (climbs a one-block obstacle); on even ones back off and side-step,
-        further each time and to alternate sides, and look for a detour again from there."""
-        log.debug("stalled at %s (attempt %d)", body.position, attempt)
-        if self._detour(body, goal):
-            return
-        if attempt % 2 == 1:
-            self._hold(body, ["move 1", "turn 0", "jump 1"], 12)
-            body.act(["jump 0"])
-            return
-        side = 1 if (attempt // 2) % 2 else -1
-        self._hold(body, ["move -1", "turn 0", "strafe 0"], 8)
-        self._hold(body, ["move 0", f"strafe {side}"], 10 * (attempt // 2))
-        body.act(["strafe 0"])
-        self._detour(body, goal)
-
-    def _detour(self, body: Body, goal: Point) -> bool:
-        grid = body.obs.grids.get(self.settings.grid_name)
-        route = detour(grid, *body.position, goal) if grid else None
-        if route:
-            self._follow(body, route)
-        return bool(route)
-
-    def _follow(self, body: Body, route: list[Point]) -> None:
-        """Walk a short block-level route (a detour), each point within half a block."""
-        s = self.settings
-        for k, (tx, tz) in enumerate(route):
-            final = k == len(route) - 1
-            start = body.ticks
-            for _ in range(8 * s.stall_ticks):    # bounded in steps too, should the clock stop
-                if body.ticks - start >= s.stall_ticks * 2:
-                    break
-                x, z = body.position
-                if math.hypot(tx - x, tz - z) < 0.5:
-                    break
-                body.act(steer(x, z, body.yaw, tx, tz, final, s.gains).as_malmo())
+    def _recover(self, body: Body, bmap: BlockMap, goal: Point) -> None:
+        """The walker pushes against something its map says is open: the column its front
+        meets is marked blocked, and it backs off a little before re-planning."""
+        x, z = body.position
+        d = math.hypot(goal[0] - x, goal[1] - z) or 1.0
+        reach = HALF_WIDTH + 0.3
+        ahead = (x + (goal[0] - x) / d * reach, z + (goal[1] - z) / d * reach)
+        log.debug("stalled at (%.2f, %.2f) going to (%.2f, %.2f): column %s marked blocked", x, z, *goal,
+                  (math.floor(ahead[0]), math.floor(ahead[1])))
+        if (math.floor(ahead[0]), math.floor(ahead[1])) != (math.floor(x), math.floor(z)):
+            bmap.mark_blocked(*ahead)
+        self._hold(body, ["move -1", "turn 0", "strafe 0"], 6)
         body.act(STOP.as_malmo())
 
     @staticmethod
@@ -234,4 +320,3 @@ class Navigator:
             if body.ticks - start >= ticks:
                 return
             body.act([])
-

@@ -72,7 +72,8 @@ def run_plan(client: MalmoEnvClient, world: World, nav: Navigator, *, map_name: 
     wait0 = client.wait_seconds
     start = nav.safe_point(*start)
     sightings = SightingLog(world.items, world.town, map_name)
-    body = Body(client, client.start_mission(mission_for(start)), sightings)
+    first = client.start_mission(mission_for(start))
+    body = Body(client, first, sightings, time_limit_ticks=client.time_limit_ticks)
     visits = {v.location: v.items for v in plan}
     searches: list[SearchResult] = []
     order: list[str] = []

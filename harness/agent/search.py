@@ -4,17 +4,22 @@ The authors' pattern: walk to the entrance, then the middle, then points near th
 south and west edges (5 blocks in), observing all the while. The search for an item stops once it
 is seen there; the location is done once all its items are. Searching has a game-time budget
 (60 s by default) counted from the entrance. An item looked for and not seen when the pattern is
-complete, or when the budget is spent, is a failed search.
+complete, or when the budget is spent, is a failed search. A point the agent cannot reach on what
+it knows of the blocks (its column and those around it blocked, or walled in) is listed as
+unreachable, with a log line, and the search moves on to the next.
 """
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 
 from harness.agent.body import Body
 from harness.agent.navigation import Navigator
 from harness.agent.sightings import SightingLog
 from harness.world.town import Location
+
+logger = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -25,6 +30,7 @@ class SearchResult:
     points_visited: tuple[str, ...]
     ticks: int
     reason: str        # all_found | pattern_done | time_up
+    unreachable: tuple[str, ...] = ()   # search points the agent could not get to
 
     @property
     def success(self) -> bool:
@@ -40,8 +46,18 @@ def search_location(nav: Navigator, body: Body, log: SightingLog, location: Loca
     visited: list[str] = []
     reason = "pattern_done"
     points = location.search_points(edge_offset)
-    nav.walk_to(body, points[0][1], stop_when=all_found)   # the entrance: its own leg budget
-    visited.append(points[0][0])
+    unreachable: list[str] = []
+
+    def leg(label: str, point: tuple[float, float], max_ticks: int | None = None) -> None:
+        outcome = nav.walk_to(body, point, stop_when=all_found, max_ticks=max_ticks).outcome
+        if outcome in ("unreachable", "stuck"):
+            unreachable.append(label)
+            logger.info("%s: the %s search point %s cannot be reached (%s); moving on", location.name, label,
+                     point, outcome)
+        else:
+            visited.append(label)
+
+    leg(*points[0])          # the entrance: its own leg budget
     searching_since = body.ticks
     for label, point in points[1:]:
         if all_found():
@@ -50,12 +66,11 @@ def search_location(nav: Navigator, body: Body, log: SightingLog, location: Loca
         if remaining <= 0:
             reason = "time_up"
             break
-        nav.walk_to(body, point, stop_when=all_found, max_ticks=remaining)
-        visited.append(label)
+        leg(label, point, remaining)
     if all_found():
         reason = "all_found"
     elif body.ticks - searching_since >= search_ticks:
         reason = "time_up"
     found = tuple(i for i in items if log.has_seen(i, location.name))
     return SearchResult(location.name, found, tuple(i for i in items if i not in found), tuple(visited),
-                        body.ticks - start, reason)
+                        body.ticks - start, reason, tuple(unreachable))

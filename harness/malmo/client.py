@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import logging
+import math
 import time
 import uuid
 from collections.abc import Sequence
@@ -48,12 +49,18 @@ class StepResult:
     reward: float
 
 
-def mission_init_document(mission_xml: str, experiment_uid: str, role: int = 0) -> bytes:
-    """The ``MissionInit`` message Malmo's clients send: the mission, then its experiment fields."""
+def mission_element(mission_xml: str) -> etree._Element:
     start = mission_xml.find("<Mission")
     if start < 0:
         raise MissionError("the mission XML has no <Mission> element")
-    mission = etree.fromstring(mission_xml[start:].encode("utf-8"))
+    return etree.fromstring(mission_xml[start:].encode("utf-8"))
+
+
+def mission_init_document(mission_xml: str, experiment_uid: str, role: int = 0,
+                          mission: etree._Element | None = None) -> bytes:
+    """The ``MissionInit`` message Malmo's clients send: the mission, then its experiment fields.
+    (``mission``: the document already parsed; it is moved into the message.)"""
+    mission = mission_element(mission_xml) if mission is None else mission
     root = etree.Element(f"{{{NS}}}MissionInit", nsmap={None: NS, "xsi": "http://www.w3.org/2001/XMLSchema-instance"},
                          SchemaVersion="", PlatformVersion=MALMO_VERSION)
     root.append(mission)
@@ -65,13 +72,18 @@ def mission_init_document(mission_xml: str, experiment_uid: str, role: int = 0) 
     return etree.tostring(root)
 
 
-def _producer_names(mission_xml: str) -> tuple[tuple[str, ...], tuple[str, ...]]:
+def _producer_names(mission: etree._Element) -> tuple[tuple[str, ...], tuple[str, ...]]:
     """(grid names, NearbyEntities range names) of a mission, to parse its observations by name."""
-    start = mission_xml.find("<Mission")
-    tree = etree.fromstring(mission_xml[start:].encode("utf-8"))
-    grids = tuple(g.get("name") for g in tree.iter(f"{{{NS}}}Grid"))
-    ranges = tuple(r.get("name") for r in tree.iter(f"{{{NS}}}Range"))
+    grids = tuple(g.get("name") for g in mission.iter(f"{{{NS}}}Grid"))
+    ranges = tuple(r.get("name") for r in mission.iter(f"{{{NS}}}Range"))
     return grids, ranges
+
+
+def _time_limit_ticks(mission: etree._Element) -> int | None:
+    """The game ticks after which ServerQuitFromTimeUp ends the mission (50 ms each), if it has one."""
+    limits = [float(q.get("timeLimitMs", "nan")) for q in mission.iter(f"{{{NS}}}ServerQuitFromTimeUp")]
+    limits = [t for t in limits if t == t]
+    return math.ceil(min(limits) / 50.0) if limits else None
 
 
 class MalmoEnvClient:
@@ -89,6 +101,8 @@ class MalmoEnvClient:
         self._conn: Connection | None = None
         self._last = Observation()
         self._names: tuple[tuple[str, ...], tuple[str, ...]] = ((), ())
+        #: The running mission's ServerQuitFromTimeUp in game ticks (None: it has none).
+        self.time_limit_ticks: int | None = None
 
     @property
     def address(self) -> str:
@@ -122,8 +136,10 @@ class MalmoEnvClient:
             self.quit_mission()
         self.resets += 1
         token = f"{self.experiment_uid}:0:{self.resets}"
-        document = mission_init_document(mission_xml, self.experiment_uid)
-        self._names = _producer_names(mission_xml)
+        mission = mission_element(mission_xml)
+        self._names = _producer_names(mission)
+        self.time_limit_ticks = _time_limit_ticks(mission)
+        document = mission_init_document(mission_xml, self.experiment_uid, mission=mission)
         deadline = time.monotonic() + self.start_timeout
         while True:
             started, _turn_key = conn.mission_init(document, f"{token}:1")
