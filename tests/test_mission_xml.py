@@ -220,3 +220,22 @@ def test_file_mode_needs_the_world_file(world):
 def test_the_ground_is_just_below_the_agents_feet():
     layers = load_palette().layers
     assert GROUND_Y == 4 and sum(n for n, _ in layers) == GROUND_Y  # top layer at y = 3
+
+
+@pytest.mark.parametrize("placement", ["every_item", "one_per_type"])
+def test_a_mission_is_the_same_bytes_with_and_without_the_cached_template(world, placement):
+    """build_mission fills a cached, once-validated template; write_mission writes the whole
+    document from scratch, as build_mission did before it had a cache."""
+    from mission_xml.agent_start import start_position
+    from mission_xml.build import write_mission
+
+    cfg = MissionConfig(placement=placement)
+    cases = [(0, None, ""), (1, (50.3, 700.7), "CLT trial: task a & <b> \"c\" é, map low, seed 1, plan 3"),
+             (1, (200.0, 650.0), "x"), (7, (-3.2, 790.9), "")]
+    for map_name in MAPS:
+        for seed, at, summary in cases:
+            cached = build_mission(world, cfg, map_name=map_name, seed=seed, agent_at=at, summary=summary)
+            x, z = agent_start(world, seed) if at is None else start_position(world, at)
+            fresh = write_mission(world, cfg, map_name=map_name, seed=seed, x=x, z=z,
+                                  summary=summary or f"CLT mission: map {map_name}, seed {seed}")
+            assert cached.encode("utf-8") == fresh.encode("utf-8"), (map_name, seed, at)

@@ -243,3 +243,28 @@ def test_realtime_paces_each_tick_at_ms_per_tick(registry):
                     clock=lambda: now[0], sleep=sleep)
     plain.step("")
     assert len(slept) == 10                            # without --realtime nothing sleeps
+
+
+def test_a_world_drawn_once_and_copied_is_the_world_drawn_afresh(registry):
+    """Missions with the same world-defining XML share one drawing of the blocks; each gets its
+    own copy, and its own items."""
+    from mock_minecraft.items import ItemStore
+    from mock_minecraft.worldgen import WorldBuilder
+
+    def spec(x):
+        parts = MissionParts(placement=(x, 4, 0.5, 0.0, 0.0),
+                             extra_drawing='<DrawCuboid x1="2" y1="4" z1="2" x2="6" y2="5" z2="3" type="fence"/>')
+        return parse_mission_init(mission_init(representative_mission(parts)), 0)
+
+    a, b = spec(0.5), spec(3.5)
+    assert a.world_key == b.world_key and a.world_key is not None
+    assert spec(0.5).world_key != parse_mission_init(mission_init(representative_mission()), 0).world_key
+    builder = WorldBuilder(registry)
+    fresh = builder.build(a.generator, a.drawing, ItemStore("s"))
+    first = builder.build(a.generator, a.drawing, ItemStore("s"), a.world_key)
+    second_items = ItemStore("t")
+    second = builder.build(b.generator, b.drawing, second_items, b.world_key)
+    assert fresh.edits == first.edits == second.edits and fresh.layers == second.layers
+    assert second_items.count == 3
+    first.set(0, 4, 0, registry.state("stone", 0))
+    assert first.edits != second.edits                       # copies, not one shared world

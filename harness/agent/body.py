@@ -13,7 +13,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from harness.agent.controller import ControlGains, heading_to, turn_ticks
+from harness.agent.controller import RESTART_TICKS, ControlGains, heading_to, turn_ticks
 from harness.malmo.client import MalmoEnvClient
 from harness.malmo.observation import Observation
 
@@ -131,22 +131,32 @@ class Body:
             raise MissionOver("the mission has ended")
         return self.obs
 
-    def teleport(self, x: float, y: float, z: float, gains: ControlGains = ControlGains()) -> Observation:
+    def teleport(self, x: float, y: float, z: float, gains: ControlGains = ControlGains(),
+                 from_rest: bool = False) -> Observation:
         """``tp`` to (x, y, z), facing the way it went, charged the game time and distance walking
         there straight takes (the caller checks that the way is clear): turning towards it as the
-        controller does, then walking at Minecraft's speed. Past the mission's time limit the
-        mission is over, as walking would have found it."""
+        controller does (and getting going again after a stop), then walking at Minecraft's
+        speed. Past the mission's time limit the mission is over, as walking would have found it."""
         (ax, az), before = self.position, self.stats.server_ticks
         blocks = math.dist((ax, az), (x, z))
         heading = heading_to(ax, az, x, z) if blocks > 1e-6 else self.yaw
-        charge = blocks / WALK_BLOCKS_PER_TICK + turn_ticks(heading - self.yaw, gains)
+        turning = turn_ticks(heading - self.yaw, gains)
+        charge = blocks / WALK_BLOCKS_PER_TICK + (turning or (RESTART_TICKS if from_rest else 0))
         self.act([f"tp {x:.3f} {y:g} {z:.3f}", f"setYaw {heading:.3f}"])
         self.stats.hop_ticks += charge - (self.stats.server_ticks - before)
         self.stats.hop_cm += blocks * 100.0
+        self._check_time_limit()
+        return self.obs
+
+    def charge_ticks(self, ticks: float) -> None:
+        """Game time walking would have spent where a teleport spends none (slowing to a stop)."""
+        self.stats.hop_ticks += ticks
+        self._check_time_limit()
+
+    def _check_time_limit(self) -> None:
         if self.time_limit_ticks is not None and self.ticks >= self.time_limit_ticks:
             self.done = True
             raise MissionOver("the mission's time limit is up (teleport hops charged as walking)")
-        return self.obs
 
     def wait_for_position(self, max_steps: int = 200) -> None:
         """Step with no command until FullStats has reported a position (real Malmo sends it late)."""

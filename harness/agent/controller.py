@@ -80,3 +80,14 @@ def turn_ticks(error_deg: float, gains: ControlGains = ControlGains()) -> int:
         error -= min(per_tick, gains.turn_gain * error)
         ticks += 1
     return ticks + RESTART_TICKS if ticks else 0
+
+
+def stop_ticks(tolerance: float, gains: ControlGains = ControlGains(), speed: float = 0.2159) -> float:
+    """Game ticks the walker loses slowing down onto a final target it stops ``tolerance`` from:
+    within ``slow_radius`` its speed falls with the distance left (at ``speed`` blocks a tick
+    when the command is 1), against walking that stretch at full speed."""
+    near = max(tolerance, gains.min_move * gains.slow_radius)
+    if gains.slow_radius <= near:
+        return 0.0
+    slowed = gains.slow_radius / speed * math.log(gains.slow_radius / near)
+    return slowed - (gains.slow_radius - near) / speed

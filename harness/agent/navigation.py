@@ -31,7 +31,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from harness.agent.body import WALK_BLOCKS_PER_TICK, Body
-from harness.agent.controller import STOP, ControlGains, steer
+from harness.agent.controller import STOP, ControlGains, steer, stop_ticks
 from harness.agent.local_map import BODY_HALF_WIDTH, HALF_WIDTH, BlockMap, near_exits, open_columns
 from harness.world import PathFinder, World
 from harness.world.maze import Maze
@@ -200,13 +200,15 @@ class Navigator:
         bmap = self.block_map(body)
         start_ticks = body.ticks
         route, ok = self.route(bmap, body.position, target, avoid_exits)
-        version, i, replans = bmap.version, 0, 0
+        version, i, replans, hops = bmap.version, 0, 0, 0
         while True:
             if stop_when is not None and stop_when():
                 return LegResult("stopped", body.ticks - start_ticks, replans)
             if body.ticks - start_ticks >= budget:
                 return LegResult("timeout", body.ticks - start_ticks, replans)
             if i >= len(route):
+                if hops:
+                    body.charge_ticks(stop_ticks(s.waypoint_tolerance, s.gains))
                 return LegResult("reached" if ok else "unreachable", body.ticks - start_ticks, replans)
             here, q = body.position, route[i]
             d = math.dist(here, q)
@@ -230,7 +232,8 @@ class Navigator:
                 route, ok = self.route(bmap, here, target, avoid_exits)
                 version, i = bmap.version, 0
                 continue
-            body.teleport(hop[0], s.ground_y, hop[1], s.gains)
+            body.teleport(hop[0], s.ground_y, hop[1], s.gains, from_rest=not hops)
+            hops += 1
             if f == 1.0:
                 i += 1
             if bmap.version != version:

@@ -1,0 +1,137 @@
+"""Walking through the blocks a mission draws, and teleporting as walking would (real mock servers).
+
+The crowded location is chosen from the data (the most standing blocks per interior column under
+the paper's placement), not by trying seeds; walls and fences are drawn into real missions.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import numpy as np
+import pytest
+
+import mission_xml
+from harness.agent.body import Body
+from harness.agent.plan_run import PlanVisit, run_plan
+from harness.agent.search import search_location
+from harness.agent.sightings import SightingLog
+from harness.agent.session import client_for, mission_factory, navigator, search_ticks
+from harness.config import config_from_mapping, load_config
+from harness.malmo.backends import MockServer
+from harness import PROJECT_ROOT
+from mission_xml.geometry import GROUND_Y
+from mission_xml.placement import interior_columns
+
+MOTIONS = ("continuous", "teleport")
+PAPER_PLACEMENT = load_config(PROJECT_ROOT / "configs" / "paper.yaml").mission.placement
+SEED = 0
+
+
+@pytest.fixture(scope="module")
+def mock():
+    server = MockServer()
+    yield server.address
+    server.stop()
+
+
+def config(motion: str, **agent):
+    return config_from_mapping({"agent": {"motion": motion, **agent}, "backend": {"kind": "mock"},
+                                "mission": {"placement": PAPER_PLACEMENT}})
+
+
+def most_crowded(world, map_name: str):
+    placed = mission_xml.item_placements(world, map_name, SEED, PAPER_PLACEMENT)
+    standing = Counter(p.location for p in placed if p.draw == "block" and p.y >= GROUND_Y)
+    return max(world.town.locations(map_name), key=lambda loc: standing[loc.name] / len(interior_columns(loc)))
+
+
+def search(world, address, motion, location, map_name="low", extra=(), **agent):
+    """The search pattern at ``location`` for an item that is not there, from its entrance."""
+    cfg = config(motion, **agent)
+    nav = navigator(world, cfg)
+    xml = mission_factory(world, cfg, map_name=map_name, seed=SEED)(location.entrance)
+    if extra:
+        xml = with_blocks(xml, extra)
+    trace = []
+    with client_for(address, cfg) as client:
+        log = SightingLog(world.items, world.town, map_name)
+        body = Body(client, client.start_mission(xml), lambda o: (log(o), trace.append(o)))
+        body.wait_for_position()
+        result = search_location(nav, body, log, location, ("no such item",), search_ticks(cfg))
+    return result, body, [(o.x, o.z) for o in trace if o.has_position]
+
+
+def with_blocks(xml: str, cuboids) -> str:
+    extra = "".join(f'<DrawCuboid type="{t}" x1="{x1}" y1="{y1}" z1="{z1}" x2="{x2}" y2="{y2}" z2="{z2}"/>'
+                    for t, x1, y1, z1, x2, y2, z2 in cuboids)
+    out = xml.replace("</DrawingDecorator>", extra + "</DrawingDecorator>", 1)
+    mission_xml.validate_mission(out)
+    return out
+
+
+def test_the_most_crowded_location_is_searched_to_the_end_in_both_motions(world, mock):
+    location = most_crowded(world, "low")
+    placed = [p for p in mission_xml.item_placements(world, "low", SEED, PAPER_PLACEMENT) if p.location == location.name]
+    standing = {(p.x, p.z) for p in placed if p.draw == "block" and p.y >= GROUND_Y}
+    assert len(standing) > len(interior_columns(location)) / 3      # crowded indeed
+    runs = {}
+    for motion in MOTIONS:
+        result, body, points = search(world, mock, motion, location)
+        assert result.reason == "pattern_done", (motion, result)
+        assert result.points_visited == ("entrance", "middle", "north", "east", "south", "west"), motion
+        assert result.unreachable == ()
+        assert result.ticks < search_ticks(config(motion))           # well within the budget
+        runs[motion] = (result.ticks, body.stats.distance_cm)
+    (walk_ticks, walk_cm), (hop_ticks, hop_cm) = runs["continuous"], runs["teleport"]
+    assert hop_ticks == pytest.approx(walk_ticks, rel=0.2) and hop_cm == pytest.approx(walk_cm, rel=0.2)
+
+
+def test_a_walled_in_search_point_is_reported_and_skipped(world, mock):
+    location = world.town.location("church")
+    nx, nz = (int(np.floor(c)) for c in location.search_points()[2][1])     # the north point
+    ring = [("fence", nx - 2, 4, nz - 2, nx + 2, 4, nz - 2), ("fence", nx - 2, 4, nz + 2, nx + 2, 4, nz + 2),
+            ("fence", nx - 2, 4, nz - 1, nx - 2, 4, nz + 1), ("fence", nx + 2, 4, nz - 1, nx + 2, 4, nz + 1)]
+    for motion in MOTIONS:
+        result, _body, _points = search(world, mock, motion, location, extra=ring)
+        assert result.unreachable == ("north",), motion
+        assert result.points_visited == ("entrance", "middle", "east", "south", "west"), motion
+        assert result.reason == "pattern_done" and result.ticks < search_ticks(config(motion)) / 2
+
+
+def test_a_teleport_search_runs_out_of_its_budget_where_walking_does(world, mock):
+    location = world.town.location("landfill")
+    runs = {}
+    for motion in MOTIONS:
+        result, body, _points = search(world, mock, motion, location, search_seconds=12.0)   # 240 ticks
+        assert result.reason == "time_up", (motion, result)
+        runs[motion] = result
+    walked, hopped = runs["continuous"], runs["teleport"]
+    assert hopped.points_visited == walked.points_visited
+    budget = search_ticks(config("teleport", search_seconds=12.0))
+    assert hopped.ticks >= budget and walked.ticks >= budget
+    assert hopped.ticks == pytest.approx(walked.ticks, rel=0.1)
+    # with the whole minute, the pattern is done, and teleporting it charges what walking it takes
+    whole = {m: search(world, mock, m, location)[0] for m in MOTIONS}
+    assert whole["continuous"].reason == whole["teleport"].reason == "pattern_done"
+    assert whole["teleport"].ticks == pytest.approx(whole["continuous"].ticks, rel=0.1)
+
+
+def test_teleport_plan_runs_read_as_walking_in_ticks_and_distance(world, mock):
+    location = most_crowded(world, "low")
+    item = next(p for p in mission_xml.item_placements(world, "low", SEED, PAPER_PLACEMENT)
+                if p.location == location.name and p.malmo_type != "air")
+    start = (111.0, 713.0)
+    runs = {}
+    for motion in MOTIONS:
+        cfg = config(motion)
+        with client_for(mock, cfg) as client:
+            runs[motion] = run_plan(client, world, navigator(world, cfg), map_name="low",
+                                    plan=[PlanVisit(location.name, (item.name,))], start=start,
+                                    mission_for=mission_factory(world, cfg, map_name="low", seed=SEED),
+                                    search_ticks=search_ticks(cfg))
+    walked, hopped = runs["continuous"], runs["teleport"]
+    assert walked.found() == hopped.found() == {item.name: True}
+    assert hopped.distance_cm > 0 and hopped.distance_cm == pytest.approx(walked.distance_cm, rel=0.15)
+    assert hopped.ticks == pytest.approx(walked.ticks, rel=0.15)
+    assert hopped.steps * 3 < walked.steps                          # and it is still a fast-forward
