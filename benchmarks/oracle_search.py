@@ -80,11 +80,13 @@ def main() -> None:
     ap.add_argument("--items", type=int, default=40, help="items per map")
     ap.add_argument("--seed", type=int, default=0, help="trial seed (item placement) and sample seed")
     ap.add_argument("--maps", nargs="+", default=["low", "medium", "high"])
+    ap.add_argument("--disagreements", action="store_true", help="list the items the two modes disagree on")
     args = ap.parse_args()
 
     base = with_overrides(load_config(args.config), backend={"kind": "mock"})
     world = load_world(base.clt_dir)
     found: dict[str, dict[tuple[str, int], bool]] = {m: {} for m in MODES}
+    sampled: dict[tuple[str, int], object] = {}
     walls: dict[str, list[float]] = {m: [] for m in MODES}
     phases = {m: Phases() for m in MODES}
     ticks: dict[str, list[int]] = {m: [] for m in MODES}
@@ -111,6 +113,7 @@ def main() -> None:
                         walls[motion].append(time.perf_counter() - t0)
                         ok = r.found().get(p.name, False)
                         found[motion][(map_name, k)] = ok
+                        sampled[(map_name, k)] = (p, r.start, r.searches)
                         ticks[motion].append(r.ticks)
                         dist[motion].append(r.distance_cm)
                         hits += ok
@@ -120,6 +123,12 @@ def main() -> None:
                   ", ".join(f"{m} found {per_map[m]}" for m in MODES), flush=True)
 
     keys = list(found[MODES[0]])
+    if args.disagreements:
+        for key in keys:
+            if found["continuous"][key] != found["teleport"][key]:
+                p, start, searches = sampled[key]
+                print(f"disagree: {key[0]} {p.name!r} ({p.malmo_type}) at {p.location} ({p.x}, {p.y}, {p.z}): "
+                      + ", ".join(f"{m} {'found' if found[m][key] else 'missed'}" for m in MODES))
     agree = sum(found["continuous"][k] == found["teleport"][k] for k in keys)
     print(f"\n{len(keys)} oracle plan runs per mode (paper config, backend mock, seed {args.seed})")
     print(f"{'mode':<11} {'found %':>8} {'ms/run':>8} {'median ms':>9} {'ticks/run':>9} {'cm/run':>8}  "

@@ -135,3 +135,32 @@ def test_teleport_plan_runs_read_as_walking_in_ticks_and_distance(world, mock):
     assert hopped.distance_cm > 0 and hopped.distance_cm == pytest.approx(walked.distance_cm, rel=0.15)
     assert hopped.ticks == pytest.approx(walked.ticks, rel=0.15)
     assert hopped.steps * 3 < walked.steps                          # and it is still a fast-forward
+
+
+def test_an_item_picked_up_on_landing_counts_as_seen(world, mock):
+    # a hop from beyond the item range to within pickup reach: the tick picks the item up before
+    # any observation shows it, as walking past would not; the inventory says it was there
+    location = world.town.location("church")
+    placed = mission_xml.item_placements(world, "low", SEED, PAPER_PLACEMENT)
+    at_church = {p.malmo_type for p in placed if p.location == location.name}
+    item = next(world.items[p.name] for p in placed if p.location == "landfill" and p.draw == "item"
+                and p.malmo_type not in at_church and len(world.items.names_of_type(p.malmo_type)) == 1)
+    mx, mz = (int(np.floor(c)) for c in location.middle)
+    cfg = config("teleport")
+    xml = mission_factory(world, cfg, map_name="low", seed=SEED)((mx + 0.5, mz + 4.0))
+    xml = xml.replace("</DrawingDecorator>", f'<DrawItem x="{mx}" y="4" z="{mz}" type="{item.malmo_type}"/>'
+                                               "</DrawingDecorator>", 1)
+    mission_xml.validate_mission(xml)
+    shown = []
+    with client_for(mock, cfg) as client:
+        log = SightingLog(world.items, world.town, "low")
+        body = Body(client, client.start_mission(xml),
+                    lambda o: (log(o), shown.extend(e.name for e in o.items_in("item_obs"))))
+        body.wait_for_position()
+        for _ in range(12):                      # past the drawn item's pickup delay
+            body.act([])
+        body.teleport(mx + 0.5, 4, mz + 1.4)
+        body.act([])
+    assert item.malmo_type not in shown
+    assert any(s.item == item.malmo_type for s in body.obs.held())
+    assert log.has_seen(item.name, location.name)
