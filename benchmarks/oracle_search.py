@@ -4,7 +4,9 @@ For each map, ``--items`` drawn items (a fixed sample by ``--seed``) are looked 
 other, each in its own plan run that starts where the last one ended, on one mock server, with
 the paper config (backend mock). Prints per mode how many were found, how often the two modes
 agree item by item, wall milliseconds per plan run, and how a plan run's time splits: building
-the mission, starting it on the mock, walking and searching, and the walk to the exit.
+the mission, starting it on the mock, walking and searching, and the walk to the exit. Wall time
+depends on what else the machine runs; the CPU time the agent and the mock spent per plan run is
+printed beside it (the mock's from /proc, in 10 ms clock ticks summed over the runs).
 
     python benchmarks/oracle_search.py [--items 40] [--seed 0] [--maps low medium high]
 """
@@ -12,6 +14,7 @@ the mission, starting it on the mock, walking and searching, and the walk to the
 from __future__ import annotations
 
 import argparse
+import os
 import random
 import statistics
 import time
@@ -24,7 +27,7 @@ from harness import PROJECT_ROOT
 from harness.agent.plan_run import PlanVisit, run_plan
 from harness.agent.session import client_for, mission_factory, navigator, search_ticks
 from harness.config import load_config, with_overrides
-from harness.malmo.backends import mock_servers
+from harness.malmo.backends import MockServer
 from harness.world import load_world
 
 MODES = ("continuous", "teleport")
@@ -68,6 +71,12 @@ def instrument(phases: Phases, client, nav, build):
     return timed_build
 
 
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU seconds of a process (Linux /proc)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def sample(world, cfg, map_name: str, trial_seed: int, n: int, rng: random.Random):
     placed = [p for p in mission_xml.item_placements(world, map_name, trial_seed, cfg.mission.placement)
               if p.malmo_type != "air"]
@@ -91,7 +100,10 @@ def main() -> None:
     phases = {m: Phases() for m in MODES}
     ticks: dict[str, list[int]] = {m: [] for m in MODES}
     dist: dict[str, list[int]] = {m: [] for m in MODES}
-    with mock_servers(1) as (address,):
+    cpu: dict[str, float] = {m: 0.0 for m in MODES}
+    server = MockServer()
+    address, pid = server.address, server.process.pid
+    try:
         for map_name in args.maps:
             items = sample(world, base, map_name, args.seed, args.items, random.Random(f"{args.seed}:{map_name}"))
             per_map = {}
@@ -105,15 +117,17 @@ def main() -> None:
                     here = mission_xml.agent_start(world, args.seed)
                     hits = 0
                     for k, p in enumerate(items):
+                        c0 = time.process_time() + cpu_seconds(pid)
                         t0 = time.perf_counter()
                         r = run_plan(client, world, nav, map_name=map_name,
                                      plan=[PlanVisit(p.location, (p.name,))], start=here, mission_for=build,
                                      route_mode=cfg.agent.route, search_ticks=search_ticks(cfg))
                         phases[motion].enter("")
                         walls[motion].append(time.perf_counter() - t0)
+                        cpu[motion] += time.process_time() + cpu_seconds(pid) - c0
                         ok = r.found().get(p.name, False)
                         found[motion][(map_name, k)] = ok
-                        sampled[(map_name, k)] = (p, r.start, r.searches)
+                        sampled[(map_name, k)] = p
                         ticks[motion].append(r.ticks)
                         dist[motion].append(r.distance_cm)
                         hits += ok
@@ -121,23 +135,25 @@ def main() -> None:
                 per_map[motion] = hits
             print(f"{map_name:<7} {len(items)} items: " +
                   ", ".join(f"{m} found {per_map[m]}" for m in MODES), flush=True)
+    finally:
+        server.stop()
 
     keys = list(found[MODES[0]])
     if args.disagreements:
         for key in keys:
             if found["continuous"][key] != found["teleport"][key]:
-                p, start, searches = sampled[key]
+                p = sampled[key]
                 print(f"disagree: {key[0]} {p.name!r} ({p.malmo_type}) at {p.location} ({p.x}, {p.y}, {p.z}): "
                       + ", ".join(f"{m} {'found' if found[m][key] else 'missed'}" for m in MODES))
     agree = sum(found["continuous"][k] == found["teleport"][k] for k in keys)
     print(f"\n{len(keys)} oracle plan runs per mode (paper config, backend mock, seed {args.seed})")
-    print(f"{'mode':<11} {'found %':>8} {'ms/run':>8} {'median ms':>9} {'ticks/run':>9} {'cm/run':>8}  "
+    print(f"{'mode':<11} {'found %':>8} {'ms/run':>8} {'median ms':>9} {'cpu ms':>7} {'ticks/run':>9} {'cm/run':>8}  "
           + "  ".join(f"{ph + ' ms':>14}" for ph in PHASES))
     for m in MODES:
         n = len(walls[m])
         split = "  ".join(f"{phases[m].totals[ph] / n * 1e3:>14.1f}" for ph in PHASES)
         print(f"{m:<11} {100 * sum(found[m].values()) / n:>8.1f} {1e3 * sum(walls[m]) / n:>8.1f} "
-              f"{1e3 * statistics.median(walls[m]):>9.1f} {sum(ticks[m]) / n:>9.0f} {sum(dist[m]) / n:>8.0f}  {split}")
+              f"{1e3 * statistics.median(walls[m]):>9.1f} {1e3 * cpu[m] / n:>7.1f} {sum(ticks[m]) / n:>9.0f} {sum(dist[m]) / n:>8.0f}  {split}")
     c, t = sum(found["continuous"].values()), sum(found["teleport"].values())
     print(f"agreement item by item: {100 * agree / len(keys):.1f} %; continuous finds "
           f"{100 * c / max(t, 1):.1f} % as many as teleport; teleport is "

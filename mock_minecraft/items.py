@@ -164,14 +164,20 @@ class ItemStore:
         """``searchForOtherItemsNearby``: join like stacks within reach; True if any merged."""
         b = item.box
         x0, x1, z0, z1 = b[0] - MERGE_REACH, b[3] + MERGE_REACH, b[2] - MERGE_REACH, b[5] + MERGE_REACH
-        others = sorted((o for o in self.near(x0, x1, z0, z1) if o is not item), key=lambda o: o.seq)
+        y0, y1 = b[1], b[4]
+
+        def joins(o: ItemEntity) -> bool:
+            # neither box nor kind changes while merging: test them once, before the ordering
+            ob = o.box
+            return (o is not item and ob[3] > x0 and ob[0] < x1 and ob[4] > y0 and ob[1] < y1
+                    and ob[5] > z0 and ob[2] < z1 and o.stack.same_kind(item.stack))
+
+        others = sorted((o for o in self.near(x0, x1, z0, z1) if joins(o)), key=lambda o: o.seq)
         merged = False
         for other in others:
             if item.removed:
                 break
-            ob = other.box
-            if other.removed or not (ob[3] > x0 and ob[0] < x1 and ob[4] > b[1] and ob[1] < b[4]
-                                     and ob[5] > z0 and ob[2] < z1 and other.stack.same_kind(item.stack)):
+            if other.removed:
                 continue
             small, big = (item, other) if item.stack.count <= other.stack.count else (other, item)
             if small.stack.count + big.stack.count > max_stack(big.stack.name):

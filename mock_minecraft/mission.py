@@ -17,6 +17,7 @@ import logging
 import math
 import os
 import threading
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -120,8 +121,32 @@ def _strip(tag: object) -> str:
     return tag[len(_Q):] if isinstance(tag, str) and tag.startswith(_Q) else str(tag)
 
 
-def _tree(element: etree._Element) -> Handler:
-    children = tuple(_tree(c) for c in element if isinstance(c.tag, str))
+#: DrawingDecorators already read, by the digest of their XML: a trial's missions repeat them.
+_DRAWINGS: OrderedDict[str, Handler] = OrderedDict()
+_DRAWINGS_MAX = 8
+_DRAWINGS_LOCK = threading.Lock()
+
+
+def _tree(element: etree._Element, digests: list[bytes] | None = None) -> Handler:
+    """The element as Handlers. World-defining elements (the generator, the DrawingDecorators)
+    have their XML's digest appended to ``digests``; a DrawingDecorator read before is reused."""
+    if digests is not None and isinstance(element.tag, str) and (
+            element.tag == _Q + "DrawingDecorator" or element.tag.endswith("Generator")):
+        digest = hashlib.sha256(etree.tostring(element, with_tail=False)).hexdigest()
+        digests.append(digest.encode())
+        if element.tag == _Q + "DrawingDecorator":
+            with _DRAWINGS_LOCK:
+                known = _DRAWINGS.get(digest)
+                if known is not None:
+                    _DRAWINGS.move_to_end(digest)
+                    return known
+            handler = _tree(element)
+            with _DRAWINGS_LOCK:
+                _DRAWINGS[digest] = handler
+                while len(_DRAWINGS) > _DRAWINGS_MAX:
+                    _DRAWINGS.popitem(last=False)
+            return handler
+    children = tuple(_tree(c, digests) for c in element if isinstance(c.tag, str))
     # A comment or processing instruction splits an element's text into several text nodes
     # (element.text is only the first): join them, as an XML reader's string value does.
     text = element.text or ""
@@ -176,8 +201,9 @@ def parse_mission_init(xml: bytes, role: int) -> MissionSpec:
     if root.tag != _Q + "MissionInit":
         raise NotAMission(f"the document's root is {root.tag!r}, not {{{NS}}}MissionInit")
     _validate_schema(root)
-    world_key = _world_key(root)
-    init = _tree(root)
+    digests: list[bytes] = []
+    init = _tree(root, digests)
+    world_key = hashlib.sha256(b"".join(digests)).hexdigest()
     mission = _need(init, "Mission")
     for tag in ("ExperimentUID", "ClientRole", "ClientAgentConnection"):
         _need(init, tag)
@@ -219,16 +245,6 @@ def parse_mission_init(xml: bytes, role: int) -> MissionSpec:
                        drawing=drawing, server_quits=quits, agent=_agent(agents[role]),
                        agent_count=len(agents), server_handlers=server.children, world_key=world_key)
 
-
-def _world_key(root: etree._Element) -> str:
-    """sha256 over the serialized world generator and DrawingDecorators (lxml writes a parsed
-    element back the same way every time)."""
-    digest = hashlib.sha256()
-    for handlers in root.iter(_Q + "ServerHandlers"):
-        for el in handlers:
-            if isinstance(el.tag, str) and (el.tag.endswith("Generator") or el.tag == _Q + "DrawingDecorator"):
-                digest.update(etree.tostring(el, with_tail=False))
-    return digest.hexdigest()
 
 
 def _int_text(element: Handler) -> int:

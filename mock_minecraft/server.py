@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import itertools
 import logging
 import socket
@@ -26,6 +27,10 @@ class MockServer:
         self.listener = socket.create_server((host, port), backlog=64)
         self.port = self.listener.getsockname()[1]
         self.context = ServerContext(BlockRegistry(), TokenRegistry(self.port), options)
+        # What is loaded now (modules, block data) lives as long as the server: out of the
+        # collector's way, so its full passes, which missions' many objects set off, stay short.
+        gc.collect()
+        gc.freeze()
         self._sessions: dict[Session, threading.Thread] = {}
         self._lock = threading.Lock()
         self._numbers = itertools.count(1)

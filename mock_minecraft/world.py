@@ -47,7 +47,9 @@ class VoxelWorld:
         other = VoxelWorld.__new__(VoxelWorld)
         other.registry, other.states, other.air = self.registry, self.states, self.air
         other.layers, other.edits = list(self.layers), dict(self.edits)
-        other.version, other._regions = 0, {}
+        # the collision-region cache is shared until a copy changes a block: copies of one
+        # drawing ask about the same regions (a town's settling items, the streets walked)
+        other.version, other._regions = 0, self._regions
         return other
 
     def get(self, x: int, y: int, z: int) -> int:
@@ -68,7 +70,7 @@ class VoxelWorld:
             self.edits[key] = state
         self.version += 1
         if self._regions:
-            self._regions.clear()
+            self._regions = {}
 
     def top_solid_y(self, x: int, z: int) -> int:
         """The y of the highest block with a collision box in column (x, z), or -1."""
