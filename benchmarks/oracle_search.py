@@ -89,6 +89,7 @@ def main() -> None:
     ap.add_argument("--items", type=int, default=40, help="items per map")
     ap.add_argument("--seed", type=int, default=0, help="trial seed (item placement) and sample seed")
     ap.add_argument("--maps", nargs="+", default=["low", "medium", "high"])
+    ap.add_argument("--spin-us", type=int, default=200, help="the mock's --spin-us (its default: 200)")
     ap.add_argument("--disagreements", action="store_true", help="list the items the two modes disagree on")
     args = ap.parse_args()
 
@@ -101,7 +102,7 @@ def main() -> None:
     ticks: dict[str, list[int]] = {m: [] for m in MODES}
     dist: dict[str, list[int]] = {m: [] for m in MODES}
     cpu: dict[str, float] = {m: 0.0 for m in MODES}
-    server = MockServer()
+    server = MockServer(extra_args=["--spin-us", str(args.spin_us)])
     address, pid = server.address, server.process.pid
     try:
         for map_name in args.maps:

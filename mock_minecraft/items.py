@@ -52,7 +52,7 @@ def _fall(world: VoxelWorld, box: list[float], m: list[float]) -> bool:
 class ItemEntity(FeetPosition):
     """One ``EntityItem``: a stack lying (or falling) in the world."""
     __slots__ = ("seq", "uuid", "stack", "box", "motion", "on_ground", "yaw", "pickable_at",
-                 "despawn_at", "spawned_at", "cell", "_json", "removed", "merge_scheduled")
+                 "despawn_at", "spawned_at", "cell", "_json", "removed", "merge_scheduled", "fall", "fall_at")
 
     def __init__(self, seq: int, ident: str, stack: Stack, x: float, y: float, z: float,
                  yaw: float, spawned_at: int, pickup_delay: int):
@@ -71,6 +71,9 @@ class ItemEntity(FeetPosition):
         self.cell = (0, 0)
         self._json: str | None = None
         self.removed = False
+        #: The states of its first ticks worked out before (see ``fall_states``), or None.
+        self.fall: tuple[tuple[float, float, float, bool], ...] | None = None
+        self.fall_at = 0
 
     @property
     def asleep(self) -> bool:
@@ -102,6 +105,13 @@ class ItemEntity(FeetPosition):
     def tick(self, world: VoxelWorld) -> None:
         """``EntityItem.onUpdate``: gravity, collision move, friction, a small bounce."""
         m = self.motion
+        if self.fall is not None:
+            self.box[1], self.box[4], m[1], self.on_ground = self.fall[self.fall_at]
+            self.fall_at += 1
+            if self.fall_at == len(self.fall):
+                self.fall = None
+            self.json_changed()
+            return
         m[1] -= ITEM_GRAVITY
         if m[0] == 0.0 and m[2] == 0.0:
             self.on_ground = _fall(world, self.box, m)
@@ -126,6 +136,22 @@ class ItemEntity(FeetPosition):
         self.json_changed()
 
 
+def fall_states(world: VoxelWorld, x: float, y: float, z: float,
+                max_ticks: int = 100) -> tuple[tuple[float, float, float, bool], ...]:
+    """(bottom, top, vertical motion, on ground) after each tick of an item let go at (x, y, z)
+    with no motion, until it rests. Nothing but the blocks acts on a falling item (it is picked
+    up or merged only after it has landed), so every copy of a drawn world can replay its
+    drawn items' falls instead of working them out again."""
+    item = ItemEntity(0, "", None, x, y, z, 0.0, 0, 0)  # type: ignore[arg-type]
+    states = []
+    for _ in range(max_ticks):
+        item.tick(world)
+        states.append((item.box[1], item.box[4], item.motion[1], item.on_ground))
+        if item.asleep:
+            break
+    return tuple(states)
+
+
 class ItemStore:
     """All item entities of one world, hashed by 8 x 8 columns, in spawn order."""
 
@@ -140,12 +166,14 @@ class ItemStore:
 
     def spawn(self, stack: Stack, x: float, y: float, z: float, tick: int,
               pickup_delay: int = DRAW_ITEM_PICKUP_DELAY,
-              motion: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> ItemEntity:
+              motion: tuple[float, float, float] = (0.0, 0.0, 0.0),
+              fall: tuple[tuple[float, float, float, bool], ...] | None = None) -> ItemEntity:
         self._seq += 1
         ident = str(uuid.UUID(int=self._rng.getrandbits(128), version=4))
         yaw = to_float32(self._rng.random() * 360.0)
         item = ItemEntity(self._seq, ident, stack, x, y, z, yaw, tick, pickup_delay)
         item.motion[:] = motion
+        item.fall = fall or None
         self._place(item)
         self.awake[item.seq] = item
         heapq.heappush(self._despawn, (item.despawn_at, item.seq, item))

@@ -15,7 +15,7 @@ from collections import OrderedDict
 
 from mock_minecraft.blocks import BlockRegistry, UnknownBlock
 from mock_minecraft.inventory import item_stack
-from mock_minecraft.items import ItemStore
+from mock_minecraft.items import ItemStore, fall_states
 from mock_minecraft.mission import Handler, MissionRefused
 from mock_minecraft.world import WORLD_HEIGHT, VoxelWorld
 
@@ -61,7 +61,7 @@ def flat_layers(registry: BlockRegistry, generator_string: str) -> list[int]:
 
 
 #: Worlds already drawn, by (registry, world key): missions of one trial draw the same town.
-_DRAWN: OrderedDict[tuple[int, str], VoxelWorld] = OrderedDict()
+_DRAWN: OrderedDict[tuple[int, str], tuple[VoxelWorld, tuple]] = OrderedDict()
 _DRAWN_MAX = 4
 _DRAWN_LOCK = threading.Lock()
 
@@ -72,7 +72,8 @@ class WorldBuilder:
     Blocks and items are drawn apart: drawing an item spawns an entity and touches no block, so
     the blocks of a world are drawn once per distinct world-defining XML (``key``, a digest of the
     generator and the DrawingDecorators) and copied for each mission, while every mission spawns
-    its own items (their ids and yaws come from the mission's random stream).
+    its own items (their ids and yaws come from the mission's random stream), which replay the
+    falls worked out on the first drawing.
     """
 
     def __init__(self, registry: BlockRegistry):
@@ -80,27 +81,32 @@ class WorldBuilder:
 
     def build(self, generator: Handler, drawing: tuple[Handler, ...], items: ItemStore,
               key: str | None = None) -> VoxelWorld:
-        world = self._blocks(generator, drawing, key)
-        for obj in drawing:
-            if obj.tag == "DrawItem":
-                self._draw_DrawItem(world, obj, items)
+        world, falls = self._blocks(generator, drawing, key)
+        drawn = (obj for obj in drawing if obj.tag == "DrawItem")
+        for n, obj in enumerate(drawn):
+            self._draw_DrawItem(world, obj, items, falls[n] if falls else None)
         return world
 
-    def _blocks(self, generator: Handler, drawing: tuple[Handler, ...], key: str | None) -> VoxelWorld:
+    def _blocks(self, generator: Handler, drawing: tuple[Handler, ...],
+                key: str | None) -> tuple[VoxelWorld, tuple | None]:
+        """The blocks (a copy of the cached drawing for a ``key``), and with a key the falls of
+        the drawn items (:func:`~mock_minecraft.items.fall_states`), worked out on the drawing."""
         if key is None:
-            return self._draw_blocks(generator, drawing)
+            return self._draw_blocks(generator, drawing), None
         slot = (id(self.registry), key)
         with _DRAWN_LOCK:
             drawn = _DRAWN.get(slot)
-            if drawn is not None and drawn.registry is self.registry:
+            if drawn is not None and drawn[0].registry is self.registry:
                 _DRAWN.move_to_end(slot)
-                return drawn.copy()
-        drawn = self._draw_blocks(generator, drawing)
+                return drawn[0].copy(), drawn[1]
+        world = self._draw_blocks(generator, drawing)
+        falls = tuple(fall_states(world, obj.integer("x") + 0.5, obj.integer("y") + 0.5, obj.integer("z") + 0.5)
+                      for obj in drawing if obj.tag == "DrawItem")
         with _DRAWN_LOCK:
-            _DRAWN[slot] = drawn
+            _DRAWN[slot] = (world, falls)
             while len(_DRAWN) > _DRAWN_MAX:
                 _DRAWN.popitem(last=False)
-        return drawn.copy()
+        return world.copy(), falls
 
     def _draw_blocks(self, generator: Handler, drawing: tuple[Handler, ...]) -> VoxelWorld:
         if generator.tag == "FlatWorldGenerator":
@@ -162,9 +168,9 @@ class WorldBuilder:
             t = s / steps if steps else 0.0
             world.set(*(round(a[i] + (b[i] - a[i]) * t) for i in range(3)), state)
 
-    def _draw_DrawItem(self, world: VoxelWorld, obj: Handler, items: ItemStore) -> None:
+    def _draw_DrawItem(self, world: VoxelWorld, obj: Handler, items: ItemStore, fall: tuple | None = None) -> None:
         """Malmo's ``placeItem``: an item at the block's centre, motion 0, pickup delay 10 ticks."""
         name = obj.attrs.get("type", "")
         stack = item_stack(name, 1, obj.attrs.get("colour"), obj.attrs.get("variant"))
         x, y, z = obj.integer("x"), obj.integer("y"), obj.integer("z")
-        items.spawn(stack, x + 0.5, y + 0.5, z + 0.5, tick=0)
+        items.spawn(stack, x + 0.5, y + 0.5, z + 0.5, tick=0, fall=fall)

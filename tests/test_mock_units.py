@@ -268,3 +268,22 @@ def test_a_world_drawn_once_and_copied_is_the_world_drawn_afresh(registry):
     assert second_items.count == 3
     first.set(0, 4, 0, registry.state("stone", 0))
     assert first.edits != second.edits                       # copies, not one shared world
+
+
+def test_replayed_falls_of_drawn_items_are_the_falls_worked_out_tick_by_tick(registry):
+    """Copies of a cached drawing replay its items' falls; a mission drawn without the cache
+    works each tick out: the observations are the same, tick by tick, while and after they fall."""
+    import dataclasses
+
+    drawing = ('<DrawBlock x="2" y="4" z="1" type="stone_slab"/><DrawItem x="2" y="5" z="1" type="apple"/>'
+               '<DrawBlock x="3" y="4" z="1" type="fence"/><DrawItem x="3" y="6" z="1" type="apple"/>'
+               '<DrawItem x="1" y="9" z="1" type="diamond"/><DrawItem x="1" y="4" z="2" type="apple"/>'
+               '<DrawItem x="1" y="4" z="2" type="apple"/>')
+    parts = MissionParts(extra_drawing=drawing, ranges=(8, 8, 8))
+    spec = parse_mission_init(mission_init(representative_mission(parts)), 0)
+    cached = [Mission(spec, registry, RunOptions(), seed="s") for _ in range(2)]    # drawn, then a copy
+    plain = Mission(dataclasses.replace(spec, world_key=None), registry, RunOptions(), seed="s")
+    for tick in range(60):
+        seen = [m.step("") for m in (*cached, plain)]
+        assert seen[0] == seen[1] == seen[2], tick
+    assert '"quantity":2' in seen[2]                    # the two apples drawn together merged

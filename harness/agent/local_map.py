@@ -37,14 +37,22 @@ _STEPS = ((1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0),
           (1, 1, _SQRT2), (1, -1, _SQRT2), (-1, 1, _SQRT2), (-1, -1, _SQRT2))
 
 Point = tuple[float, float]
-_TOPS: dict[str, float] = {}
 
 
-def _top(name: str) -> float:
-    top = _TOPS.get(name)
-    if top is None:
-        top = _TOPS[name] = collision_top(name) if name else 0.0
-    return top
+class _BlockTest(dict):
+    """Block name -> whether it passes a test of its collision top, worked out once per name."""
+
+    def __init__(self, test):
+        super().__init__()
+        self.test = test
+
+    def __missing__(self, name: str) -> bool:
+        ok = self[name] = self.test(collision_top(name) if name else 0.0)
+        return ok
+
+
+_FEET_OK = _BlockTest(lambda top: top <= STEP_HEIGHT)   # walked over, or stepped up on
+_HEAD_OK = _BlockTest(lambda top: top == 0.0)           # nothing to bump into
 
 
 def standable(grid: Sequence[str], gmin: tuple[int, int, int] = GRID_MIN,
@@ -55,7 +63,8 @@ def standable(grid: Sequence[str], gmin: tuple[int, int, int] = GRID_MIN,
         raise ValueError(f"a grid of {len(grid)} blocks does not match {gmin}..{gmax} with feet and head levels")
     layer = nx * nz
     feet, head = -gmin[1] * layer, (1 - gmin[1]) * layer
-    free = [_top(grid[feet + i]) <= STEP_HEIGHT and _top(grid[head + i]) == 0.0 for i in range(layer)]
+    free = list(map(bool.__and__, map(_FEET_OK.__getitem__, grid[feet:feet + layer]),
+                    map(_HEAD_OK.__getitem__, grid[head:head + layer])))
     return np.array(free, dtype=bool).reshape(nz, nx)
 
 
@@ -189,10 +198,13 @@ class BlockMap:
         (ax, az), (bx, bz) = a, b
         here = self.overlapped(a)
         dx, dz = bx - ax, bz - az
+        nx, nz, x0, z0 = self.nx, self.nz, self.x0, self.z0
         for cz in range(math.floor(min(az, bz) - half), math.floor(max(az, bz) + half) + 1):
+            r = cz - z0
             for cx in range(math.floor(min(ax, bx) - half), math.floor(max(ax, bx) + half) + 1):
-                i = self.index(cx, cz)
-                if i is not None and (i in here or grid[i]):
+                c = cx - x0
+                i = r * nx + c if 0 <= r < nz and 0 <= c < nx else None
+                if i is not None and (grid[i] or i in here):
                     continue
                 if _meets(ax, az, dx, dz, cx - half, cz - half, cx + 1 + half, cz + 1 + half):
                     return False

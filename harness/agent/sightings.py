@@ -19,6 +19,10 @@ from harness.world.items import ItemTable
 from harness.world.town import Town
 
 
+#: FullInventory's (flat) size keys of the player's 41 slots: 36 main, 4 armour, 1 offhand.
+_SIZE_KEYS = tuple(f"InventorySlot_{i}_size" for i in range(41))
+
+
 class SightingLog:
     def __init__(self, items: ItemTable, town: Town, map_name: str, range_name: str = "item_obs",
                  grid_name: str = "block_obs", margin: float = 3.0):
@@ -48,7 +52,7 @@ class SightingLog:
 
     def _picked_up(self, obs: Observation) -> list[tuple[str, str | None, str | None]]:
         """What the inventory holds more of than at the last observation (cheap when nothing changed)."""
-        sizes = tuple(v for k, v in obs.raw.items() if k.endswith("_size"))
+        sizes = tuple(map(obs.raw.get, _SIZE_KEYS))
         if sizes == self._sizes:
             return []
         self._sizes = sizes

@@ -104,7 +104,7 @@ def parse_observation(text: str, grid_names: tuple[str, ...] = (), range_names: 
     entities: dict[str, tuple[Entity, ...]] = {}
     grids: dict[str, tuple[str, ...]] = {}
     for key, value in data.items():
-        if isinstance(value, list) and key not in ("inventoriesAvailable", "inventory"):
+        if type(value) is list and key not in ("inventoriesAvailable", "inventory"):   # json gives plain lists
             if key in grid_names:
                 grids[key] = tuple(value)
             elif key in range_names:
