@@ -142,9 +142,11 @@ class Body:
         heading = heading_to(ax, az, x, z) if blocks > 1e-6 else self.yaw
         turning = turn_ticks(heading - self.yaw, gains)
         charge = blocks / WALK_BLOCKS_PER_TICK + (turning or (RESTART_TICKS if from_rest else 0))
-        self.act([f"tp {x:.3f} {y:g} {z:.3f}", f"setYaw {heading:.3f}"])
-        self.stats.hop_ticks += charge - (self.stats.server_ticks - before)
-        self.stats.hop_cm += blocks * 100.0
+        try:
+            self.act([f"tp {x:.3f} {y:g} {z:.3f}", f"setYaw {heading:.3f}"])
+        finally:        # the hop that reaches an exit marker ends the mission: it is charged too
+            self.stats.hop_ticks += charge - (self.stats.server_ticks - before)
+            self.stats.hop_cm += blocks * 100.0
         self._check_time_limit()
         return self.obs
 
