@@ -190,11 +190,14 @@ class BlockMap:
             self.set_column(i, False)
 
     # -- geometry ------------------------------------------------------------------------------
-    def clear(self, a: Point, b: Point, avoid_exits: bool = True, half: float = HALF_WIDTH) -> bool:
+    def clear(self, a: Point, b: Point, avoid_exits: bool = True, half: float = HALF_WIDTH,
+              seen: bool = False) -> bool:
         """Whether a body of half-width ``half`` moving straight from a to b stays on passable
-        columns (those its body already overlaps at a aside: it is standing there). A column is
-        crossed when the segment meets the column's square grown by ``half``."""
+        columns (those its body already overlaps at a aside: it is standing there), and with
+        ``seen`` on columns it has seen. A column is crossed when the segment meets the column's
+        square grown by ``half``."""
         grid = self.safe if avoid_exits else self.open
+        known = self.seen if seen else None
         (ax, az), (bx, bz) = a, b
         here = self.overlapped(a)
         dx, dz = bx - ax, bz - az
@@ -204,7 +207,7 @@ class BlockMap:
             for cx in range(math.floor(min(ax, bx) - half), math.floor(max(ax, bx) + half) + 1):
                 c = cx - x0
                 i = r * nx + c if 0 <= r < nz and 0 <= c < nx else None
-                if i is not None and (grid[i] or i in here):
+                if i is not None and ((grid[i] and (known is None or known[i])) or i in here):
                     continue
                 if _meets(ax, az, dx, dz, cx - half, cz - half, cx + 1 + half, cz + 1 + half):
                     return False

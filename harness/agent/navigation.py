@@ -51,6 +51,7 @@ class NavigationSettings:
     stall_distance: float = 0.35        # blocks of progress expected in that window
     max_recoveries: int = 6             # per leg, then the leg is abandoned
     teleport_hop: float = 2.6           # blocks per tp: the body (half-width 0.3) then lands on columns block_obs (reach 3) has shown
+    teleport_hop_seen: float = 3.6      # blocks per tp where every column it crosses has been seen
     ground_y: float = 4.0               # feet height for tp
     exit_margin: float = 0.5            # blocks kept between the agent and an exit's tolerance
     grid_name: str = "block_obs"        # the mission's ObservationFromGrid, read to find detours
@@ -225,6 +226,11 @@ class Navigator:
                 continue
             f = min(1.0, s.teleport_hop / d)
             hop = (here[0] + (q[0] - here[0]) * f, here[1] + (q[1] - here[1]) * f)
+            if d > s.teleport_hop:      # further where the body stays on columns already seen
+                g = min(1.0, s.teleport_hop_seen / d)
+                longer = (here[0] + (q[0] - here[0]) * g, here[1] + (q[1] - here[1]) * g)
+                if bmap.clear(here, longer, avoid_exits, half=BODY_HALF_WIDTH, seen=True):
+                    f, hop = g, longer
             if not bmap.clear(here, hop, avoid_exits, half=BODY_HALF_WIDTH):
                 replans += 1
                 if replans > s.max_recoveries:
