@@ -242,6 +242,9 @@ class Navigator:
             hops += 1
             if f == 1.0:
                 i += 1
+            elif i < len(route) - 1 and math.dist(body.position, route[i]) < s.pass_tolerance \
+                    and bmap.clear(body.position, route[i + 1], avoid_exits):
+                i += 1          # on to the next point from here, as the walker turns this close
             if bmap.version != version:
                 version = bmap.version
                 if not self._still_clear(bmap, body.position, route, i, avoid_exits):

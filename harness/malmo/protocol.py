@@ -51,6 +51,7 @@ class Connection:
             raise ProtocolError(f"cannot connect to {self.address}: {exc.strerror or exc}") from exc
         self._sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self._sock.settimeout(read_timeout)
+        self._buffer = bytearray()
         self._send(f"<MalmoEnv{MALMO_VERSION}/>".encode())
 
     # -- framing -------------------------------------------------------------------------
@@ -62,10 +63,12 @@ class Connection:
             raise ProtocolError(f"{self.address}: send failed: {exc}") from exc
 
     def _recv_exact(self, n: int) -> bytes:
-        buf = bytearray()
+        """n bytes, from what the last ``recv`` brought beyond the previous message first (a
+        step's reply is four messages: usually one ``recv`` for all of them)."""
+        buf = self._buffer
         while len(buf) < n:
             try:
-                chunk = self._sock.recv(n - len(buf))
+                chunk = self._sock.recv(max(65536, n - len(buf)))
             except socket.timeout:
                 raise ProtocolError(f"{self.address}: no reply within {self.read_timeout:g} s") from None
             except OSError as exc:
@@ -73,7 +76,9 @@ class Connection:
             if not chunk:
                 raise ProtocolError(f"{self.address}: connection closed by the server")
             buf += chunk
-        return bytes(buf)
+        out = bytes(buf[:n])
+        del buf[:n]
+        return out
 
     def _recv(self) -> bytes:
         (length,) = struct.unpack("!I", self._recv_exact(4))
