@@ -12,9 +12,12 @@ reached at all on what the agent knows ends the leg at the nearest reachable col
 
 ``continuous`` motion follows the route with position feedback, observing every step; when it
 stalls anyway, the column it was pushing into is marked blocked and it backs off and re-plans.
-``teleport`` motion follows the same route in ``tp`` hops of at most ``teleport_hop`` blocks,
-each checked clear for the body first, and charged the game time and distance walking it takes
-(:meth:`~harness.agent.body.Body.teleport`), so budgets run out where walking's would.
+``teleport`` motion follows the same route in ``tp`` hops of at most ``teleport_hop`` blocks
+(so the body lands on columns ``block_obs`` has shown; further over columns seen already), each
+checked clear for the body first and charged the game time and distance walking it takes
+(:meth:`~harness.agent.body.Body.teleport`), so budgets run out where walking's would. Like the
+walker, it turns for the next route point once within the pass tolerance, and stops within the
+waypoint tolerance of the target.
 
 A leg ends when the target is reached, when a ``stop_when`` test says so (e.g. every item
 looked for has been seen), when its game-time budget runs out, or after too many recoveries.
@@ -211,26 +214,14 @@ class Navigator:
                 if hops:
                     body.charge_ticks(stop_ticks(s.waypoint_tolerance, s.gains))
                 return LegResult("reached" if ok else "unreachable", body.ticks - start_ticks, replans)
-            here, q = body.position, route[i]
-            d = math.dist(here, q)
-            if i == len(route) - 1 and ok:
-                # the walker's leg ends as soon as it is within the tolerance: so does the hop
-                if d < s.waypoint_tolerance:
-                    i += 1
-                    continue
-                d -= 0.9 * s.waypoint_tolerance
-                q = (here[0] + (q[0] - here[0]) * d / (d + 0.9 * s.waypoint_tolerance),
-                     here[1] + (q[1] - here[1]) * d / (d + 0.9 * s.waypoint_tolerance))
-            if d < 1e-3:
+            here = body.position
+            if i == len(route) - 1 and ok and math.dist(here, route[i]) < s.waypoint_tolerance:
+                i += 1      # the walker's leg ends as soon as it is within the tolerance: so does this
+                continue
+            hop, last = self._next_hop(bmap, here, route[i], i == len(route) - 1 and ok, avoid_exits)
+            if hop is None:
                 i += 1
                 continue
-            f = min(1.0, s.teleport_hop / d)
-            hop = (here[0] + (q[0] - here[0]) * f, here[1] + (q[1] - here[1]) * f)
-            if d > s.teleport_hop:      # further where the body stays on columns already seen
-                g = min(1.0, s.teleport_hop_seen / d)
-                longer = (here[0] + (q[0] - here[0]) * g, here[1] + (q[1] - here[1]) * g)
-                if bmap.clear(here, longer, avoid_exits, half=BODY_HALF_WIDTH, seen=True):
-                    f, hop = g, longer
             if not bmap.clear(here, hop, avoid_exits, half=BODY_HALF_WIDTH):
                 replans += 1
                 if replans > s.max_recoveries:
@@ -240,7 +231,7 @@ class Navigator:
                 continue
             body.teleport(hop[0], s.ground_y, hop[1], s.gains, from_rest=not hops)
             hops += 1
-            if f == 1.0:
+            if last:
                 i += 1
             elif i < len(route) - 1 and math.dist(body.position, route[i]) < s.pass_tolerance \
                     and bmap.clear(body.position, route[i + 1], avoid_exits):
@@ -250,6 +241,29 @@ class Navigator:
                 if not self._still_clear(bmap, body.position, route, i, avoid_exits):
                     route, ok = self.route(bmap, body.position, target, avoid_exits)
                     i = 0
+
+    def _next_hop(self, bmap: BlockMap, here: Point, q: Point, final: bool,
+                  avoid_exits: bool) -> tuple[Point | None, bool]:
+        """(where the next hop towards ``q`` lands, whether that is as far as it goes): at most
+        ``teleport_hop`` blocks, or ``teleport_hop_seen`` where the body stays on columns seen
+        already; a final target is stopped short by 0.9 of the tolerance, as the walker stops
+        on entering it. None when there is nothing left to hop."""
+        s = self.settings
+        d = math.dist(here, q)
+        if final:
+            d -= 0.9 * s.waypoint_tolerance
+        if d < 1e-3:
+            return None, True
+
+        def towards(length: float) -> Point:
+            f = length / math.dist(here, q)
+            return (here[0] + (q[0] - here[0]) * f, here[1] + (q[1] - here[1]) * f)
+
+        if d > s.teleport_hop:
+            longer = towards(min(d, s.teleport_hop_seen))
+            if bmap.clear(here, longer, avoid_exits, half=BODY_HALF_WIDTH, seen=True):
+                return longer, d <= s.teleport_hop_seen
+        return towards(min(d, s.teleport_hop)), d <= s.teleport_hop
 
     def _drive_to(self, body: Body, target: Point, stop_when, budget: int, avoid_exits: bool) -> LegResult:
         s = self.settings
