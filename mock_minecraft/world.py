@@ -38,18 +38,22 @@ class VoxelWorld:
         self.air = registry.air
         self.layers = (list(layers) + [self.air] * WORLD_HEIGHT)[:WORLD_HEIGHT]
         self.edits: dict[int, int] = {}
+        self._shared = False        # the blocks are another world's too (see ``copy``)
         #: Bumped on every block change, so observation caches know when to rebuild.
         self.version = 0
         self._regions: dict[tuple[int, ...], list[Box]] = {}
 
     def copy(self) -> "VoxelWorld":
-        """Another world with the same blocks (drawing a town takes far longer than copying it)."""
+        """Another world with the same blocks (drawing a town takes far longer than copying it).
+
+        The copy shares the blocks, and the collision-region cache, until a block of either
+        changes (``set`` copies them first): copies of one drawing ask about the same regions
+        (a town's settling items, the streets walked), and most never change a block."""
         other = VoxelWorld.__new__(VoxelWorld)
         other.registry, other.states, other.air = self.registry, self.states, self.air
-        other.layers, other.edits = list(self.layers), dict(self.edits)
-        # the collision-region cache is shared until a copy changes a block: copies of one
-        # drawing ask about the same regions (a town's settling items, the streets walked)
+        other.layers, other.edits = self.layers, self.edits
         other.version, other._regions = 0, self._regions
+        self._shared = other._shared = True
         return other
 
     def get(self, x: int, y: int, z: int) -> int:
@@ -63,6 +67,8 @@ class VoxelWorld:
     def set(self, x: int, y: int, z: int, state: int) -> None:
         if not 0 <= y < WORLD_HEIGHT:
             return
+        if self._shared:
+            self.layers, self.edits, self._shared = list(self.layers), dict(self.edits), False
         key = pack(x, y, z)
         if state == self.layers[y]:
             self.edits.pop(key, None)
