@@ -164,3 +164,20 @@ def test_an_item_picked_up_on_landing_counts_as_seen(world, mock):
     assert item.malmo_type not in shown
     assert any(s.item == item.malmo_type for s in body.obs.held())
     assert log.has_seen(item.name, location.name)
+
+
+def test_the_missions_time_limit_ends_a_teleport_run_where_it_ends_a_walk(world, mock):
+    # 100 ticks (5 s of game time) do not take the agent from the crossroads to the farm
+    runs = {}
+    for motion in MOTIONS:
+        cfg = config_from_mapping({"agent": {"motion": motion}, "backend": {"kind": "mock"},
+                                   "mission": {"placement": PAPER_PLACEMENT, "time_limit_ms": 5000}})
+        with client_for(mock, cfg) as client:
+            runs[motion] = run_plan(client, world, navigator(world, cfg), map_name="low",
+                                    plan=[PlanVisit("farm", ("no such item",))], start=(111.0, 713.0),
+                                    mission_for=mission_factory(world, cfg, map_name="low", seed=SEED),
+                                    search_ticks=search_ticks(cfg))
+    walked, hopped = runs["continuous"], runs["teleport"]
+    assert walked.end_reason == hopped.end_reason == "time_up"
+    assert 95 <= walked.ticks <= 100 and walked.ticks <= hopped.ticks < walked.ticks + 15  # a hop may overrun
+    assert hopped.end == pytest.approx(walked.end, abs=4.0)          # about as far along the way
