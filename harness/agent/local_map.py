@@ -158,29 +158,22 @@ class BlockMap:
         if key == self._last:
             return
         self._last = key
-        free = standable(grid, self.gmin, self.gmax)
-        nz, nx = free.shape
+        rows = standable(grid, self.gmin, self.gmax).astype(np.uint8)
+        nz, nx = rows.shape
         c0 = fx + self.gmin[0] - self.x0
-        if c0 < 0 or c0 + nx > self.nx:
-            for dz in range(nz):
-                for dx in range(nx):
-                    i = self.index(fx + dx + self.gmin[0], fz + dz + self.gmin[2])
-                    if i is not None and i not in self.learned:
-                        self.set_column(i, bool(free[dz, dx]))
-            return
-        rows = free.astype(np.uint8)
+        lo, hi = max(0, -c0), min(nx, self.nx - c0)      # the grid's columns that lie on the map
         for dz in range(nz):
             r = fz + dz + self.gmin[2] - self.z0
-            if not 0 <= r < self.nz:
+            if not 0 <= r < self.nz or lo >= hi:
                 continue
             i0 = r * self.nx + c0
-            new = rows[dz].tobytes()
-            self.seen[i0:i0 + nx] = b"\x01" * nx
-            if self.open[i0:i0 + nx] == new:
+            new = rows[dz, lo:hi].tobytes()
+            self.seen[i0 + lo:i0 + hi] = b"\x01" * (hi - lo)
+            if self.open[i0 + lo:i0 + hi] == new:
                 continue
-            for k in range(nx):      # a change: column by column (learned blocks stay blocked)
+            for k in range(lo, hi):      # a change: column by column (learned blocks stay blocked)
                 if i0 + k not in self.learned:
-                    self.set_column(i0 + k, bool(new[k]))
+                    self.set_column(i0 + k, bool(new[k - lo]))
 
     def mark_blocked(self, x: float, z: float) -> None:
         """A column the agent found it could not walk into, whatever the grid said."""
