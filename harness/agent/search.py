@@ -52,8 +52,8 @@ def search_location(nav: Navigator, body: Body, log: SightingLog, location: Loca
         outcome = nav.walk_to(body, point, stop_when=all_found, max_ticks=max_ticks).outcome
         if outcome in ("unreachable", "stuck"):
             unreachable.append(label)
-            logger.info("%s: the %s search point %s cannot be reached (%s); moving on", location.name, label,
-                     point, outcome)
+            logger.info("%s: the %s search point %s cannot be reached (%s); moving on",
+                        location.name, label, point, outcome)
         else:
             visited.append(label)
 

@@ -30,7 +30,7 @@ class SightingLog:
         self.range_name, self.grid_name, self.margin = range_name, grid_name, margin
         self.seen: dict[str, set[str]] = defaultdict(set)   # display name -> locations
         self._type_names: dict[tuple[str, str | None, str | None], tuple[str, ...]] = {}
-        self._sizes: tuple = ()                 # the inventory's slot sizes at the last observation
+        self._sizes: tuple | None = None        # the inventory's slot sizes at the last observation
         self._held: Counter[tuple[str, str | None, str | None]] = Counter()
 
     def _names(self, malmo_type: str, colour: str | None = None, variation: str | None = None) -> tuple[str, ...]:
@@ -51,17 +51,18 @@ class SightingLog:
         return names
 
     def _picked_up(self, obs: Observation) -> list[tuple[str, str | None, str | None]]:
-        """What the inventory holds more of than at the last observation (cheap when nothing changed)."""
+        """What the inventory holds more of than at the last observation (cheap when nothing
+        changed; what it starts with was not picked up)."""
         sizes = tuple(map(obs.raw.get, _SIZE_KEYS))
         if sizes == self._sizes:
             return []
-        self._sizes = sizes
-        held = Counter()
+        first, self._sizes = self._sizes is None, sizes
+        held: Counter[tuple[str, str | None, str | None]] = Counter()
         for slot in obs.held():
             held[(slot.item, slot.colour, slot.variant)] += slot.size
         more = [key for key, n in held.items() if n > self._held.get(key, 0)]
         self._held = held
-        return more
+        return [] if first else more
 
     def __call__(self, obs: Observation) -> None:
         if not obs.has_position:
