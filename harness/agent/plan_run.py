@@ -87,7 +87,8 @@ def run_plan(client: MalmoEnvClient, world: World, nav: Navigator, *, map_name: 
         client.recorder.note("plan_run_start", map=map_name, visits=list(plan), start=start,
                              route_mode=route_mode, motion=nav.settings.motion, identification=identification)
     sightings = SightingLog(world.items, world.town, map_name, identification=identification)
-    body = Body(client, client.start_mission(mission_for(start)), sightings, keep_trace=keep_path)
+    first = client.start_mission(mission_for(start))
+    body = Body(client, first, sightings, keep_trace=keep_path, time_limit_ticks=client.time_limit_ticks)
     visits = {v.location: v.items for v in plan}
     searches: list[SearchResult] = []
     order: list[str] = []
