@@ -49,8 +49,12 @@ class Narrator:
             return
         for d in session.depths:
             note = " (cap reached)" if d.capped else " (the rest score too low to run)" if d.below_bar else ""
-            what = (f"{d.plans} plan(s){note}" if not d.unpredicted
-                    else f"no plan: {', '.join(d.unpredicted)} predicted nowhere")
+            if d.unpredicted:
+                what = f"no plan: {', '.join(d.unpredicted)} predicted nowhere"
+            elif d.below_bar and not d.plans:
+                what = "skipped: none of its plans could score high enough to run"
+            else:
+                what = f"{d.plans} plan(s){note}"
             self.say(f"  level {d.level} depth {d.depth}: needs {', '.join(d.needed)} -> {what}")
         self.say(f"  {len(session.ranked)} distinct plan(s); top:")
         for plan in session.ranked[:self.top]:
