@@ -94,3 +94,12 @@ def test_what_is_seen_overrides_the_prior_and_what_was_walked_into_stays_blocked
     assert not m.passable(m.index(9.5, 12.5))
     m.observe(10.5, 5.0, 12.5, grid_with({(0, 0, 1): "stone"}))      # not from the ground: ignored
     assert m.passable(m.index(10.5, 13.5))
+
+
+def test_only_landings_whose_pickup_reach_has_been_in_item_range_are_in_view():
+    m = open_map()
+    m.observe(10.5, 4.0, 10.5, None)                 # item_obs reaches centres within 3 blocks
+    assert m.in_view_near((11.9, 10.5))              # centres 10.5..12.5 are within reach: all in view
+    assert not m.in_view_near((12.5, 10.5))          # the centre 13.5 is 3 blocks off: not in view
+    m.observe(13.0, 4.0, 10.5, None)
+    assert m.in_view_near((12.5, 10.5))

@@ -137,35 +137,6 @@ def test_teleport_plan_runs_read_as_walking_in_ticks_and_distance(world, mock):
     assert hopped.steps * 3 < walked.steps                          # and it is still a fast-forward
 
 
-def test_an_item_picked_up_on_landing_counts_as_seen(world, mock):
-    # a hop from beyond the item range to within pickup reach: the tick picks the item up before
-    # any observation shows it, as walking past would not; the inventory says it was there
-    location = world.town.location("church")
-    placed = mission_xml.item_placements(world, "low", SEED, PAPER_PLACEMENT)
-    at_church = {p.malmo_type for p in placed if p.location == location.name}
-    item = next(world.items[p.name] for p in placed if p.location == "landfill" and p.draw == "item"
-                and p.malmo_type not in at_church and len(world.items.names_of_type(p.malmo_type)) == 1)
-    mx, mz = (int(np.floor(c)) for c in location.middle)
-    cfg = config("teleport")
-    xml = mission_factory(world, cfg, map_name="low", seed=SEED)((mx + 0.5, mz + 4.0))
-    xml = xml.replace("</DrawingDecorator>", f'<DrawItem x="{mx}" y="4" z="{mz}" type="{item.malmo_type}"/>'
-                                               "</DrawingDecorator>", 1)
-    mission_xml.validate_mission(xml)
-    shown = []
-    with client_for(mock, cfg) as client:
-        log = SightingLog(world.items, world.town, "low")
-        body = Body(client, client.start_mission(xml),
-                    lambda o: (log(o), shown.extend(e.name for e in o.items_in("item_obs"))))
-        body.wait_for_position()
-        for _ in range(12):                      # past the drawn item's pickup delay
-            body.act([])
-        body.teleport(mx + 0.5, 4, mz + 1.4)
-        body.act([])
-    assert item.malmo_type not in shown
-    assert any(s.item == item.malmo_type for s in body.obs.held())
-    assert log.has_seen(item.name, location.name)
-
-
 def test_the_missions_time_limit_ends_a_teleport_run_where_it_ends_a_walk(world, mock):
     # 100 ticks (5 s of game time) do not take the agent from the crossroads to the farm
     runs = {}
@@ -181,3 +152,37 @@ def test_the_missions_time_limit_ends_a_teleport_run_where_it_ends_a_walk(world,
     assert walked.end_reason == hopped.end_reason == "time_up"
     assert 95 <= walked.ticks <= 100 and walked.ticks <= hopped.ticks < walked.ticks + 15  # a hop may overrun
     assert hopped.end == pytest.approx(walked.end, abs=4.0)          # about as far along the way
+
+
+def test_a_teleport_picks_up_only_items_it_has_been_shown(world, mock):
+    # every item drawn, in the most crowded location: hops land among them, but never where an
+    # item within pickup reach has not been in item_obs range (walking, the agent sees each coming)
+    placed = mission_xml.item_placements(world, "low", SEED, "every_item")
+    standing = Counter(p.location for p in placed if p.draw == "block" and p.y >= GROUND_Y)
+    location = max(world.town.locations("low"), key=lambda loc: standing[loc.name] / len(interior_columns(loc)))
+    cfg = config_from_mapping({"agent": {"motion": "teleport"}, "backend": {"kind": "mock"},
+                               "mission": {"placement": "every_item"}})
+    shown: set[tuple[str, str | None]] = set()
+    unshown_pickups = []
+    held = Counter()
+
+    def watch(obs):
+        now = Counter()
+        for slot in obs.held():
+            now[(slot.item, slot.colour)] += slot.size
+        unshown_pickups.extend(k for k, n in now.items() if n > held[k] and k not in shown)
+        held.clear()
+        held.update(now)
+        shown.update((e.name, e.colour) for e in obs.items_in("item_obs"))
+
+    with client_for(mock, cfg) as client:
+        log = SightingLog(world.items, world.town, "low")
+        xml = mission_factory(world, cfg, map_name="low", seed=SEED)(location.entrance)
+        body = Body(client, client.start_mission(xml), lambda o: (log(o), watch(o)))
+        body.wait_for_position()
+        for _ in range(12):                              # past the drawn items' pickup delay
+            body.act([])
+        result = search_location(navigator(world, cfg), body, log, location, ("no such item",), search_ticks(cfg))
+    assert sum(held.values()) >= 5                       # it did walk over items
+    assert unshown_pickups == []
+    assert result.reason == "pattern_done"

@@ -26,12 +26,16 @@ import numpy as np
 from harness.world.blocks import collision_top
 from harness.world.maze import Maze
 from harness.world.town import Rect
-from mission_xml.geometry import BLOCK_OBS_MAX, BLOCK_OBS_MIN
+from mission_xml.geometry import BLOCK_OBS_MAX, BLOCK_OBS_MIN, ITEM_OBS_RANGE
 
 STEP_HEIGHT = 0.6       # a player walks up this much without jumping
 BODY_HALF_WIDTH = 0.3   # the player's box is 0.6 wide
 HALF_WIDTH = 0.4        # what planned pieces keep clear: the body with room for steering
 GRID_MIN, GRID_MAX = BLOCK_OBS_MIN, BLOCK_OBS_MAX   # the missions' block_obs grid
+ITEM_RANGE = (ITEM_OBS_RANGE[0], ITEM_OBS_RANGE[2])  # item_obs shows items whose centre is this near
+#: A player picks up an item whose box meets its own grown by 1 block sideways: an item's centre
+#: within 0.3 + 1.0 + 0.125 blocks (Minecraft's EntityItem.onCollideWithPlayer).
+PICKUP_REACH = 1.425
 _SQRT2 = math.sqrt(2.0)
 _STEPS = ((1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0),
           (1, 1, _SQRT2), (1, -1, _SQRT2), (-1, 1, _SQRT2), (-1, -1, _SQRT2))
@@ -130,6 +134,7 @@ class BlockMap:
         self.safe = bytearray((prior.ravel() & ~zone).astype(np.uint8).tobytes())
         self._zone = bytes(zone.astype(np.uint8).tobytes())
         self.seen = bytearray(self.nz * self.nx)
+        self.view = bytearray(self.nz * self.nx)     # columns whose centre item_obs has had in range
         self.learned: set[int] = set()   # columns found blocked by walking into them
         self.version = 0         # bumped whenever a column changes from what was assumed
         self._last: tuple[int, int, tuple[str, ...]] | None = None
@@ -150,7 +155,10 @@ class BlockMap:
         self.seen[i] = 1
 
     def observe(self, x: float | None, y: float | None, z: float | None, grid: Sequence[str] | None) -> None:
-        """Take in one observation's ``block_obs`` (only from the ground: the grid is relative to the feet)."""
+        """Take in one observation: where its ``item_obs`` reached, and its ``block_obs`` (only from
+        the ground: the grid is relative to the feet)."""
+        if x is not None and z is not None:
+            self._note_view(x, z)
         if grid is None or x is None or y is None or z is None or math.floor(y) != self.ground_y:
             return
         fx, fz = math.floor(x), math.floor(z)
@@ -174,6 +182,25 @@ class BlockMap:
             for k in range(lo, hi):      # a change: column by column (learned blocks stay blocked)
                 if i0 + k not in self.learned:
                     self.set_column(i0 + k, bool(new[k - lo]))
+
+    def _centres_within(self, x: float, z: float, rx: float, rz: float) -> tuple[range, range]:
+        """(rows, columns) on the map whose centre lies strictly within (rx, rz) of (x, z)."""
+        c0, c1 = math.floor(x - rx - 0.5) + 1, math.ceil(x + rx - 0.5) - 1
+        r0, r1 = math.floor(z - rz - 0.5) + 1, math.ceil(z + rz - 0.5) - 1
+        return (range(max(r0 - self.z0, 0), min(r1 - self.z0 + 1, self.nz)),
+                range(max(c0 - self.x0, 0), min(c1 - self.x0 + 1, self.nx)))
+
+    def _note_view(self, x: float, z: float) -> None:
+        rows, cols = self._centres_within(x, z, *ITEM_RANGE)
+        if cols:
+            for r in rows:
+                self.view[r * self.nx + cols.start:r * self.nx + cols.stop] = b"\x01" * len(cols)
+
+    def in_view_near(self, at: Point, reach: float = PICKUP_REACH) -> bool:
+        """Whether every column whose centre is within ``reach`` of ``at`` has been in item_obs
+        range: landing there, the body cannot pick up an item it has not been shown."""
+        rows, cols = self._centres_within(at[0], at[1], reach, reach)
+        return all(self.view[r * self.nx + c] for r in rows for c in cols)
 
     def mark_blocked(self, x: float, z: float) -> None:
         """A column the agent found it could not walk into, whatever the grid said."""

@@ -17,7 +17,9 @@ stalls anyway, the column it was pushing into is marked blocked and it backs off
 checked clear for the body first and charged the game time and distance walking it takes
 (:meth:`~harness.agent.body.Body.teleport`), so budgets run out where walking's would. Like the
 walker, it turns for the next route point once within the pass tolerance, and stops within the
-waypoint tolerance of the target.
+waypoint tolerance of the target; in and around locations it lands only where every item within
+pickup reach has been in ``item_obs`` range, since walking there it would have seen them coming
+(landing on an unseen item picks it up before any observation shows it).
 
 A leg ends when the target is reached, when a ``stop_when`` test says so (e.g. every item
 looked for has been seen), when its game-time budget runs out, or after too many recoveries.
@@ -130,6 +132,9 @@ class Navigator:
             body.watchers.append(watch)
             body.block_map = bmap
         return body.block_map
+
+    def _in_location(self, a: Point, margin: float = 3.0) -> bool:
+        return any(r.contains(*a, margin) for r in self._rects)
 
     def _same_location(self, a: Point, b: Point, margin: float = 3.0) -> bool:
         return any(r.contains(*a, margin) and r.contains(*b, margin) for r in self._rects)
@@ -259,11 +264,15 @@ class Navigator:
             f = length / math.dist(here, q)
             return (here[0] + (q[0] - here[0]) * f, here[1] + (q[1] - here[1]) * f)
 
-        if d > s.teleport_hop:
-            longer = towards(min(d, s.teleport_hop_seen))
-            if bmap.clear(here, longer, avoid_exits, half=BODY_HALF_WIDTH, seen=True):
-                return longer, d <= s.teleport_hop_seen
-        return towards(min(d, s.teleport_hop)), d <= s.teleport_hop
+        length = min(d, s.teleport_hop)
+        if d > s.teleport_hop and bmap.clear(here, towards(min(d, s.teleport_hop_seen)), avoid_exits,
+                                             half=BODY_HALF_WIDTH, seen=True):
+            length = min(d, s.teleport_hop_seen)
+        # where items lie, land only where every item within pickup reach has been in view: the
+        # walker sees each item coming before it walks over it (and picks it up)
+        while length > 0.5 and self._in_location(towards(length)) and not bmap.in_view_near(towards(length)):
+            length -= 0.25
+        return towards(length), length >= d - 1e-9
 
     def _drive_to(self, body: Body, target: Point, stop_when, budget: int, avoid_exits: bool) -> LegResult:
         s = self.settings

@@ -5,22 +5,16 @@ the agent was looking for them or not. A sighting's location is the map location
 grown by 3 blocks, the agent stands in (the authors' rule); sightings elsewhere are not located
 and not kept. One Malmo type can stand for several display names (16 colours of ``wool``...):
 a sighting counts for every name it may be, narrowed by the colour or variation a dropped item
-reports. An item that turns up in the inventory was picked up where the agent stands, so it counts
-as seen there too (a teleport hop can land within reach of an item no earlier observation showed;
-walking, the agent sees it coming).
+reports.
 """
 
 from __future__ import annotations
 
-from collections import Counter, defaultdict
+from collections import defaultdict
 
 from harness.malmo.observation import Observation
 from harness.world.items import ItemTable
 from harness.world.town import Town
-
-
-#: FullInventory's (flat) size keys of the player's 41 slots: 36 main, 4 armour, 1 offhand.
-_SIZE_KEYS = tuple(f"InventorySlot_{i}_size" for i in range(41))
 
 
 class SightingLog:
@@ -30,8 +24,6 @@ class SightingLog:
         self.range_name, self.grid_name, self.margin = range_name, grid_name, margin
         self.seen: dict[str, set[str]] = defaultdict(set)   # display name -> locations
         self._type_names: dict[tuple[str, str | None, str | None], tuple[str, ...]] = {}
-        self._sizes: tuple | None = None        # the inventory's slot sizes at the last observation
-        self._held: Counter[tuple[str, str | None, str | None]] = Counter()
 
     def _names(self, malmo_type: str, colour: str | None = None, variation: str | None = None) -> tuple[str, ...]:
         key = (malmo_type, colour, variation)
@@ -50,31 +42,13 @@ class SightingLog:
                 names.update(self._names(block))
         return names
 
-    def _picked_up(self, obs: Observation) -> list[tuple[str, str | None, str | None]]:
-        """What the inventory holds more of than at the last observation (cheap when nothing
-        changed; what it starts with was not picked up)."""
-        sizes = tuple(map(obs.raw.get, _SIZE_KEYS))
-        if sizes == self._sizes:
-            return []
-        first, self._sizes = self._sizes is None, sizes
-        held: Counter[tuple[str, str | None, str | None]] = Counter()
-        for slot in obs.held():
-            held[(slot.item, slot.colour, slot.variant)] += slot.size
-        more = [key for key, n in held.items() if n > self._held.get(key, 0)]
-        self._held = held
-        return [] if first else more
-
     def __call__(self, obs: Observation) -> None:
         if not obs.has_position:
             return
-        picked = self._picked_up(obs)
         loc = self.town.location_at(obs.x, obs.z, self.map_name, self.margin)  # type: ignore[arg-type]
         if loc is None:
             return
-        names = self.names_in(obs)
-        for malmo_type, colour, variant in picked:
-            names.update(self._names(malmo_type, colour, variant))
-        for name in names:
+        for name in self.names_in(obs):
             self.seen[name].add(loc.name)
 
     def has_seen(self, item: str, location: str | None = None) -> bool:
