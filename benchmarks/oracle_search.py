@@ -150,13 +150,14 @@ def main() -> None:
                       + ", ".join(f"{m} {'found' if found[m][key] else 'missed'}" for m in MODES))
     agree = sum(found["continuous"][k] == found["teleport"][k] for k in keys)
     print(f"\n{len(keys)} oracle plan runs per mode (paper config, backend mock, seed {args.seed})")
-    print(f"{'mode':<11} {'found %':>8} {'ms/run':>8} {'median ms':>9} {'cpu ms':>7} {'steps':>6} {'ticks/run':>9} {'cm/run':>8}  "
-          + "  ".join(f"{ph + ' ms':>14}" for ph in PHASES))
+    print(f"{'mode':<11} {'found %':>8} {'ms/run':>8} {'median ms':>9} {'cpu ms':>7} {'steps':>6} "
+          f"{'ticks/run':>9} {'cm/run':>8}  " + "  ".join(f"{ph + ' ms':>14}" for ph in PHASES))
     for m in MODES:
         n = len(walls[m])
         split = "  ".join(f"{phases[m].totals[ph] / n * 1e3:>14.1f}" for ph in PHASES)
         print(f"{m:<11} {100 * sum(found[m].values()) / n:>8.1f} {1e3 * sum(walls[m]) / n:>8.1f} "
-              f"{1e3 * statistics.median(walls[m]):>9.1f} {1e3 * cpu[m] / n:>7.1f} {steps[m] / n:>6.0f} {sum(ticks[m]) / n:>9.0f} {sum(dist[m]) / n:>8.0f}  {split}")
+              f"{1e3 * statistics.median(walls[m]):>9.1f} {1e3 * cpu[m] / n:>7.1f} {steps[m] / n:>6.0f} "
+              f"{sum(ticks[m]) / n:>9.0f} {sum(dist[m]) / n:>8.0f}  {split}")
     c, t = sum(found["continuous"].values()), sum(found["teleport"].values())
     print(f"agreement item by item: {100 * agree / len(keys):.1f} %; continuous finds "
           f"{100 * c / max(t, 1):.1f} % as many as teleport; teleport is "

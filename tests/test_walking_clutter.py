@@ -72,7 +72,8 @@ def with_blocks(xml: str, cuboids) -> str:
 
 def test_the_most_crowded_location_is_searched_to_the_end_in_both_motions(world, mock):
     location = most_crowded(world, "low")
-    placed = [p for p in mission_xml.item_placements(world, "low", SEED, PAPER_PLACEMENT) if p.location == location.name]
+    placed = [p for p in mission_xml.item_placements(world, "low", SEED, PAPER_PLACEMENT)
+              if p.location == location.name]
     standing = {(p.x, p.z) for p in placed if p.draw == "block" and p.y >= GROUND_Y}
     assert len(standing) > len(interior_columns(location)) / 3      # crowded indeed
     runs = {}

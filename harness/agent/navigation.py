@@ -55,7 +55,7 @@ class NavigationSettings:
     stall_ticks: int = 20               # window in which too little progress means stalled
     stall_distance: float = 0.35        # blocks of progress expected in that window
     max_recoveries: int = 6             # per leg, then the leg is abandoned
-    teleport_hop: float = 2.6           # blocks per tp: the body (half-width 0.3) then lands on columns block_obs (reach 3) has shown
+    teleport_hop: float = 2.6           # blocks per tp: the body (0.6 wide) lands on columns block_obs showed
     teleport_hop_seen: float = 3.6      # blocks per tp where every column it crosses has been seen
     ground_y: float = 4.0               # feet height for tp
     exit_margin: float = 0.5            # blocks kept between the agent and an exit's tolerance
