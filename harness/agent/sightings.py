@@ -11,16 +11,12 @@ one seen type counts for every row of that type, so it also satisfies a search f
 The log numbers the observations it is given and remembers when each (name, location) was first
 seen and when the agent was inside each location, so a search can tell whether an item was
 missed on arrival (the authors recorded a failed search at every such observation).
-
-An item that turns up in the inventory was picked up where the agent stands, so it counts
-as seen there too (a teleport hop can land within reach of an item no earlier observation showed;
-walking, the agent sees it coming).
 """
 
 from __future__ import annotations
 
 from bisect import bisect_left
-from collections import Counter, defaultdict
+from collections import defaultdict
 
 from harness.malmo.observation import Observation
 from harness.world.items import ItemTable
@@ -28,8 +24,6 @@ from harness.world.town import Town
 
 
 IDENTIFICATIONS = ("narrowed", "type")
-#: FullInventory's (flat) size keys of the player's 41 slots: 36 main, 4 armour, 1 offhand.
-_SIZE_KEYS = tuple(f"InventorySlot_{i}_size" for i in range(41))
 
 
 class SightingLog:
@@ -45,8 +39,6 @@ class SightingLog:
         self.first_seen: dict[tuple[str, str], int] = {}     # (name, location) -> observation number
         self._inside: dict[str, list[int]] = defaultdict(list)   # location -> observation numbers there
         self._type_names: dict[tuple[str, str | None, str | None], tuple[str, ...]] = {}
-        self._sizes: tuple | None = None        # the inventory's slot sizes at the last observation
-        self._held: Counter[tuple[str, str | None, str | None]] = Counter()
 
     def _names(self, malmo_type: str, colour: str | None = None, variation: str | None = None) -> tuple[str, ...]:
         if self.by_type_only:
@@ -67,33 +59,15 @@ class SightingLog:
                 names.update(self._names(block))
         return names
 
-    def _picked_up(self, obs: Observation) -> list[tuple[str, str | None, str | None]]:
-        """What the inventory holds more of than at the last observation (cheap when nothing
-        changed; what it starts with was not picked up)."""
-        sizes = tuple(map(obs.raw.get, _SIZE_KEYS))
-        if sizes == self._sizes:
-            return []
-        first, self._sizes = self._sizes is None, sizes
-        held: Counter[tuple[str, str | None, str | None]] = Counter()
-        for slot in obs.held():
-            held[(slot.item, slot.colour, slot.variant)] += slot.size
-        more = [key for key, n in held.items() if n > self._held.get(key, 0)]
-        self._held = held
-        return [] if first else more
-
     def __call__(self, obs: Observation) -> None:
         n = self.observations = self.observations + 1
         if not obs.has_position:
             return
-        picked = self._picked_up(obs)
         loc = self.town.location_at(obs.x, obs.z, self.map_name, self.margin)  # type: ignore[arg-type]
         if loc is None:
             return
         self._inside[loc.name].append(n)
-        names = self.names_in(obs)
-        for malmo_type, colour, variant in picked:
-            names.update(self._names(malmo_type, colour, variant))
-        for name in names:
+        for name in self.names_in(obs):
             if loc.name not in self.seen[name]:
                 self.seen[name].add(loc.name)
                 self.first_seen[(name, loc.name)] = n
