@@ -21,7 +21,7 @@ from math import floor
 
 from mock_minecraft.inventory import Stack, max_stack
 from mock_minecraft.jsonfmt import java_double, java_float, json_string, to_float32
-from mock_minecraft.physics import FeetPosition, move
+from mock_minecraft.physics import FeetPosition, clip_y, move
 from mock_minecraft.world import VoxelWorld
 
 ITEM_HALF_WIDTH = 0.125
@@ -35,10 +35,24 @@ MERGE_REACH = 0.5
 CELL = 8
 
 
+def _fall(world: VoxelWorld, box: list[float], m: list[float]) -> bool:
+    """``move`` for a straight vertical motion (every drawn item's first ticks), the same numbers
+    without the x and z passes: clipping x and z by 0 moves nothing. True when it landed."""
+    dy = m[1]
+    boxes = world.collision_boxes(box[0], box[1] + min(dy, 0.0), box[2], box[3], box[4] + max(dy, 0.0), box[5])
+    clipped = clip_y(boxes, box, dy)
+    box[1] += clipped
+    box[4] += clipped
+    if clipped != dy:
+        m[1] = 0.0
+        return dy < 0.0
+    return False
+
+
 class ItemEntity(FeetPosition):
     """One ``EntityItem``: a stack lying (or falling) in the world."""
     __slots__ = ("seq", "uuid", "stack", "box", "motion", "on_ground", "yaw", "pickable_at",
-                 "despawn_at", "spawned_at", "cell", "_json", "removed", "merge_scheduled")
+                 "despawn_at", "spawned_at", "cell", "_json", "removed", "merge_scheduled", "fall", "fall_at")
 
     def __init__(self, seq: int, ident: str, stack: Stack, x: float, y: float, z: float,
                  yaw: float, spawned_at: int, pickup_delay: int):
@@ -57,6 +71,9 @@ class ItemEntity(FeetPosition):
         self.cell = (0, 0)
         self._json: str | None = None
         self.removed = False
+        #: The states of its first ticks worked out before (see ``fall_states``), or None.
+        self.fall: tuple[tuple[float, float, float, bool], ...] | None = None
+        self.fall_at = 0
 
     @property
     def asleep(self) -> bool:
@@ -88,10 +105,20 @@ class ItemEntity(FeetPosition):
     def tick(self, world: VoxelWorld) -> None:
         """``EntityItem.onUpdate``: gravity, collision move, friction, a small bounce."""
         m = self.motion
+        if self.fall is not None:
+            self.box[1], self.box[4], m[1], self.on_ground = self.fall[self.fall_at]
+            self.fall_at += 1
+            if self.fall_at == len(self.fall):
+                self.fall = None
+            self.json_changed()
+            return
         m[1] -= ITEM_GRAVITY
-        result = move(world, self.box, m[0], m[1], m[2])
-        result.stop_clipped(m)
-        self.on_ground = result.on_ground
+        if m[0] == 0.0 and m[2] == 0.0:
+            self.on_ground = _fall(world, self.box, m)
+        else:
+            result = move(world, self.box, m[0], m[1], m[2])
+            result.stop_clipped(m)
+            self.on_ground = result.on_ground
         friction = 0.98
         if self.on_ground:
             below = world.states[world.get(floor(self.x), floor(self.box[1]) - 1, floor(self.z))]
@@ -109,6 +136,22 @@ class ItemEntity(FeetPosition):
         self.json_changed()
 
 
+def fall_states(world: VoxelWorld, x: float, y: float, z: float,
+                max_ticks: int = 100) -> tuple[tuple[float, float, float, bool], ...]:
+    """(bottom, top, vertical motion, on ground) after each tick of an item let go at (x, y, z)
+    with no motion, until it rests. Nothing but the blocks acts on a falling item (it is picked
+    up or merged only after it has landed), so every copy of a drawn world can replay its
+    drawn items' falls instead of working them out again."""
+    item = ItemEntity(0, "", None, x, y, z, 0.0, 0, 0)  # type: ignore[arg-type]
+    states = []
+    for _ in range(max_ticks):
+        item.tick(world)
+        states.append((item.box[1], item.box[4], item.motion[1], item.on_ground))
+        if item.asleep:
+            break
+    return tuple(states)
+
+
 class ItemStore:
     """All item entities of one world, hashed by 8 x 8 columns, in spawn order."""
 
@@ -123,12 +166,14 @@ class ItemStore:
 
     def spawn(self, stack: Stack, x: float, y: float, z: float, tick: int,
               pickup_delay: int = DRAW_ITEM_PICKUP_DELAY,
-              motion: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> ItemEntity:
+              motion: tuple[float, float, float] = (0.0, 0.0, 0.0),
+              fall: tuple[tuple[float, float, float, bool], ...] | None = None) -> ItemEntity:
         self._seq += 1
         ident = str(uuid.UUID(int=self._rng.getrandbits(128), version=4))
         yaw = to_float32(self._rng.random() * 360.0)
         item = ItemEntity(self._seq, ident, stack, x, y, z, yaw, tick, pickup_delay)
         item.motion[:] = motion
+        item.fall = fall or None
         self._place(item)
         self.awake[item.seq] = item
         heapq.heappush(self._despawn, (item.despawn_at, item.seq, item))
@@ -147,14 +192,20 @@ class ItemStore:
         """``searchForOtherItemsNearby``: join like stacks within reach; True if any merged."""
         b = item.box
         x0, x1, z0, z1 = b[0] - MERGE_REACH, b[3] + MERGE_REACH, b[2] - MERGE_REACH, b[5] + MERGE_REACH
-        others = sorted((o for o in self.near(x0, x1, z0, z1) if o is not item), key=lambda o: o.seq)
+        y0, y1 = b[1], b[4]
+
+        def joins(o: ItemEntity) -> bool:
+            # neither box nor kind changes while merging: test them once, before the ordering
+            ob = o.box
+            return (o is not item and ob[3] > x0 and ob[0] < x1 and ob[4] > y0 and ob[1] < y1
+                    and ob[5] > z0 and ob[2] < z1 and o.stack.same_kind(item.stack))
+
+        others = sorted((o for o in self.near(x0, x1, z0, z1) if joins(o)), key=lambda o: o.seq)
         merged = False
         for other in others:
             if item.removed:
                 break
-            ob = other.box
-            if other.removed or not (ob[3] > x0 and ob[0] < x1 and ob[4] > b[1] and ob[1] < b[4]
-                                     and ob[5] > z0 and ob[2] < z1 and other.stack.same_kind(item.stack)):
+            if other.removed:
                 continue
             small, big = (item, other) if item.stack.count <= other.stack.count else (other, item)
             if small.stack.count + big.stack.count > max_stack(big.stack.name):

@@ -12,10 +12,12 @@ When ``MALMO_XSD_PATH`` names Malmo's schema folder, the document is also valida
 
 from __future__ import annotations
 
+import hashlib
 import logging
 import math
 import os
 import threading
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -110,14 +112,41 @@ class MissionSpec:
     agent_count: int
     #: Every child of ServerHandlers, in document order.
     server_handlers: tuple[Handler, ...] = field(default=())
+    #: A digest of the world-defining XML (the generator and the DrawingDecorators): missions
+    #: with the same key draw the same world.
+    world_key: str | None = None
 
 
 def _strip(tag: object) -> str:
     return tag[len(_Q):] if isinstance(tag, str) and tag.startswith(_Q) else str(tag)
 
 
-def _tree(element: etree._Element) -> Handler:
-    children = tuple(_tree(c) for c in element if isinstance(c.tag, str))
+#: DrawingDecorators already read, by the digest of their XML: a trial's missions repeat them.
+_DRAWINGS: OrderedDict[str, Handler] = OrderedDict()
+_DRAWINGS_MAX = 8
+_DRAWINGS_LOCK = threading.Lock()
+
+
+def _tree(element: etree._Element, digests: list[bytes] | None = None) -> Handler:
+    """The element as Handlers. World-defining elements (the generator, the DrawingDecorators)
+    have their XML's digest appended to ``digests``; a DrawingDecorator read before is reused."""
+    if digests is not None and isinstance(element.tag, str) and (
+            element.tag == _Q + "DrawingDecorator" or element.tag.endswith("Generator")):
+        digest = hashlib.sha256(etree.tostring(element, with_tail=False)).hexdigest()
+        digests.append(digest.encode())
+        if element.tag == _Q + "DrawingDecorator":
+            with _DRAWINGS_LOCK:
+                known = _DRAWINGS.get(digest)
+                if known is not None:
+                    _DRAWINGS.move_to_end(digest)
+                    return known
+            handler = _tree(element)
+            with _DRAWINGS_LOCK:
+                _DRAWINGS[digest] = handler
+                while len(_DRAWINGS) > _DRAWINGS_MAX:
+                    _DRAWINGS.popitem(last=False)
+            return handler
+    children = tuple(_tree(c, digests) for c in element if isinstance(c.tag, str))
     # A comment or processing instruction splits an element's text into several text nodes
     # (element.text is only the first): join them, as an XML reader's string value does.
     text = element.text or ""
@@ -181,7 +210,9 @@ def parse_mission_init(xml: bytes, role: int) -> MissionSpec:
     if root.tag != _Q + "MissionInit":
         raise NotAMission(f"the document's root is {root.tag!r}, not {{{NS}}}MissionInit")
     _validate_schema(root)
-    init = _tree(root)
+    digests: list[bytes] = []
+    init = _tree(root, digests)
+    world_key = hashlib.sha256(b"".join(digests)).hexdigest()
     mission = _need(init, "Mission")
     for tag in ("ExperimentUID", "ClientRole", "ClientAgentConnection"):
         _need(init, tag)
@@ -221,7 +252,8 @@ def parse_mission_init(xml: bytes, role: int) -> MissionSpec:
     return MissionSpec(summary=summary, experiment_uid=uid, role=role, ms_per_tick=ms_per_tick,
                        start_time=start_time, time_passes=time_passes, generator=generator,
                        drawing=drawing, server_quits=quits, agent=_agent(agents[role]),
-                       agent_count=len(agents), server_handlers=server.children)
+                       agent_count=len(agents), server_handlers=server.children, world_key=world_key)
+
 
 
 def _int_text(element: Handler) -> int:

@@ -52,6 +52,7 @@ class Connection:
             raise ProtocolError(f"cannot connect to {self.address}: {exc.strerror or exc}") from exc
         self._sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self._sock.settimeout(read_timeout)
+        self._buffer = bytearray()
         self._send(f"<MalmoEnv{MALMO_VERSION}/>".encode())
 
     # -- framing -------------------------------------------------------------------------
@@ -64,10 +65,12 @@ class Connection:
             raise ProtocolError(f"{self.address}: send failed: {exc}") from exc
 
     def _recv_exact(self, n: int) -> bytes:
-        buf = bytearray()
+        """n bytes, from what the last ``recv`` brought beyond the previous message first (a
+        step's reply is four messages: usually one ``recv`` for all of them)."""
+        buf = self._buffer
         while len(buf) < n:
             try:
-                chunk = self._sock.recv(n - len(buf))
+                chunk = self._sock.recv(max(65536, n - len(buf)))
             except socket.timeout:
                 self.broken = True
                 raise ProtocolError(f"{self.address}: no reply within {self.read_timeout:g} s") from None
@@ -78,7 +81,9 @@ class Connection:
                 self.broken = True
                 raise ProtocolError(f"{self.address}: connection closed by the server")
             buf += chunk
-        return bytes(buf)
+        out = bytes(buf[:n])
+        del buf[:n]
+        return out
 
     def _recv(self) -> bytes:
         head = self._recv_exact(4)
@@ -97,11 +102,13 @@ class Connection:
         """The error for a peer that answers in another protocol (an HTTP server, say), quoting
         the start of what it sent."""
         self.broken = True
-        self._sock.settimeout(0.2)
-        try:
-            head += self._sock.recv(60)
-        except OSError:
-            pass
+        head += bytes(self._buffer[:60])            # what the last recv brought beyond it
+        if len(head) < 64:
+            self._sock.settimeout(0.2)
+            try:
+                head += self._sock.recv(60)
+            except OSError:
+                pass
         quoted = "".join(chr(b) if 32 <= b < 127 else "." for b in head[:64])
         return ProtocolError(f"{self.address} is not a MalmoEnv service: it answered {quoted!r} ({what}); "
                              "check the host and port (Malmo serves MalmoEnv after launchClient.sh -port P -env)")

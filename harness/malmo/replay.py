@@ -16,7 +16,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from harness.malmo.client import MalmoEnvClient, MissionError, producer_names
+from harness.malmo.client import MalmoEnvClient, MissionError, mission_element, producer_names
 from harness.malmo.observation import Observation
 from harness.malmo.record import Mission, Record
 
@@ -102,7 +102,7 @@ def compare(recorded: dict[str, Any], replayed: dict[str, Any], names: Names,
 
 def replay_mission(client: MalmoEnvClient, mission: Mission, tolerance: float) -> MissionReplay:
     """Start ``mission`` afresh on ``client``, re-send its steps and compare."""
-    names = producer_names(mission.xml)
+    names = producer_names(mission_element(mission.xml))
     worst = 0.0
 
     def result(steps: int, divergence: Divergence | None) -> MissionReplay:
