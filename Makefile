@@ -53,6 +53,8 @@ bench: $(VENV)
 	$(PY) benchmarks/mock_steps.py
 	$(PY) benchmarks/plan_run.py
 	$(PY) benchmarks/plan_cycle.py
+	$(PY) benchmarks/oracle_search.py
+	$(PY) benchmarks/record_cost.py
 	$(PY) benchmarks/construal.py
 	$(PY) benchmarks/paper_distances.py
 	$(PY) benchmarks/report.py
