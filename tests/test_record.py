@@ -273,6 +273,7 @@ def test_recorded_trials_replay_on_the_mock_and_failures_mode_keeps_only_failed_
 
     record = read_record(kept["lava"])
     assert record.header["meta"]["task"] == "lava" and record.header["meta"]["backend"]["kind"] == "mock"
+    assert record.header["meta"]["backend"]["mock_clock"] == "stepped"
     assert record.end["success"] is False
     assert len(record.runs()) == rows["lava"].plan_runs == 5
     planning = [n.data for n in record.notes if n.kind == "planning"]

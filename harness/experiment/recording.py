@@ -64,7 +64,8 @@ def header_meta(cfg: Config, **meta: Any) -> dict[str, Any]:
     replay on the mock uses its options), and ``meta`` (task, construal, map, seed)."""
     b = cfg.backend
     return {"config": cfg.name, "source": cfg.source,
-            "backend": {"kind": b.kind, "ticks_per_step": b.ticks_per_step, "lag_ticks": b.lag_ticks}, **meta}
+            "backend": {"kind": b.kind, "ticks_per_step": b.ticks_per_step, "lag_ticks": b.lag_ticks,
+                        "mock_clock": b.mock_clock}, **meta}
 
 
 def finish_record(rec: Recorder | None, success: bool, mode: str, **summary: Any) -> Path | None:
