@@ -164,6 +164,11 @@ BAD_INPUTS: dict[str, Bad] = {
                                      ("--out", "/proc/no-such/out")),
     "sweep: not a results store": Bad(("sweep", "--config", DEMO, "--out", "{not_store}"), EXIT_DATA,
                                       ("{not_store}/results.sqlite", "not a results store")),
+    "sweep: no Malmo": Bad(("sweep", "--config", DEMO, "--backend", "malmo", "--workers", "1",
+                            "--out", "{tmp}/sweep-no-malmo",
+                            "--set", "backend.malmo=['127.0.0.1:{closed_port}']", "--set", "backend.connect_timeout_s=1",
+                            "--no-progress", "--log-level", "ERROR"), EXIT_NO_GAME,
+                           ("every worker was taken out",)),
     "sweep: bad --set": Bad(("sweep", "--config", DEMO, "--set", "grid.maps=[huge]"), EXIT_USAGE,
                             ("--set grid.maps=[huge]", "'huge'")),
     # clt report

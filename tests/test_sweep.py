@@ -80,7 +80,7 @@ def test_kill_9_mid_sweep_then_resume_runs_every_trial_exactly_once(tmp_path, cl
     assert len(after) == total and all(v[0] == "done" for v in after.values())
     for key, value in before.items():
         assert after[key] == value                 # finished trials were not run again
-    assert f"{total - len(before)} trial(s) run" in done.stderr or f"{len(before)} already stored" in done.stderr
+    assert f"{total - len(before)} trial(s) run" in done.stdout and f"{len(before)} already stored" in done.stdout
 
 
 def test_a_trial_that_raises_is_stored_with_its_error_after_its_retries(tmp_path):

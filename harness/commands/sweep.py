@@ -44,7 +44,7 @@ def run(args: argparse.Namespace) -> int:
     def starting(summary) -> None:
         print(f"sweep {cfg.name}: {cfg.source} -> {out}: {summary.total} trials, {summary.skipped} already "
               f"stored; {workers} {args.executor or cfg.experiment.executor} worker(s), {cfg.backend.kind} "
-              f"backend, {cfg.agent.motion} motion", file=sys.stderr)
+              f"backend, {cfg.agent.motion} motion", flush=True)
 
     bar = None if args.no_progress else _Progress()
     summary = run_sweep(cfg, out, workers=workers, executor=args.executor, progress=bar, on_start=starting)
@@ -53,8 +53,7 @@ def run(args: argparse.Namespace) -> int:
     remember_last(out)
     rate = summary.done / summary.wall_s if summary.wall_s > 0 else 0.0
     print(f"{summary.done} trial(s) run ({summary.succeeded} succeeded), {summary.skipped} already stored, "
-          f"{summary.errors} error(s); {summary.wall_s:.1f} s wall, {rate:.2f} trials/s; store {out}/results.sqlite",
-          file=sys.stderr)
+          f"{summary.errors} error(s); {summary.wall_s:.1f} s wall, {rate:.2f} trials/s; store {out}/results.sqlite")
     return 1 if summary.errors else 0
 
 

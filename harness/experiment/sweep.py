@@ -29,6 +29,7 @@ from pathlib import Path
 from harness.config import Config, ConfigError, check_tasks, config_hash
 from harness.experiment.store import ResultStore, trial_key
 from harness.experiment.trial import TrialSpec
+from harness.malmo.client import MalmoUnavailable
 from harness.world import load_world
 
 log = logging.getLogger(__name__)
@@ -176,7 +177,8 @@ def _run_local(cfg: Config, out: Path, todo: list[TrialSpec], addresses: list[st
     try:
         while pending or any(w.current for w in workers.values()):
             if not workers:
-                raise RuntimeError("every worker was taken out (no backend answers); finished trials are stored")
+                raise MalmoUnavailable("every worker was taken out (no backend answers; see the log lines above); "
+                                       "the finished trials are stored: run the same command again to resume")
             for w in workers.values():
                 if w.current is None and pending:
                     w.give(pending.popleft())
@@ -188,7 +190,7 @@ def _run_local(cfg: Config, out: Path, todo: list[TrialSpec], addresses: list[st
                 w = workers[wid]
                 item, w.current = w.current, None
                 if isinstance(result, Exception):      # WorkerOut: this backend is gone
-                    log.error("worker %d taken out: %s", wid, result)
+                    log.warning("worker %d taken out: %s", wid, result)
                     w.stop()
                     del workers[wid]
                     if item is not None:
@@ -244,7 +246,8 @@ def _run_ray(cfg: Config, out: Path, todo: list[TrialSpec], addresses: list[str 
     try:
         while pending or running:
             if not actors and not running:
-                raise RuntimeError("every Ray worker was taken out; finished trials are stored")
+                raise MalmoUnavailable("every Ray worker was taken out (no backend answers); the finished trials "
+                                       "are stored: run the same command again to resume")
             busy = {wid for wid, _ in running.values()}
             for wid, actor in actors.items():
                 if wid not in busy and pending:
@@ -260,7 +263,7 @@ def _run_ray(cfg: Config, out: Path, todo: list[TrialSpec], addresses: list[str 
                 result = ray.get(ref)
             except ray.exceptions.RayTaskError as exc:
                 if isinstance(exc.cause, WorkerOut):
-                    log.error("Ray worker %d taken out: %s", wid, exc.cause)
+                    log.warning("Ray worker %d taken out: %s", wid, exc.cause)
                     actors.pop(wid, None)
                     pending.appendleft(item)
                     continue

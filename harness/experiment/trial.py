@@ -102,8 +102,7 @@ def planner_settings(cfg: Config, method: str, n_locations: int, params: Constru
 
 
 def run_trial(ctx: MapContext, spec: TrialSpec, client: MalmoEnvClient, *,
-              observer: TrialObserver | None = None, keep_paths: bool = False,
-              record: str | None = None) -> TrialOutcome:
+              observer: TrialObserver | None = None, keep_paths: bool = False) -> TrialOutcome:
     cfg, world = ctx.cfg, ctx.world
     if spec.map != ctx.map_name:
         raise ValueError(f"trial on map {spec.map!r} given the context of map {ctx.map_name!r}")
@@ -171,7 +170,7 @@ def run_trial(ctx: MapContext, spec: TrialSpec, client: MalmoEnvClient, *,
         ticks=sum(e.ticks for e in entries), distance_cm=sum(e.distance_cm for e in entries),
         observations=len(memory.sightings), planning_sessions=sessions, no_plan_runs=no_plan_runs,
         plan_runs=len(entries), result="success" if success else "failure",
-        last_plan=entries[-1].sought if entries else (), capped_depths=capped, record=record, runs=tuple(entries))
+        last_plan=entries[-1].sought if entries else (), capped_depths=capped, runs=tuple(entries))
     return TrialOutcome(row, tuple(results))
 
 
