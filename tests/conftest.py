@@ -42,3 +42,13 @@ def glove():
     from harness.knowledge.vectors import load_glove
 
     return load_glove()
+
+
+@pytest.fixture(scope="module")
+def mock():
+    """A mock_minecraft process on 127.0.0.1 for a test module; its address."""
+    from harness.malmo.backends import MockServer
+
+    server = MockServer()
+    yield server.address
+    server.stop()

@@ -30,13 +30,6 @@ def config(motion: str = "continuous", **agent):
 
 
 @pytest.fixture(scope="module")
-def mock():
-    server = MockServer()
-    yield server.address
-    server.stop()
-
-
-@pytest.fixture(scope="module")
 def lagged_mock():
     server = MockServer(lag_ticks=3)
     yield server.address

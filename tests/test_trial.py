@@ -15,18 +15,10 @@ from harness.config import load_config, with_overrides
 from harness.construal import Beliefs, Knowledge
 from harness.experiment.row import comparable
 from harness.experiment.trial import MapContext, TrialSpec, run_trial
-from harness.malmo.backends import MockServer
 
 DEMO = PROJECT_ROOT / "configs" / "demo.yaml"
 PAPER = PROJECT_ROOT / "configs" / "paper.yaml"
 METHODS = ("none", "direct", "similarity", "clustering")
-
-
-@pytest.fixture(scope="module")
-def mock():
-    server = MockServer()
-    yield server.address
-    server.stop()
 
 
 @pytest.fixture(scope="module")
