@@ -1,4 +1,4 @@
-"""Malmo 0.37 mission XML for the town map (issue [B]).
+"""Malmo 0.37 mission XML for the town map.
 
 ``build_mission`` writes one plan run's ``<Mission>`` (validated against Malmo's Mission.xsd);
 ``item_placements`` says where every item lies in it; ``agent_start`` and ``exit_markers`` are

@@ -1,6 +1,6 @@
 """The fixed parts of every mission: mod settings, server conditions and quits, and the agent.
 
-The agent's handlers follow issue [B]: Creative mode; FullStats, NearbyEntities (``item_obs``),
+The agent's handlers: Creative mode; FullStats, NearbyEntities (``item_obs``),
 Grid (``block_obs``) and FullInventory observations (Malmo writes them into the JSON in this
 order); continuous, absolute (teleport), inventory and quit commands; a small VideoProducer
 (MalmoEnv's client reads its size, and ``want_depth`` with no default, so it is always written);

@@ -1,1 +1,1 @@
-"""A drop-in MalmoEnv server that builds its world from mission XML (issue [C])."""
+"""A drop-in MalmoEnv server that builds its world from mission XML."""

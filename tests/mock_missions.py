@@ -1,6 +1,6 @@
 """Missions for the mock's tests and benchmark, built the way Malmo missions are written.
 
-``representative_mission`` stands in for the [B] generator's output until it is merged: a flat
+``representative_mission`` is a hand-written stand-in for the mission_xml generator's output: a flat
 world whose ground top is y=3 (the agent stands at y=4), walls drawn with DrawCuboid, items and
 blocks drawn with DrawItem/DrawBlock, a Placement, and the handlers our harness uses.
 """

@@ -1,4 +1,4 @@
-"""Mission documents: valid against Malmo's schemas, deterministic, with the handlers issue [B] lists."""
+"""Mission documents: valid against Malmo's schemas, deterministic, with the handlers a plan run needs."""
 
 from __future__ import annotations
 

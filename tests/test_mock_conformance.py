@@ -1,7 +1,7 @@
 """Malmo's own Python client (malmoenv 0.0.8, unchanged) against the mock.
 
 Each mission goes through init, two reset/step episodes and close. To cover another mission
-(e.g. one of [B]'s generated missions), add one line to MISSIONS.
+(e.g. one of mission_xml's generated missions), add one line to MISSIONS.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ with warnings.catch_warnings():
 MALMO_MISSIONS = Path(__file__).resolve().parents[2] / "shared" / "malmo" / "missions"
 
 def generated_mission(map_name: str, seed: int) -> str:
-    """A plan run's mission exactly as the harness generates it ([B])."""
+    """A plan run's mission exactly as mission_xml generates it."""
     from harness.config import MissionConfig
     from harness.world import load_world
     from mission_xml import build_mission

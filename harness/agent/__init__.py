@@ -1,1 +1,1 @@
-"""The agent in the game: navigation along A* waypoints, position-feedback control, location search (issue [D])."""
+"""The agent in the game: navigation along A* waypoints, position-feedback control, location search."""

@@ -1,1 +1,1 @@
-"""The MalmoEnv wire-protocol client: the only agent-side code that touches sockets (issue [D])."""
+"""The MalmoEnv wire-protocol client: the only agent-side code that touches sockets."""
