@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 import gzip
 import json
+import os
 import socket
 import subprocess
 import sys
@@ -369,3 +370,18 @@ def test_a_closed_record_ignores_what_comes_after(tmp_path):
     rec.mission_end("quit")
     record = read_record(path)
     assert [n.kind for n in record.notes] == ["before"] and record.end["success"] is True
+
+
+def test_replaying_a_free_clock_record_on_a_stepped_mock_warns(tmp_path, clt_dir):
+    record = tmp_path / "free.jsonl.gz"
+    env = {**os.environ, "CLT_DATA": str(clt_dir)}
+    trial = subprocess.run(
+        [sys.executable, "-m", "harness", "--log-level", "WARNING", "trial", "--config",
+         str(PROJECT_ROOT / "configs" / "demo.yaml"), "--task", "lava", "--construal", "none", "--map", "low",
+         "--seed", "0", "--set", "trial.max_plans=1", "--set", "backend.mock_clock=free",
+         "--set", "mission.ms_per_tick=5", "--record", str(record)], env=env, capture_output=True, text=True,
+        timeout=300)
+    assert trial.returncode == 0, trial.stderr
+    replay = subprocess.run([sys.executable, "-m", "harness", "replay", str(record)], env=env, capture_output=True,
+                            text=True, timeout=300)
+    assert "recorded on a mock with its free clock" in replay.stderr, replay.stderr

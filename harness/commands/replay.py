@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import logging
 from pathlib import Path
 
 from harness.commands.errors import EXIT_NOT_REACHED, EXIT_OK
 
 MOCK_START_TIMEOUT = 15.0   # seconds: a mock starts a mission at once, or refuses it
+
+log = logging.getLogger(__name__)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -62,6 +65,9 @@ def run(args: argparse.Namespace) -> int:
             raise ConfigError(f"--ticks-per-step {ticks} / --lag {lag}: need ticks per step >= 1 and lag >= 0")
         backend = mock_servers(1, ticks, lag)
         how = f"mock (ticks per step {ticks}, lag {lag})"
+        if same and recorded.get("mock_clock", "stepped") != "stepped":
+            log.warning("%s was recorded on a mock with its %s clock; replayed on a stepped one, it will diverge "
+                        "where the world ran on between steps", args.record, recorded["mock_clock"])
     else:
         try:
             address = parse_address(args.malmo or cfg.backend.malmo[0])
