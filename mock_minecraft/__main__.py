@@ -49,24 +49,21 @@ def _whole(low: int, high: int | None = None) -> Callable[[str], int]:
     return parse
 
 
-def _seconds(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
-    if not (math.isfinite(value) and value >= 0):
-        raise argparse.ArgumentTypeError(f"{text!r} must be a finite number >= 0")
-    return value
+def _real(what: str, allowed: str, ok: Callable[[float], bool]) -> Callable[[str], float]:
+    """An argparse type: a number that ``ok`` accepts (its errors say ``what`` and ``allowed``)."""
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not {what}") from None
+        if not (math.isfinite(value) and ok(value)):
+            raise argparse.ArgumentTypeError(f"{text!r} must be {allowed}")
+        return value
+    return parse
 
 
-def _fraction(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (0.0 <= value < 1.0):
-        raise argparse.ArgumentTypeError(f"{text!r} must be at least 0 and below 1")
-    return value
+_seconds = _real("a number of seconds", "a finite number >= 0", lambda v: v >= 0)
+_fraction = _real("a number", "at least 0 and below 1", lambda v: 0.0 <= v < 1.0)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -84,6 +84,12 @@ def checked_task(task: str, world: World, flag: str = "--task") -> str:
     return task
 
 
+def add_game_options(parser: argparse.ArgumentParser) -> None:
+    """``--backend`` and ``--motion``, which :func:`configured` applies over the config."""
+    parser.add_argument("--backend", choices=("mock", "malmo"), help="override backend.kind")
+    parser.add_argument("--motion", choices=("continuous", "teleport"), help="override agent.motion")
+
+
 def add_set_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                         help="override any config key, checked like the file (e.g. --set trial.max_plans=10); "

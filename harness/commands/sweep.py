@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from harness.commands.arguments import add_set_option, positive_int
+from harness.commands.arguments import add_game_options, add_set_option, positive_int
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -15,8 +15,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                                    "yet stored, with parallel workers, each with its own backend. Re-run the same "
                                    "command to resume after a crash.")
     p.add_argument("--config", type=Path, required=True)
-    p.add_argument("--backend", choices=("mock", "malmo"), help="override backend.kind")
-    p.add_argument("--motion", choices=("continuous", "teleport"), help="override agent.motion")
+    add_game_options(p)
     p.add_argument("--workers", type=positive_int, help="override experiment.workers")
     p.add_argument("--executor", choices=("local", "ray"), help="override experiment.executor")
     p.add_argument("--out", type=Path, help="results directory (default experiment.out)")

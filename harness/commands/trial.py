@@ -8,7 +8,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from harness.commands.arguments import add_set_option
+from harness.commands.arguments import add_game_options, add_set_option
 
 CONSTRUALS = ("none", "direct", "similarity", "clustering")
 
@@ -23,8 +23,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--construal", required=True, choices=CONSTRUALS)
     p.add_argument("--map", required=True, choices=("low", "medium", "high"))
     p.add_argument("--seed", type=int, required=True, help="the trial seed (an integer)")
-    p.add_argument("--backend", choices=("mock", "malmo"), help="override backend.kind")
-    p.add_argument("--motion", choices=("continuous", "teleport"), help="override agent.motion")
+    add_game_options(p)
     add_set_option(p)
     p.add_argument("-v", "--verbose", action="store_true", help="narrate the planning and the runs on stderr")
     p.add_argument("--png", type=Path, help="draw the trial over the town: paths, locations searched, items found")

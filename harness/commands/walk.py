@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from harness.commands.arguments import add_set_option, location_on, positive_int, say_if_moved, town_point, writable
+from harness.commands.arguments import (add_game_options, add_set_option, location_on, positive_int, say_if_moved,
+                                        town_point, writable)
 from harness.commands.errors import EXIT_NOT_REACHED, EXIT_OK
 
 
@@ -18,8 +19,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="start inside the town, moved to the nearest free maze cell if need be (default: the "
                         "seed's start)")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--backend", choices=("mock", "malmo"), help="override backend.kind")
-    p.add_argument("--motion", choices=("continuous", "teleport"), help="override agent.motion")
+    add_game_options(p)
     p.add_argument("--png", type=Path, help="write a top-down picture of the path over the maze")
     add_set_option(p)
     p.add_argument("--every", type=positive_int, default=1, metavar="N", help="print every Nth step of the trace")
