@@ -210,7 +210,7 @@ def test_items_in_possession_need_no_visit_under_paper_and_are_sought_again_unde
     paper = session(mapping, "paper", possession={"milk", "sugar"})
     assert (("farm", ("egg", "wheat")),) in {p.visits for p in paper.ranked}
     authors = session(mapping, "authors", possession={"milk", "sugar"}, max_expansions=2)
-    assert all("milk" in p.items for p in authors.ranked if p.depth == 1)
+    assert all("milk" in p.needed for p in authors.ranked if p.depth == 1)
     done = session(mapping, "paper", possession={"cake"})
     assert done.ranked[0].visits == () and done.ranked[0].score == 1.0
 

@@ -123,11 +123,3 @@ class ResultStore:
                 yield json.loads(text)
             except (TypeError, ValueError):
                 raise DataError(f"{self.path}: trial {key!r}: its row is not valid JSON") from None
-
-    def errors(self) -> list[tuple[str, int, str]]:
-        """(key, attempts, error) of the trials that raised."""
-        return list(self._db.execute("SELECT key, attempts, error FROM trials WHERE status = 'error' ORDER BY key"))
-
-    def attempts(self, key: str) -> int:
-        found = self._db.execute("SELECT attempts FROM trials WHERE key = ?", (key,)).fetchone()
-        return int(found[0]) if found else 0

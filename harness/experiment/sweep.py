@@ -84,8 +84,9 @@ def run_sweep(cfg: Config, out: Path, *, workers: int | None = None, executor: s
     t0 = time.perf_counter()
     with ResultStore(out) as store:
         done = store.done_keys(digest)
-        todo = [s for s in grid(cfg) if trial_key(digest, s.task, s.construal, s.map, s.seed) not in done]
-        summary = SweepSummary(total=len(grid(cfg)), skipped=len(grid(cfg)) - len(todo))
+        trials = grid(cfg)
+        todo = [s for s in trials if trial_key(digest, s.task, s.construal, s.map, s.seed) not in done]
+        summary = SweepSummary(total=len(trials), skipped=len(trials) - len(todo))
         log.debug("sweep %s: %d trials, %d already stored, %d to run on %d %s worker(s)", cfg.name,
                   summary.total, summary.skipped, len(todo), workers, executor)
         if on_start is not None:

@@ -56,10 +56,6 @@ class Plan(NamedTuple):
             at.setdefault(k, []).append(item)
         return tuple((self.locations[k], tuple(at[k])) for k in sorted(at))
 
-    @property
-    def items(self) -> tuple[str, ...]:
-        return self.needed
-
     def describe(self) -> str:
         return "; ".join(f"{loc}: {', '.join(items)}" for loc, items in self.visits) or "(nothing to visit)"
 

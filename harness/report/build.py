@@ -122,6 +122,7 @@ MAX_FAILED_PICTURES = 200
 def failed_trial_pictures(rows: pd.DataFrame, out: Path) -> list[tuple[str, str | None]]:
     """Each failed trial that has a record: (what it was, its picture relative to ``out``, drawn from
     the record alone by :mod:`harness.report.record_view`), at most :data:`MAX_FAILED_PICTURES` drawn."""
+    from harness.config import Config
     from harness.malmo.record import RecordError, read_record
     from harness.report.record_view import plot_record
     from harness.world import load_world
@@ -138,9 +139,7 @@ def failed_trial_pictures(rows: pd.DataFrame, out: Path) -> list[tuple[str, str 
         slug = re.sub(r"[^A-Za-z0-9.-]+", "_", f"{row.task}_{row.construal}_{row.map}_{row.seed}")
         picture = Path("failed") / f"{slug}_{row.config_hash[:8]}.png"
         try:
-            if world is None:
-                from harness.config import Config
-
+            if world is None:      # the town's data, as the harness finds it (CLT_DATA or ../shared)
                 world = load_world(Config().clt_dir)
             (out / picture).parent.mkdir(parents=True, exist_ok=True)
             plot_record(world, read_record(record, partial=True), out / picture)
