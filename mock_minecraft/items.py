@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import heapq
 import random
-import uuid
 from math import floor
 
 from mock_minecraft.inventory import Stack, max_stack
@@ -152,6 +151,14 @@ def fall_states(world: VoxelWorld, x: float, y: float, z: float,
     return tuple(states)
 
 
+def uuid4_text(bits: int) -> str:
+    """``str(uuid.UUID(int=bits, version=4))``, without building the UUID (a town draws
+    hundreds of items per mission)."""
+    bits = (bits & ~(0xC000 << 48) | 0x8000 << 48) & ~(0xF000 << 64) | 4 << 76
+    h = f"{bits:032x}"
+    return f"{h[:8]}-{h[8:12]}-{h[12:16]}-{h[16:20]}-{h[20:]}"
+
+
 class ItemStore:
     """All item entities of one world, hashed by 8 x 8 columns, in spawn order."""
 
@@ -169,7 +176,7 @@ class ItemStore:
               motion: tuple[float, float, float] = (0.0, 0.0, 0.0),
               fall: tuple[tuple[float, float, float, bool], ...] | None = None) -> ItemEntity:
         self._seq += 1
-        ident = str(uuid.UUID(int=self._rng.getrandbits(128), version=4))
+        ident = uuid4_text(self._rng.getrandbits(128))
         yaw = to_float32(self._rng.random() * 360.0)
         item = ItemEntity(self._seq, ident, stack, x, y, z, yaw, tick, pickup_delay)
         item.motion[:] = motion
@@ -256,6 +263,14 @@ class ItemStore:
         moved: list[ItemEntity] = []
         if self.awake:
             for item in list(self.awake.values()):
+                if item.fall is not None:       # a replayed fall: straight down, in its cell
+                    feet = floor(item.box[1])
+                    item.tick(world)
+                    if floor(item.box[1]) != feet:
+                        moved.append(item)
+                    if item.asleep:
+                        del self.awake[item.seq]
+                    continue
                 old_cell, old_block = item.cell, item.block()
                 item.tick(world)
                 new_cell = (floor(item.x) // CELL, floor(item.z) // CELL)

@@ -13,7 +13,6 @@ from typing import TYPE_CHECKING
 
 from mock_minecraft.jsonfmt import java_double, java_float, json_string, to_float32
 from mock_minecraft.mission import AgentSpec, Handler
-from mock_minecraft.world import WORLD_HEIGHT, x_key, z_key
 
 if TYPE_CHECKING:
     from mock_minecraft.simulation import Mission
@@ -117,16 +116,8 @@ class Grid:
         states = world.states
         while len(quoted) < len(states):
             quoted.append(json_string(states[len(quoted)].name))
-        row_keys = [z_key(z) | x_key(x) for z in range(oz + z0, oz + z1 + 1) for x in range(ox + x0, ox + x1 + 1)]
-        edits = world.edits
-        names = []
-        for y in range(oy + y0, oy + y1 + 1):
-            if not 0 <= y < WORLD_HEIGHT:
-                names.extend([quoted[world.air]] * len(row_keys))
-                continue
-            layer = world.layers[y]
-            names.extend([quoted[edits.get(key | y, layer)] for key in row_keys])
-        return ",".join(names)
+        ids = world.box_states(ox + x0, ox + x1, oy + y0, oy + y1, oz + z0, oz + z1)
+        return ",".join(map(quoted.__getitem__, ids))
 
 
 class FullInventory:

@@ -48,8 +48,12 @@ class ReachingPosition:
                          h.attrs.get("description", "")) for h in spec.all("Marker")]
 
     def check(self, m: "Mission") -> str | None:
+        p = m.player
+        px, py, pz = p.x, p.y, p.z
         for x, y, z, tolerance, description in self.markers:
-            if distance_to(m.player, x, y, z) <= tolerance:
+            dx, dy, dz = px - x, py - y, pz - z
+            # a block beyond the tolerance the 32-bit rounding of the distance cannot bridge
+            if dx * dx + dy * dy + dz * dz <= (tolerance + 1.0) ** 2 and distance_to(p, x, y, z) <= tolerance:
                 return description
         return None
 

@@ -2,11 +2,14 @@
 
 Blocks live in a dict keyed by one packed integer per position, so a lookup is one hash probe;
 positions that still hold the generator's block are not stored at all, which keeps clearing air
-above flat ground free.
+above flat ground free. For the Grid observation, which reads a box of blocks every step, the
+same blocks are also laid out in a dense table over the box that holds every drawn block
+(:class:`DenseBlocks`), so a row of the box is one slice.
 """
 
 from __future__ import annotations
 
+from array import array
 from math import ceil, floor
 
 from mock_minecraft.blocks import SIDES, Box, BlockRegistry, BlockState
@@ -29,6 +32,45 @@ def z_key(z: int) -> int:
     return (z + _OFFSET) << 8
 
 
+class DenseBlocks:
+    """The world's blocks as one flat table over the bounding box of its drawn blocks (y, then z,
+    then x), built on first use. Copies of a world share it as they share its blocks."""
+
+    def __init__(self) -> None:
+        self.table: array | None = None
+        self.x0 = self.z0 = self.y0 = self.nx = self.nz = self.ny = 0
+
+    def build(self, edits: dict[int, int], layers: list[int]) -> None:
+        if not edits:
+            self.table, self.ny = array("I"), 0
+            return
+        mask = (1 << 26) - 1
+        xs = [(k >> 34) - _OFFSET for k in edits]
+        zs = [((k >> 8) & mask) - _OFFSET for k in edits]
+        ys = [k & 255 for k in edits]
+        self.x0, self.z0, self.y0 = min(xs), min(zs), min(ys)
+        self.nx, self.nz, self.ny = max(xs) - self.x0 + 1, max(zs) - self.z0 + 1, max(ys) - self.y0 + 1
+        layer = self.nx * self.nz
+        table = array("I")
+        for y in range(self.y0, self.y0 + self.ny):
+            table.extend(array("I", [layers[y]]) * layer)
+        for x, z, y, state in zip(xs, zs, ys, edits.values()):
+            table[((y - self.y0) * self.nz + z - self.z0) * self.nx + x - self.x0] = state
+        self.table = table
+
+    def covers(self, x0: int, x1: int, z0: int, z1: int) -> bool:
+        return self.x0 <= x0 and x1 < self.x0 + self.nx and self.z0 <= z0 and z1 < self.z0 + self.nz
+
+    def set(self, x: int, y: int, z: int, state: int) -> bool:
+        """Update one block; False when it lies outside the table (which must then be rebuilt)."""
+        if self.table is None:
+            return True
+        if not (self.covers(x, x, z, z) and self.y0 <= y < self.y0 + self.ny):
+            return False
+        self.table[((y - self.y0) * self.nz + z - self.z0) * self.nx + x - self.x0] = state
+        return True
+
+
 class VoxelWorld:
     """Block states by integer position; everything outside y 0..255 is air."""
 
@@ -42,6 +84,7 @@ class VoxelWorld:
         #: Bumped on every block change, so observation caches know when to rebuild.
         self.version = 0
         self._regions: dict[tuple[int, ...], list[Box]] = {}
+        self._dense = DenseBlocks()
 
     def copy(self) -> "VoxelWorld":
         """Another world with the same blocks (drawing a town takes far longer than copying it).
@@ -52,7 +95,7 @@ class VoxelWorld:
         other = VoxelWorld.__new__(VoxelWorld)
         other.registry, other.states, other.air = self.registry, self.states, self.air
         other.layers, other.edits = self.layers, self.edits
-        other.version, other._regions = 0, self._regions
+        other.version, other._regions, other._dense = 0, self._regions, self._dense
         self._shared = other._shared = True
         return other
 
@@ -69,14 +112,41 @@ class VoxelWorld:
             return
         if self._shared:
             self.layers, self.edits, self._shared = list(self.layers), dict(self.edits), False
+            self._dense = DenseBlocks()
         key = pack(x, y, z)
         if state == self.layers[y]:
             self.edits.pop(key, None)
         else:
             self.edits[key] = state
+        if not self._dense.set(x, y, z, state):
+            self._dense = DenseBlocks()
         self.version += 1
         if self._regions:
             self._regions = {}
+
+    def box_states(self, x0: int, x1: int, y0: int, y1: int, z0: int, z1: int) -> list[int]:
+        """The states of a box of blocks (bounds inclusive), x fastest, then z, then y: the
+        order of Malmo's Grid."""
+        dense = self._dense
+        if dense.table is None:
+            dense.build(self.edits, self.layers)
+        table = dense.table
+        width, rows = x1 - x0 + 1, z1 - z0 + 1
+        covered = dense.covers(x0, x1, z0, z1)
+        out: list[int] = []
+        for y in range(y0, y1 + 1):
+            if not 0 <= y < WORLD_HEIGHT:
+                out.extend([self.air] * (width * rows))
+            elif covered and dense.y0 <= y < dense.y0 + dense.ny:
+                i = ((y - dense.y0) * dense.nz + z0 - dense.z0) * dense.nx + x0 - dense.x0
+                for _ in range(rows):
+                    out.extend(table[i:i + width])
+                    i += dense.nx
+            elif covered:                       # no block is drawn at this height
+                out.extend([self.layers[y]] * (width * rows))
+            else:
+                out.extend(self.get(x, y, z) for z in range(z0, z1 + 1) for x in range(x0, x1 + 1))
+        return out
 
     def top_solid_y(self, x: int, z: int) -> int:
         """The y of the highest block with a collision box in column (x, z), or -1."""

@@ -81,18 +81,19 @@ class WorldBuilder:
 
     def build(self, generator: Handler, drawing: tuple[Handler, ...], items: ItemStore,
               key: str | None = None) -> VoxelWorld:
-        world, falls = self._blocks(generator, drawing, key)
-        drawn = (obj for obj in drawing if obj.tag == "DrawItem")
-        for n, obj in enumerate(drawn):
-            self._draw_DrawItem(world, obj, items, falls[n] if falls else None)
+        world, placed = self._blocks(generator, drawing, key)
+        for name, colour, variant, x, y, z, fall in placed:
+            # Malmo's placeItem: an item at the block's centre, motion 0, pickup delay 10 ticks
+            items.spawn(item_stack(name, 1, colour, variant), x + 0.5, y + 0.5, z + 0.5, tick=0, fall=fall)
         return world
 
     def _blocks(self, generator: Handler, drawing: tuple[Handler, ...],
-                key: str | None) -> tuple[VoxelWorld, tuple | None]:
-        """The blocks (a copy of the cached drawing for a ``key``), and with a key the falls of
-        the drawn items (:func:`~mock_minecraft.items.fall_states`), worked out on the drawing."""
+                key: str | None) -> tuple[VoxelWorld, tuple[tuple, ...]]:
+        """The blocks (a copy of the cached drawing for a ``key``), and the DrawItems to spawn:
+        (type, colour, variant, x, y, z, fall), with a key the falls of the drawn items
+        (:func:`~mock_minecraft.items.fall_states`) worked out on the drawing, else None."""
         if key is None:
-            return self._draw_blocks(generator, drawing), None
+            return self._draw_blocks(generator, drawing), self._placed(drawing)
         slot = (id(self.registry), key)
         with _DRAWN_LOCK:
             drawn = _DRAWN.get(slot)
@@ -100,13 +101,19 @@ class WorldBuilder:
                 _DRAWN.move_to_end(slot)
                 return drawn[0].copy(), drawn[1]
         world = self._draw_blocks(generator, drawing)
-        falls = tuple(fall_states(world, obj.integer("x") + 0.5, obj.integer("y") + 0.5, obj.integer("z") + 0.5)
-                      for obj in drawing if obj.tag == "DrawItem")
+        placed = tuple((*p[:6], fall_states(world, p[3] + 0.5, p[4] + 0.5, p[5] + 0.5))
+                       for p in self._placed(drawing))
         with _DRAWN_LOCK:
-            _DRAWN[slot] = (world, falls)
+            _DRAWN[slot] = (world, placed)
             while len(_DRAWN) > _DRAWN_MAX:
                 _DRAWN.popitem(last=False)
-        return world.copy(), falls
+        return world.copy(), placed
+
+    @staticmethod
+    def _placed(drawing: tuple[Handler, ...]) -> tuple[tuple, ...]:
+        return tuple((obj.attrs.get("type", ""), obj.attrs.get("colour"), obj.attrs.get("variant"),
+                      obj.integer("x"), obj.integer("y"), obj.integer("z"), None)
+                     for obj in drawing if obj.tag == "DrawItem")
 
     def _draw_blocks(self, generator: Handler, drawing: tuple[Handler, ...]) -> VoxelWorld:
         if generator.tag == "FlatWorldGenerator":
@@ -116,15 +123,15 @@ class WorldBuilder:
         world = VoxelWorld(self.registry, layers)
         for obj in drawing:
             draw = getattr(self, f"_draw_{obj.tag}", None)
-            # DrawItem is drawn by build; the others are named in the mission's "not simulated" line
-            if draw is not None and obj.tag != "DrawItem":
+            # DrawItem is spawned by build; the others are named in the mission's "not simulated" line
+            if draw is not None:
                 draw(world, obj, None)
         return world
 
     @classmethod
     def draws(cls, tag: str) -> bool:
         """Whether the mock draws this DrawingDecorator object (DrawEntity, for one, it does not)."""
-        return hasattr(cls, f"_draw_{tag}")
+        return tag == "DrawItem" or hasattr(cls, f"_draw_{tag}")
 
     def _block(self, obj: Handler, attr: str = "type") -> int:
         name = obj.attrs.get(attr, "")
@@ -168,9 +175,3 @@ class WorldBuilder:
             t = s / steps if steps else 0.0
             world.set(*(round(a[i] + (b[i] - a[i]) * t) for i in range(3)), state)
 
-    def _draw_DrawItem(self, world: VoxelWorld, obj: Handler, items: ItemStore, fall: tuple | None = None) -> None:
-        """Malmo's ``placeItem``: an item at the block's centre, motion 0, pickup delay 10 ticks."""
-        name = obj.attrs.get("type", "")
-        stack = item_stack(name, 1, obj.attrs.get("colour"), obj.attrs.get("variant"))
-        x, y, z = obj.integer("x"), obj.integer("y"), obj.integer("z")
-        items.spawn(stack, x + 0.5, y + 0.5, z + 0.5, tick=0, fall=fall)

@@ -127,6 +127,8 @@ def test_random_mazes_match_dijkstra(maze, rnd):
         cells = finder.cell_path(a, b)
         assert_valid(maze, cells, a, b)
         assert path_cost(maze, cells) == pytest.approx(best)
+        cells.append((-1, -1))                          # the caller's list is its own:
+        assert finder.cell_path(a, b) == cells[:-1]     # asked again, the kept path is the same
 
 
 def test_town_maze_paths(world):

@@ -10,6 +10,7 @@ import threading
 import time
 
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from mock_minecraft.blocks import FULL_CUBE, BlockRegistry, UnknownBlock
 from mock_minecraft.commands import java_float as java_float_value
@@ -287,3 +288,44 @@ def test_replayed_falls_of_drawn_items_are_the_falls_worked_out_tick_by_tick(reg
         seen = [m.step("") for m in (*cached, plain)]
         assert seen[0] == seen[1] == seen[2], tick
     assert '"quantity":2' in seen[2]                    # the two apples drawn together merged
+
+
+_BLOCK = st.tuples(st.integers(-6, 6), st.integers(0, 7), st.integers(-6, 6))
+
+
+@settings(max_examples=150, deadline=None)
+@given(drawn=st.lists(st.tuples(_BLOCK, st.sampled_from(["stone", "air", "fence", "glass"])), max_size=40),
+       later=st.lists(st.tuples(_BLOCK, st.sampled_from(["stone", "air", "planks"])), max_size=6),
+       corner=st.tuples(st.integers(-10, 8), st.integers(-2, 6), st.integers(-10, 8)),
+       size=st.tuples(st.integers(0, 6), st.integers(0, 3), st.integers(0, 6)))
+def test_the_grids_block_table_reads_as_block_by_block_lookups(drawn, later, corner, size):
+    """Grid reads boxes of blocks from a dense table over the drawn blocks: the same states, in
+    Malmo's order (x, then z, then y), as looking each block up, inside the table or beyond it,
+    in a copy, and after blocks change in the original or the copy."""
+    registry = BlockRegistry()
+    world = VoxelWorld(registry, flat_layers(registry, "3;7,2*3,2;1;"))
+    for (x, y, z), name in drawn:
+        world.set(x, y, z, registry.state(name, 0))
+    (x0, y0, z0), (dx, dy, dz) = corner, size
+
+    def looked_up(w):
+        return [w.get(x, y, z) for y in range(y0, y0 + dy + 1) for z in range(z0, z0 + dz + 1)
+                for x in range(x0, x0 + dx + 1)]
+
+    def read(w):
+        return w.box_states(x0, x0 + dx, y0, y0 + dy, z0, z0 + dz)
+
+    assert read(world) == looked_up(world)
+    copy = world.copy()
+    assert read(copy) == looked_up(copy)
+    for n, ((x, y, z), name) in enumerate(later):
+        (copy if n % 2 else world).set(x, y, z, registry.state(name, 0))
+        assert read(world) == looked_up(world) and read(copy) == looked_up(copy)
+
+
+@given(st.integers(0, (1 << 128) - 1))
+def test_item_ids_are_the_version_4_uuids_of_the_missions_random_bits(bits):
+    import uuid
+
+    from mock_minecraft.items import uuid4_text
+    assert uuid4_text(bits) == str(uuid.UUID(int=bits, version=4))

@@ -59,17 +59,39 @@ _FEET_OK = _BlockTest(lambda top: top <= STEP_HEIGHT)   # walked over, or steppe
 _HEAD_OK = _BlockTest(lambda top: top == 0.0)           # nothing to bump into
 
 
-def standable(grid: Sequence[str], gmin: tuple[int, int, int] = GRID_MIN,
-              gmax: tuple[int, int, int] = GRID_MAX) -> np.ndarray:
-    """Boolean [dz, dx] over the grid's columns: True where the agent can stand at its feet level."""
+def standable_bytes(grid: Sequence[str], gmin: tuple[int, int, int] = GRID_MIN,
+                    gmax: tuple[int, int, int] = GRID_MAX) -> bytes:
+    """One byte per column of the grid, [dz][dx] row-major: 1 where the agent can stand at its
+    feet level (bytes, not an array: this runs on every observation)."""
     nx, ny, nz = (gmax[i] - gmin[i] + 1 for i in range(3))
     if len(grid) != nx * ny * nz or not gmin[1] <= 0 < gmax[1]:
         raise ValueError(f"a grid of {len(grid)} blocks does not match {gmin}..{gmax} with feet and head levels")
     layer = nx * nz
     feet, head = -gmin[1] * layer, (1 - gmin[1]) * layer
-    free = list(map(bool.__and__, map(_FEET_OK.__getitem__, grid[feet:feet + layer]),
-                    map(_HEAD_OK.__getitem__, grid[head:head + layer])))
-    return np.array(free, dtype=bool).reshape(nz, nx)
+    return bytes(map(bool.__and__, map(_FEET_OK.__getitem__, grid[feet:feet + layer]),
+                     map(_HEAD_OK.__getitem__, grid[head:head + layer])))
+
+
+#: standable_bytes of the grids seen lately: the town's streets look alike, grid after grid.
+_STANDABLE: dict[tuple, bytes] = {}
+_STANDABLE_MAX = 4096
+
+
+def _standable_cached(grid: tuple[str, ...], gmin: tuple[int, int, int], gmax: tuple[int, int, int]) -> bytes:
+    key = (grid, gmin, gmax)
+    free = _STANDABLE.get(key)
+    if free is None:
+        if len(_STANDABLE) >= _STANDABLE_MAX:
+            _STANDABLE.clear()
+        free = _STANDABLE[key] = standable_bytes(grid, gmin, gmax)
+    return free
+
+
+def standable(grid: Sequence[str], gmin: tuple[int, int, int] = GRID_MIN,
+              gmax: tuple[int, int, int] = GRID_MAX) -> np.ndarray:
+    """Boolean [dz, dx] over the grid's columns: True where the agent can stand at its feet level."""
+    nx, nz = gmax[0] - gmin[0] + 1, gmax[2] - gmin[2] + 1
+    return np.frombuffer(standable_bytes(grid, gmin, gmax), dtype=np.uint8).reshape(nz, nx).astype(bool)
 
 
 def open_columns(maze: Maze, open_rects: Sequence[Rect] = ()) -> tuple[np.ndarray, int, int]:
@@ -166,8 +188,8 @@ class BlockMap:
         if key == self._last:
             return
         self._last = key
-        rows = standable(grid, self.gmin, self.gmax).astype(np.uint8)
-        nz, nx = rows.shape
+        free = _standable_cached(key[2], self.gmin, self.gmax)
+        nx, nz = self.gmax[0] - self.gmin[0] + 1, self.gmax[2] - self.gmin[2] + 1
         c0 = fx + self.gmin[0] - self.x0
         lo, hi = max(0, -c0), min(nx, self.nx - c0)      # the grid's columns that lie on the map
         for dz in range(nz):
@@ -175,13 +197,30 @@ class BlockMap:
             if not 0 <= r < self.nz or lo >= hi:
                 continue
             i0 = r * self.nx + c0
-            new = rows[dz, lo:hi].tobytes()
+            new = free[dz * nx + lo:dz * nx + hi]
             self.seen[i0 + lo:i0 + hi] = b"\x01" * (hi - lo)
             if self.open[i0 + lo:i0 + hi] == new:
                 continue
             for k in range(lo, hi):      # a change: column by column (learned blocks stay blocked)
                 if i0 + k not in self.learned:
                     self.set_column(i0 + k, bool(new[k - lo]))
+
+    def grid_reach(self, at: Point, towards: Point) -> float:
+        """How far a body at ``at`` can move straight towards ``towards`` with all of it on the
+        columns of the last ``block_obs`` grid (inf without one): the grid is seen around the
+        floored feet, so how far depends on where in its column the body stands."""
+        if self._last is None:
+            return math.inf
+        fx, fz, _ = self._last
+        reach = math.inf
+        for p, u, lo, hi in ((at[0], towards[0] - at[0], fx + self.gmin[0], fx + self.gmax[0] + 1),
+                             (at[1], towards[1] - at[1], fz + self.gmin[2], fz + self.gmax[2] + 1)):
+            if u > 1e-12:
+                reach = min(reach, (hi - BODY_HALF_WIDTH - 1e-3 - p) / u)
+            elif u < -1e-12:
+                reach = min(reach, (p - lo - BODY_HALF_WIDTH - 1e-3) / -u)
+        d = math.dist(at, towards)
+        return max(0.0, reach * d) if d > 0 else 0.0
 
     def _centres_within(self, x: float, z: float, rx: float, rz: float) -> tuple[range, range]:
         """(rows, columns) on the map whose centre lies strictly within (rx, rz) of (x, z)."""
@@ -219,7 +258,7 @@ class BlockMap:
         grid = self.safe if avoid_exits else self.open
         known = self.seen if seen else None
         (ax, az), (bx, bz) = a, b
-        here = self.overlapped(a)
+        here = None           # worked out at the first column that is not open
         dx, dz = bx - ax, bz - az
         nx, nz, x0, z0 = self.nx, self.nz, self.x0, self.z0
         for cz in range(math.floor(min(az, bz) - half), math.floor(max(az, bz) + half) + 1):
@@ -227,7 +266,11 @@ class BlockMap:
             for cx in range(math.floor(min(ax, bx) - half), math.floor(max(ax, bx) + half) + 1):
                 c = cx - x0
                 i = r * nx + c if 0 <= r < nz and 0 <= c < nx else None
-                if i is not None and ((grid[i] and (known is None or known[i])) or i in here):
+                if i is not None and grid[i] and (known is None or known[i]):
+                    continue
+                if here is None:
+                    here = self.overlapped(a)
+                if i in here:
                     continue
                 if _meets(ax, az, dx, dz, cx - half, cz - half, cx + 1 + half, cz + 1 + half):
                     return False

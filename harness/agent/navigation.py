@@ -39,6 +39,7 @@ from harness.agent.body import WALK_BLOCKS_PER_TICK, Body, wait_ticks
 from harness.agent.controller import STOP, ControlGains, steer, stop_ticks
 from harness.agent.local_map import BODY_HALF_WIDTH, HALF_WIDTH, BlockMap, near_exits, open_columns
 from harness.world import PathFinder, World
+from harness.world.town import Rect
 from harness.world.maze import Maze
 
 log = logging.getLogger(__name__)
@@ -83,6 +84,23 @@ def _exit_zone_maze(maze: Maze, exits: Sequence[tuple[float, float, float]], mar
     return Maze(blocked, maze.extent)
 
 
+#: Blocks around a location's rectangle in which a teleport lands only where it has seen the items.
+NEAR_LOCATION = 3.0
+#: Side, in blocks, of the squares location rectangles are filed under (see ``_bucket_rects``).
+_BUCKET = 8
+
+
+def _bucket_rects(rects: Sequence[Rect], margin: float) -> dict[tuple[int, int], list[Rect]]:
+    """The rectangles whose ``margin``-grown area meets each square of _BUCKET blocks, so that
+    asking whether a point is in or near a location tests one or two rectangles."""
+    near: dict[tuple[int, int], list[Rect]] = {}
+    for r in rects:
+        for bx in range(math.floor(r.xmin - margin) // _BUCKET, math.floor(r.xmax + margin) // _BUCKET + 1):
+            for bz in range(math.floor(r.zmin - margin) // _BUCKET, math.floor(r.zmax + margin) // _BUCKET + 1):
+                near.setdefault((bx, bz), []).append(r)
+    return near
+
+
 class Navigator:
     def __init__(self, world: World, exits: Sequence[tuple[float, float, float]],
                  settings: NavigationSettings = NavigationSettings()):
@@ -91,6 +109,7 @@ class Navigator:
         self.plain = world.paths
         self.safe = PathFinder(_exit_zone_maze(world.maze, self.exits, settings.exit_margin))
         self._rects = tuple(loc.rect for loc in world.town.all_locations)
+        self._rects_near = _bucket_rects(self._rects, NEAR_LOCATION)
         prior, x0, z0 = open_columns(world.maze, self._rects)
         self._prior = (prior, x0, z0, near_exits(prior.shape, x0, z0, self.exits, settings.exit_margin))
 
@@ -133,8 +152,10 @@ class Navigator:
             body.block_map = bmap
         return body.block_map
 
-    def _in_location(self, a: Point, margin: float = 3.0) -> bool:
-        return any(r.contains(*a, margin) for r in self._rects)
+    def _in_location(self, a: Point) -> bool:
+        """Whether ``a`` lies in a location's rectangle or within NEAR_LOCATION of it."""
+        near = self._rects_near.get((math.floor(a[0]) // _BUCKET, math.floor(a[1]) // _BUCKET), ())
+        return any(r.contains(*a, NEAR_LOCATION) for r in near)
 
     def _same_location(self, a: Point, b: Point, margin: float = 3.0) -> bool:
         return any(r.contains(*a, margin) and r.contains(*b, margin) for r in self._rects)
@@ -223,11 +244,11 @@ class Navigator:
             if i == len(route) - 1 and ok and math.dist(here, route[i]) < s.waypoint_tolerance:
                 i += 1      # the walker's leg ends as soon as it is within the tolerance: so does this
                 continue
-            hop, last = self._next_hop(bmap, here, route[i], i == len(route) - 1 and ok, avoid_exits)
+            hop, last, checked = self._next_hop(bmap, here, route[i], i == len(route) - 1 and ok, avoid_exits)
             if hop is None:
                 i += 1
                 continue
-            if not bmap.clear(here, hop, avoid_exits, half=BODY_HALF_WIDTH):
+            if not checked and not bmap.clear(here, hop, avoid_exits, half=BODY_HALF_WIDTH):
                 replans += 1
                 if replans > s.max_recoveries:
                     return LegResult("stuck", body.ticks - start_ticks, replans)
@@ -248,31 +269,39 @@ class Navigator:
                     i = 0
 
     def _next_hop(self, bmap: BlockMap, here: Point, q: Point, final: bool,
-                  avoid_exits: bool) -> tuple[Point | None, bool]:
-        """(where the next hop towards ``q`` lands, whether that is as far as it goes): at most
-        ``teleport_hop`` blocks, or ``teleport_hop_seen`` where the body stays on columns seen
-        already; a final target is stopped short by 0.9 of the tolerance, as the walker stops
-        on entering it. None when there is nothing left to hop."""
+                  avoid_exits: bool) -> tuple[Point | None, bool, bool]:
+        """(where the next hop towards ``q`` lands, whether that is as far as it goes, whether the
+        hop has been checked clear for the body): at most ``teleport_hop`` blocks, or up to
+        ``teleport_hop_seen`` as far as the body stays on columns seen already; a final target is
+        stopped short by 0.9 of the tolerance, as the walker stops on entering it. None when there
+        is nothing left to hop."""
         s = self.settings
         d = math.dist(here, q)
         if final:
             d -= 0.9 * s.waypoint_tolerance
         if d < 1e-3:
-            return None, True
+            return None, True, False
 
         def towards(length: float) -> Point:
             f = length / math.dist(here, q)
             return (here[0] + (q[0] - here[0]) * f, here[1] + (q[1] - here[1]) * f)
 
-        length = min(d, s.teleport_hop)
-        if d > s.teleport_hop and bmap.clear(here, towards(min(d, s.teleport_hop_seen)), avoid_exits,
-                                             half=BODY_HALF_WIDTH, seen=True):
-            length = min(d, s.teleport_hop_seen)
+        length, checked = min(d, s.teleport_hop), False
+        if d > s.teleport_hop:
+            far = min(d, s.teleport_hop_seen)
+            if bmap.clear(here, towards(far), avoid_exits, half=BODY_HALF_WIDTH, seen=True):
+                length, checked = far, True
+            else:       # as far as the body stays on the columns of the grid seen from here
+                near = min(far, bmap.grid_reach(here, q))
+                if length < near < far and bmap.clear(here, towards(near), avoid_exits, half=BODY_HALF_WIDTH,
+                                                      seen=True):
+                    length, checked = near, True
         # where items lie, land only where every item within pickup reach has been in view: the
         # walker sees each item coming before it walks over it (and picks it up)
         while length > 0.5 and self._in_location(towards(length)) and not bmap.in_view_near(towards(length)):
             length -= 0.25
-        return towards(length), length >= d - 1e-9
+        # (a shorter hop the same way crosses part of what was checked: clear as well)
+        return towards(length), length >= d - 1e-9, checked
 
     def _drive_to(self, body: Body, target: Point, stop_when, budget: int, avoid_exits: bool) -> LegResult:
         s = self.settings

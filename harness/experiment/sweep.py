@@ -36,10 +36,12 @@ log = logging.getLogger(__name__)
 
 
 def grid(cfg: Config) -> list[TrialSpec]:
-    """Every trial of the grid, map by map (a worker builds each map's knowledge once)."""
+    """Every trial of the grid, map by map (a worker builds each map's knowledge once) and seed
+    by seed: the trials of one map and seed share one world (its items), whose mission template
+    and, on the mock, whose drawing are built once and kept for the next trials while they last."""
     g = cfg.grid
     return [TrialSpec(task, construal, map_name, seed)
-            for map_name in g.maps for task in g.tasks for construal in g.construals for seed in g.seeds]
+            for map_name in g.maps for seed in g.seeds for task in g.tasks for construal in g.construals]
 
 
 @dataclass

@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
+import orjson
+
 _SLOT = re.compile(r"^InventorySlot_(\d+)_(item|size|colour|variant)$")
 
 
@@ -95,10 +97,19 @@ def _entities(value: list) -> tuple[Entity, ...]:
         for e in value if isinstance(e, dict))
 
 
+def _loads(text: str) -> Any:
+    """orjson, three times as fast on Malmo's 5 kB observations; the standard library for what
+    orjson refuses but Java's lenient JSON writers can send (NaN, Infinity)."""
+    try:
+        return orjson.loads(text)
+    except orjson.JSONDecodeError:
+        return json.loads(text)
+
+
 def parse_observation(text: str, grid_names: tuple[str, ...] = (), range_names: tuple[str, ...] = ()) -> Observation:
     """Parse one observation JSON string. Unknown lists are classified by shape: a list of objects
     is a NearbyEntities range, a list of strings a Grid (names may also be given explicitly)."""
-    data = json.loads(text) if text else {}
+    data = _loads(text) if text else {}
     if not isinstance(data, dict):
         raise ValueError(f"observation JSON is a {type(data).__name__}, not an object")
     entities: dict[str, tuple[Entity, ...]] = {}

@@ -7,7 +7,8 @@ heuristic that is not admissible, and a silent partial path when it gives up), a
 goal is an error, raised before any search when the two cells lie in different components.
 
 The neighbour table and the connected components are computed once per maze; a query is then a
-plain heap-based A* over integer cell ids.
+plain heap-based A* over integer cell ids, and its answer is kept (a trial asks for the same few
+legs, between entrances, search points and exits, again and again).
 """
 
 from __future__ import annotations
@@ -24,9 +25,14 @@ class Unreachable(ValueError):
     """No path exists between two points of the maze."""
 
 
+#: Cell paths a PathFinder keeps (each a few dozen cells).
+_KEPT_PATHS = 8192
+
+
 class PathFinder:
     def __init__(self, maze: Maze):
         self.maze = maze
+        self._paths: dict[tuple[Cell, Cell], tuple[Cell, ...]] = {}
         rows, cols = maze.shape
         self._cols = cols
         self._dx, self._dz = maze.cell_size
@@ -55,6 +61,15 @@ class PathFinder:
 
     def cell_path(self, start: Cell, goal: Cell) -> list[Cell]:
         """Optimal list of cells from ``start`` to ``goal`` (both free), inclusive."""
+        key = (start, goal)
+        path = self._paths.get(key)
+        if path is None:
+            if len(self._paths) >= _KEPT_PATHS:
+                self._paths.clear()
+            path = self._paths[key] = tuple(self._search(start, goal))
+        return list(path)
+
+    def _search(self, start: Cell, goal: Cell) -> list[Cell]:
         maze = self.maze
         for name, cell in (("start", start), ("goal", goal)):
             if not maze.is_free(cell):
