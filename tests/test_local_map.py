@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from hypothesis import given, settings, strategies as st
 
 from harness.agent.local_map import BlockMap, standable
 
@@ -103,3 +104,40 @@ def test_only_landings_whose_pickup_reach_has_been_in_item_range_are_in_view():
     assert not m.in_view_near((12.5, 10.5))          # the centre 13.5 is 3 blocks off: not in view
     m.observe(13.0, 4.0, 10.5, None)
     assert m.in_view_near((12.5, 10.5))
+
+
+def _crosses(a, b, cx, cz, half):
+    """Whether the straight move a -> b of a body of half-width ``half`` enters column (cx, cz)
+    by more than rounding: sampled finely along the move (a slow, independent check of
+    BlockMap.clear)."""
+    lo, hi = -half + 1e-9, 1 + half - 1e-9
+    for k in range(401):
+        t = k / 400
+        x, z = a[0] * (1 - t) + b[0] * t, a[1] * (1 - t) + b[1] * t
+        if cx + lo < x < cx + hi and cz + lo < z < cz + hi:
+            return True
+    return False
+
+
+@settings(max_examples=200, deadline=None)
+@given(blocked=st.sets(st.tuples(st.integers(0, 11), st.integers(0, 11)), max_size=12),
+       unseen=st.sets(st.tuples(st.integers(0, 11), st.integers(0, 11)), max_size=30),
+       a=st.tuples(st.floats(-1, 13), st.floats(-1, 13)), b=st.tuples(st.floats(-1, 13), st.floats(-1, 13)),
+       half=st.sampled_from([0.3, 0.4]), seen=st.booleans())
+def test_a_move_is_clear_unless_the_body_enters_a_blocked_or_unseen_column(blocked, unseen, a, b, half, seen):
+    """On and off the map's edge (columns off the map are blocked), with and without ``seen``;
+    the columns the body overlaps where it stands do not count."""
+    m = open_map(blocked, size=12)
+    for x in range(12):
+        for z in range(12):
+            if (x, z) not in unseen:
+                m.seen[z * 12 + x] = 1
+    here = {(int(np.floor(a[0] + dx)), int(np.floor(a[1] + dz))) for dx in (-0.3, 0.3) for dz in (-0.3, 0.3)}
+    closed = {(x, z) for x in range(-3, 16) for z in range(-3, 16)
+              if not (0 <= x < 12 and 0 <= z < 12) or (x, z) in blocked or (seen and (x, z) in unseen)}
+    entered = [c for c in closed - here if _crosses(a, b, *c, half)]
+    clear = m.clear(a, b, half=half, seen=seen)
+    if entered:
+        assert not clear, entered
+    elif clear is False:         # only a graze the sampling missed may tell them apart
+        assert any(_crosses(a, b, *c, half + 1e-2) for c in closed - here)

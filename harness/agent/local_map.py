@@ -258,19 +258,30 @@ class BlockMap:
         grid = self.safe if avoid_exits else self.open
         known = self.seen if seen else None
         (ax, az), (bx, bz) = a, b
+        nx, nz, x0, z0 = self.nx, self.nz, self.x0, self.z0
+        cx0, cx1 = math.floor(min(ax, bx) - half), math.floor(max(ax, bx) + half)
+        cz0, cz1 = math.floor(min(az, bz) - half), math.floor(max(az, bz) + half)
+        if x0 <= cx0 and cx1 < x0 + nx and z0 <= cz0 and cz1 < z0 + nz:
+            # the usual case first: every column around the move open (and seen), row by row
+            for r in range(cz0 - z0, cz1 - z0 + 1):
+                lo, hi = r * nx + cx0 - x0, r * nx + cx1 - x0 + 1
+                if grid.find(0, lo, hi) >= 0 or (known is not None and known.find(0, lo, hi) >= 0):
+                    break
+            else:
+                return True
         here = None           # worked out at the first column that is not open
         dx, dz = bx - ax, bz - az
-        nx, nz, x0, z0 = self.nx, self.nz, self.x0, self.z0
-        for cz in range(math.floor(min(az, bz) - half), math.floor(max(az, bz) + half) + 1):
+        for cz in range(cz0, cz1 + 1):
             r = cz - z0
-            for cx in range(math.floor(min(ax, bx) - half), math.floor(max(ax, bx) + half) + 1):
+            for cx in range(cx0, cx1 + 1):
                 c = cx - x0
                 i = r * nx + c if 0 <= r < nz and 0 <= c < nx else None
                 if i is not None and grid[i] and (known is None or known[i]):
                     continue
                 if here is None:
-                    here = self.overlapped(a)
-                if i in here:
+                    h = BODY_HALF_WIDTH
+                    here = {(math.floor(ax + sx), math.floor(az + sz)) for sx in (-h, h) for sz in (-h, h)}
+                if (cx, cz) in here:
                     continue
                 if _meets(ax, az, dx, dz, cx - half, cz - half, cx + 1 + half, cz + 1 + half):
                     return False
