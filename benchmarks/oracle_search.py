@@ -6,7 +6,9 @@ the paper config (backend mock). Prints per mode how many were found, how often 
 agree item by item, wall milliseconds per plan run, and how a plan run's time splits: building
 the mission, starting it on the mock, walking and searching, and the walk to the exit. Wall time
 depends on what else the machine runs; the CPU time the agent and the mock spent per plan run is
-printed beside it (the mock's from /proc, in 10 ms clock ticks summed over the runs).
+printed beside it (the mock's from /proc, in 10 ms clock ticks summed over the runs). The mock
+validates each mission against Malmo's schemas when ``MALMO_XSD_PATH`` is set, as ``make``
+sets it (``make bench`` runs this with it).
 
     python benchmarks/oracle_search.py [--items 40] [--seed 0] [--maps low medium high]
 """

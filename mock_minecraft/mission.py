@@ -127,12 +127,16 @@ _DRAWINGS_MAX = 8
 _DRAWINGS_LOCK = threading.Lock()
 
 
+def _digest(element: etree._Element) -> str:
+    return hashlib.sha256(etree.tostring(element, with_tail=False)).hexdigest()
+
+
 def _tree(element: etree._Element, digests: list[bytes] | None = None) -> Handler:
     """The element as Handlers. World-defining elements (the generator, the DrawingDecorators)
     have their XML's digest appended to ``digests``; a DrawingDecorator read before is reused."""
     if digests is not None and isinstance(element.tag, str) and (
             element.tag == _Q + "DrawingDecorator" or element.tag.endswith("Generator")):
-        digest = hashlib.sha256(etree.tostring(element, with_tail=False)).hexdigest()
+        digest = _digest(element)
         digests.append(digest.encode())
         if element.tag == _Q + "DrawingDecorator":
             with _DRAWINGS_LOCK:
@@ -176,17 +180,41 @@ def _schema(directory: str) -> etree.XMLSchema | None:
 #: One XMLSchema serves every connection, and its error_log belongs to the schema, not to a call:
 #: validating and reading the error must not interleave with another thread's validation.
 _SCHEMA_LOCK = threading.Lock()
+#: Digests of the DrawingDecorators of missions that validated (guarded by _SCHEMA_LOCK).
+_VALID_DRAWINGS: OrderedDict[str, None] = OrderedDict()
 
 
 def _validate_schema(root: etree._Element) -> None:
+    """Validate as Malmo does, the whole MissionInit. A DrawingDecorator (most of a town's
+    mission) already seen in a mission that validated stands in with its first draw object only:
+    the schemas have no identity constraints, so an element's validity depends on its own subtree
+    alone, and the answer is the same at a fraction of the cost."""
     directory = os.environ.get("MALMO_XSD_PATH")
     if not directory:
         return
     schema = _schema(directory)
     if schema is None:
         return
+    decorators = [(d, _digest(d)) for d in root.iter(_Q + "DrawingDecorator")]
     with _SCHEMA_LOCK:
-        if schema.validate(root):
+        trimmed = []
+        for deco, digest in decorators:
+            children = list(deco)
+            first = next((c for c in children if isinstance(c.tag, str)), None)
+            if digest in _VALID_DRAWINGS and first is not None and len(children) > 1:
+                _VALID_DRAWINGS.move_to_end(digest)
+                deco[:] = [first]
+                trimmed.append((deco, children))
+        try:
+            valid = schema.validate(root)
+        finally:
+            for deco, children in trimmed:
+                deco[:] = children
+        if valid:
+            for _, digest in decorators:
+                _VALID_DRAWINGS[digest] = None
+            while len(_VALID_DRAWINGS) > _DRAWINGS_MAX:
+                _VALID_DRAWINGS.popitem(last=False)
             return
         error = schema.error_log.last_error
         where = f"line {error.line}: {error.message}" if error is not None else "no details given"

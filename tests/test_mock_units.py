@@ -175,6 +175,23 @@ def test_mission_parsing_refuses_or_rejects():
         parse_mission_init(mission_init(representative_mission(MissionParts())), 1)
 
 
+def test_a_drawing_that_validated_before_leaves_the_rest_of_the_mission_checked():
+    """Missions repeat their town's DrawingDecorator: once it has validated, later missions
+    validate with it standing in as its first object, and still get Malmo's whole answer."""
+    town = MissionParts(extra_drawing="".join(f'<DrawBlock x="{x}" y="4" z="3" type="stone"/>' for x in range(9)))
+    mission = representative_mission(town)
+    first = parse_mission_init(mission_init(mission), 0)
+    again = parse_mission_init(mission_init(mission), 0)
+    assert again.drawing == first.drawing and len(again.drawing) > 9      # all of it, after validating
+    with pytest.raises(MissionRefused, match="Abuot"):
+        parse_mission_init(mission_init(mission.replace("<About>", "<Abuot>").replace("</About>", "</Abuot>")), 0)
+    with pytest.raises(MissionRefused, match="bogus"):               # a later object of the drawing changed
+        parse_mission_init(mission_init(mission.replace('x="8" y="4"', 'x="8" bogus="1" y="4"')), 0)
+    with pytest.raises(MissionRefused, match="schema"):              # an object added to it
+        parse_mission_init(mission_init(mission.replace(
+            '<DrawBlock x="8"', '<DrawBlock x="1" y="4" z="4" type="no_such_block"/><DrawBlock x="8"')), 0)
+
+
 @pytest.mark.parametrize("value", ["NaN", "inf", "-Infinity"])
 def test_without_schemas_a_non_finite_attribute_is_refused(registry, monkeypatch, value):
     monkeypatch.delenv("MALMO_XSD_PATH", raising=False)
