@@ -31,9 +31,17 @@ _JAVA_FLOAT = re.compile(
 _JAVA_BLANKS = "".join(chr(c) for c in range(33))       # what String.trim() removes
 
 
+_PLAIN_DIGITS = "0123456789.-"
+
+
 def java_float(text: str) -> float:
     """``Float.valueOf``: Java's syntax (``NaN``, ``Infinity``, decimal or hex, an optional f/F/d/D,
     blanks around); ValueError if it is not a number. Out of float range -> +-Infinity, as Java."""
+    if text and not text.strip(_PLAIN_DIGITS):      # plain decimals (every tp and setYaw): as Python reads them
+        try:
+            return to_float32(float(text))
+        except ValueError:
+            pass                                    # "1.2.3", "-", "."...: Java's rules below decide
     match = _JAVA_FLOAT.fullmatch(text.strip(_JAVA_BLANKS))
     if match is None:
         raise ValueError(text)

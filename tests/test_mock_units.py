@@ -45,12 +45,13 @@ def test_floats_print_as_java_does(value, text):
 
 @pytest.mark.parametrize("text, value", [("1", 1.0), (" 0.5f ", 0.5), ("-2e3D", -2000.0), ("0x1p3", 8.0), (".5", 0.5),
                                          ("1e39", math.inf), ("-1e39", -math.inf), ("-Infinity", -math.inf),
-                                         ("0.1", 0.10000000149011612), ("1e-50", 0.0)])
+                                         ("0.1", 0.10000000149011612), ("1e-50", 0.0), ("1.", 1.0), ("-007.25", -7.25),
+                                         ("123.456", 123.45600128173828), ("1" + "0" * 39, math.inf)])
 def test_command_numbers_are_read_as_java_floats(text, value):
     assert java_float_value(text) == value
 
 
-@pytest.mark.parametrize("text", ["inf", "nan", "1_0", "Infinityf", "", "1 2", "0x10"])
+@pytest.mark.parametrize("text", ["inf", "nan", "1_0", "Infinityf", "", "1 2", "0x10", "-", ".", "1.2.3", "--1", "1-"])
 def test_command_numbers_java_would_not_read_are_refused(text):
     with pytest.raises(ValueError):
         java_float_value(text)

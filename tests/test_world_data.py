@@ -111,6 +111,23 @@ def test_location_lookup(world):
     assert points["north"] == (169, 686) and points["west"] == (167, 690)
 
 
+def test_location_lookup_is_the_last_grown_rectangle_holding_the_point(world):
+    """The filed lookup agrees with trying every location of the map in map.xlsx order, at
+    points in, near and between the locations (rectangle edges and the squares' borders)."""
+    import random
+
+    town, rng = world.town, random.Random(7)
+    e = town.extent
+    edges = [v for loc in town.all_locations for v in (loc.rect.xmin, loc.rect.xmax)]
+    for _ in range(3000):
+        x = rng.choice([rng.uniform(e.xmin - 5, e.xmax + 5), rng.choice(edges) + rng.choice([-3, -3.0001, 0, 3])])
+        z = rng.uniform(e.zmin - 5, e.zmax + 5)
+        for map_name in ("low", "medium", "high"):
+            for margin in (0.0, 3.0, 5.5):
+                every = [loc for loc in town.locations(map_name) if loc.rect.contains(x, z, margin)]
+                assert town.location_at(x, z, map_name, margin) == (every[-1] if every else None), (x, z)
+
+
 def test_maze_cells_round_trip(world):
     maze = world.maze
     for r, c in maze.free_cells[::37]:

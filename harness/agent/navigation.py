@@ -39,7 +39,7 @@ from harness.agent.body import WALK_BLOCKS_PER_TICK, Body, wait_ticks
 from harness.agent.controller import STOP, ControlGains, steer, stop_ticks
 from harness.agent.local_map import BODY_HALF_WIDTH, HALF_WIDTH, BlockMap, near_exits, open_columns
 from harness.world import PathFinder, World
-from harness.world.town import Rect
+from harness.world.town import Rect, square_of
 from harness.world.maze import Maze
 
 log = logging.getLogger(__name__)
@@ -86,19 +86,6 @@ def _exit_zone_maze(maze: Maze, exits: Sequence[tuple[float, float, float]], mar
 
 #: Blocks around a location's rectangle in which a teleport lands only where it has seen the items.
 NEAR_LOCATION = 3.0
-#: Side, in blocks, of the squares location rectangles are filed under (see ``_bucket_rects``).
-_BUCKET = 8
-
-
-def _bucket_rects(rects: Sequence[Rect], margin: float) -> dict[tuple[int, int], list[Rect]]:
-    """The rectangles whose ``margin``-grown area meets each square of _BUCKET blocks, so that
-    asking whether a point is in or near a location tests one or two rectangles."""
-    near: dict[tuple[int, int], list[Rect]] = {}
-    for r in rects:
-        for bx in range(math.floor(r.xmin - margin) // _BUCKET, math.floor(r.xmax + margin) // _BUCKET + 1):
-            for bz in range(math.floor(r.zmin - margin) // _BUCKET, math.floor(r.zmax + margin) // _BUCKET + 1):
-                near.setdefault((bx, bz), []).append(r)
-    return near
 
 
 class Navigator:
@@ -109,7 +96,10 @@ class Navigator:
         self.plain = world.paths
         self.safe = PathFinder(_exit_zone_maze(world.maze, self.exits, settings.exit_margin))
         self._rects = tuple(loc.rect for loc in world.town.all_locations)
-        self._rects_near = _bucket_rects(self._rects, NEAR_LOCATION)
+        self._rects_near: dict[tuple[int, int], list[Rect]] = {}
+        for r in self._rects:
+            for square in r.squares(NEAR_LOCATION):
+                self._rects_near.setdefault(square, []).append(r)
         prior, x0, z0 = open_columns(world.maze, self._rects)
         self._prior = (prior, x0, z0, near_exits(prior.shape, x0, z0, self.exits, settings.exit_margin))
 
@@ -154,7 +144,7 @@ class Navigator:
 
     def _in_location(self, a: Point) -> bool:
         """Whether ``a`` lies in a location's rectangle or within NEAR_LOCATION of it."""
-        near = self._rects_near.get((math.floor(a[0]) // _BUCKET, math.floor(a[1]) // _BUCKET), ())
+        near = self._rects_near.get(square_of(*a), ())
         return any(r.contains(*a, NEAR_LOCATION) for r in near)
 
     def _same_location(self, a: Point, b: Point, margin: float = 3.0) -> bool:

@@ -7,7 +7,10 @@ A map of complexity low, medium or high holds the locations of sets 0, 0-1 or 0-
 from __future__ import annotations
 
 import difflib
+import math
+from collections.abc import Iterator
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 from harness.world.files import DataError, data_file, header_rows
@@ -20,6 +23,14 @@ class NotOnMap(ValueError):
     """A location name that is not one of the chosen map's locations."""
 
 
+#: Side, in blocks, of the squares rectangles are filed under to find those near a point fast.
+SQUARE = 8
+
+
+def square_of(x: float, z: float) -> tuple[int, int]:
+    return math.floor(x) // SQUARE, math.floor(z) // SQUARE
+
+
 @dataclass(frozen=True)
 class Rect:
     xmin: float
@@ -30,6 +41,12 @@ class Rect:
     def contains(self, x: float, z: float, margin: float = 0.0) -> bool:
         return (self.xmin - margin <= x <= self.xmax + margin
                 and self.zmin - margin <= z <= self.zmax + margin)
+
+    def squares(self, margin: float = 0.0) -> Iterator[tuple[int, int]]:
+        """The squares (see ``square_of``) that the rectangle grown by ``margin`` meets."""
+        (x0, z0), (x1, z1) = square_of(self.xmin - margin, self.zmin - margin), \
+            square_of(self.xmax + margin, self.zmax + margin)
+        return ((bx, bz) for bx in range(x0, x1 + 1) for bz in range(z0, z1 + 1))
 
 
 @dataclass(frozen=True)
@@ -93,10 +110,25 @@ class Town:
         """The location whose rectangle, grown by ``margin``, holds (x, z); the last one in
         map.xlsx order wins where grown rectangles overlap (as the authors' loop did)."""
         found = None
-        for loc in self.locations(map_name):
+        for loc in self._near(map_name, margin).get(square_of(x, z), ()):
             if loc.rect.contains(x, z, margin):
                 found = loc
         return found
+
+    def _near(self, map_name: str, margin: float) -> dict[tuple[int, int], list[Location]]:
+        """Per square, the map's locations whose grown rectangle meets it, in map.xlsx order
+        (worked out once per map and margin: the agent asks at every observation)."""
+        filed = self._filed.get((map_name, margin))
+        if filed is None:
+            filed = self._filed[(map_name, margin)] = {}
+            for loc in self.locations(map_name):
+                for square in loc.rect.squares(margin):
+                    filed.setdefault(square, []).append(loc)
+        return filed
+
+    @cached_property
+    def _filed(self) -> dict[tuple[str, float], dict[tuple[int, int], list[Location]]]:
+        return {}
 
 
 def _number(row: dict, key: str, where: str) -> float:
