@@ -17,6 +17,7 @@ from __future__ import annotations
 import heapq
 import random
 from math import floor
+from typing import NamedTuple
 
 from mock_minecraft.inventory import Stack, max_stack
 from mock_minecraft.jsonfmt import java_double, java_float, json_string, to_float32
@@ -48,10 +49,20 @@ def _fall(world: VoxelWorld, box: list[float], m: list[float]) -> bool:
     return False
 
 
+class Fall(NamedTuple):
+    """A drawn item's fall worked out once (see ``fall_states``): its state after each tick, and
+    the ticks that need the item store (state indices): where it moves into another block (a
+    merge check, as vanilla's) and the last, after which it ticks as any other item."""
+    states: tuple[tuple[float, float, float, bool], ...]
+    moves: frozenset[int]
+    events: tuple[int, ...]
+
+
 class ItemEntity(FeetPosition):
     """One ``EntityItem``: a stack lying (or falling) in the world."""
     __slots__ = ("seq", "uuid", "stack", "box", "motion", "on_ground", "yaw", "pickable_at",
-                 "despawn_at", "spawned_at", "cell", "_json", "removed", "merge_scheduled", "fall", "fall_at")
+                 "despawn_at", "spawned_at", "cell", "_json", "removed", "merge_scheduled", "fall", "fall_at",
+                 "fall_event")
 
     def __init__(self, seq: int, ident: str, stack: Stack, x: float, y: float, z: float,
                  yaw: float, spawned_at: int, pickup_delay: int):
@@ -70,9 +81,11 @@ class ItemEntity(FeetPosition):
         self.cell = (0, 0)
         self._json: str | None = None
         self.removed = False
-        #: The states of its first ticks worked out before (see ``fall_states``), or None.
-        self.fall: tuple[tuple[float, float, float, bool], ...] | None = None
+        #: Its first ticks' states, worked out before (a replayed fall), or None; the states
+        #: applied so far, and the next of the fall's events.
+        self.fall: Fall | None = None
         self.fall_at = 0
+        self.fall_event = 0
 
     @property
     def asleep(self) -> bool:
@@ -101,16 +114,20 @@ class ItemEntity(FeetPosition):
     def block(self) -> tuple[int, int, int]:
         return floor(self.x), floor(self.y), floor(self.z)
 
+    def replay_to(self, now: int) -> None:
+        """A replayed fall's state after tick ``now``: the item store applies the states only when
+        the item is looked at (or the fall needs it), not tick by tick."""
+        states = self.fall.states  # type: ignore[union-attr]
+        applied = min(max(now - self.spawned_at, 0), len(states))
+        if applied != self.fall_at:
+            self.fall_at = applied
+            if applied:
+                self.box[1], self.box[4], self.motion[1], self.on_ground = states[applied - 1]
+            self.json_changed()
+
     def tick(self, world: VoxelWorld) -> None:
         """``EntityItem.onUpdate``: gravity, collision move, friction, a small bounce."""
         m = self.motion
-        if self.fall is not None:
-            self.box[1], self.box[4], m[1], self.on_ground = self.fall[self.fall_at]
-            self.fall_at += 1
-            if self.fall_at == len(self.fall):
-                self.fall = None
-            self.json_changed()
-            return
         m[1] -= ITEM_GRAVITY
         if m[0] == 0.0 and m[2] == 0.0:
             self.on_ground = _fall(world, self.box, m)
@@ -135,20 +152,22 @@ class ItemEntity(FeetPosition):
         self.json_changed()
 
 
-def fall_states(world: VoxelWorld, x: float, y: float, z: float,
-                max_ticks: int = 100) -> tuple[tuple[float, float, float, bool], ...]:
+def fall_states(world: VoxelWorld, x: float, y: float, z: float, max_ticks: int = 100) -> Fall:
     """(bottom, top, vertical motion, on ground) after each tick of an item let go at (x, y, z)
     with no motion, until it rests. Nothing but the blocks acts on a falling item (it is picked
     up or merged only after it has landed), so every copy of a drawn world can replay its
     drawn items' falls instead of working them out again."""
     item = ItemEntity(0, "", None, x, y, z, 0.0, 0, 0)  # type: ignore[arg-type]
-    states = []
-    for _ in range(max_ticks):
+    states, moves, block = [], set(), floor(y)
+    for k in range(max_ticks):
         item.tick(world)
         states.append((item.box[1], item.box[4], item.motion[1], item.on_ground))
+        if floor(item.box[1]) != block:
+            block = floor(item.box[1])
+            moves.add(k)
         if item.asleep:
             break
-    return tuple(states)
+    return Fall(tuple(states), frozenset(moves), tuple(sorted(moves | {len(states) - 1})))
 
 
 def uuid4_text(bits: int) -> str:
@@ -170,23 +189,35 @@ class ItemStore:
         self._rng = random.Random(seed)
         self._seq = 0
         self.count = 0
+        #: (tick, seq, item): when a replayed fall next needs the store (see ``Fall``).
+        self._fall_events: list[tuple[int, int, ItemEntity]] = []
+        self._falling = 0            # items whose fall is replayed
+        self._now = 0                # the last tick run: what a replayed fall is looked at as of
 
     def spawn(self, stack: Stack, x: float, y: float, z: float, tick: int,
               pickup_delay: int = DRAW_ITEM_PICKUP_DELAY,
               motion: tuple[float, float, float] = (0.0, 0.0, 0.0),
-              fall: tuple[tuple[float, float, float, bool], ...] | None = None) -> ItemEntity:
+              fall: Fall | None = None) -> ItemEntity:
         self._seq += 1
         ident = uuid4_text(self._rng.getrandbits(128))
         yaw = to_float32(self._rng.random() * 360.0)
         item = ItemEntity(self._seq, ident, stack, x, y, z, yaw, tick, pickup_delay)
         item.motion[:] = motion
-        item.fall = fall or None
+        if fall is not None and fall.states:
+            item.fall = fall
+            self._falling += 1
+            self._schedule_fall_event(item)
         self._place(item)
         self.awake[item.seq] = item
         heapq.heappush(self._despawn, (item.despawn_at, item.seq, item))
         self._schedule_merge_check(item, tick)
         self.count += 1
         return item
+
+    def _schedule_fall_event(self, item: ItemEntity) -> None:
+        fall = item.fall
+        assert fall is not None
+        heapq.heappush(self._fall_events, (item.spawned_at + fall.events[item.fall_event] + 1, item.seq, item))
 
     def _schedule_merge_check(self, item: ItemEntity, after: int) -> None:
         """Queue the item's next 25-tick check (ticks spawned_at + 25k) after tick ``after``."""
@@ -200,14 +231,15 @@ class ItemStore:
         b = item.box
         x0, x1, z0, z1 = b[0] - MERGE_REACH, b[3] + MERGE_REACH, b[2] - MERGE_REACH, b[5] + MERGE_REACH
         y0, y1 = b[1], b[4]
-
-        def joins(o: ItemEntity) -> bool:
-            # neither box nor kind changes while merging: test them once, before the ordering
-            ob = o.box
-            return (o is not item and ob[3] > x0 and ob[0] < x1 and ob[4] > y0 and ob[1] < y1
-                    and ob[5] > z0 and ob[2] < z1 and o.stack.same_kind(item.stack))
-
-        others = sorted((o for o in self.near(x0, x1, z0, z1) if joins(o)), key=lambda o: o.seq)
+        name, meta = item.stack.name, item.stack.meta
+        # neither box nor kind changes while merging: test them once, before the ordering
+        others = [o for o in self.near(x0, x1, z0, z1)
+                  if o.stack.name == name and o.stack.meta == meta and o is not item
+                  and (ob := o.box)[3] > x0 and ob[0] < x1 and ob[4] > y0 and ob[1] < y1
+                  and ob[5] > z0 and ob[2] < z1]
+        if not others:
+            return False
+        others.sort(key=lambda o: o.seq)
         merged = False
         for other in others:
             if item.removed:
@@ -236,6 +268,9 @@ class ItemStore:
         if item.removed:
             return
         item.removed = True
+        if item.fall is not None:
+            item.fall = None
+            self._falling -= 1
         cell = self.cells.get(item.cell)
         if cell is not None:
             cell.pop(item.seq, None)
@@ -256,20 +291,19 @@ class ItemStore:
                 cell = cells.get((cx, cz))
                 if cell:
                     found.extend(cell.values())
+        if self._falling:
+            for item in found:
+                if item.fall is not None:
+                    item.replay_to(self._now)
         return found
 
     def tick(self, world: VoxelWorld, tick: int) -> None:
         """Advance falling items one tick, merge, then despawn those that reached their age."""
+        self._now = tick
         moved: list[ItemEntity] = []
         if self.awake:
             for item in list(self.awake.values()):
-                if item.fall is not None:       # a replayed fall: straight down, in its cell
-                    feet = floor(item.box[1])
-                    item.tick(world)
-                    if floor(item.box[1]) != feet:
-                        moved.append(item)
-                    if item.asleep:
-                        del self.awake[item.seq]
+                if item.fall is not None:       # replayed: see below
                     continue
                 old_cell, old_block = item.cell, item.block()
                 item.tick(world)
@@ -283,6 +317,25 @@ class ItemStore:
                     moved.append(item)
                 if item.asleep:
                     del self.awake[item.seq]
+        events = self._fall_events
+        while events and events[0][0] <= tick:
+            _, _, item = heapq.heappop(events)
+            if item.removed or item.fall is None:
+                continue
+            fall = item.fall
+            item.replay_to(tick)
+            k = fall.events[item.fall_event]
+            if k in fall.moves:
+                moved.append(item)
+            if k == len(fall.states) - 1:       # the fall is over: it ticks as any item from now
+                item.fall = None
+                self._falling -= 1
+                if item.asleep:
+                    del self.awake[item.seq]
+            else:
+                item.fall_event += 1
+                self._schedule_fall_event(item)
+        moved.sort(key=lambda item: item.seq)
         for item in moved:
             if not item.removed:
                 self._merge_nearby(item, tick)

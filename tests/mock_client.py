@@ -63,6 +63,12 @@ class MockProcess:
             time.sleep(0.02)
         raise AssertionError(f"no log line matching {pattern!r} in:\n{self.log_text()}")
 
+    def wait_for_count(self, text: str, count: int, timeout: float = 10.0) -> None:
+        """Wait until ``text`` has appeared ``count`` times in the log (it is read as it comes)."""
+        deadline = time.monotonic() + timeout
+        while self.log_text().count(text) < count and time.monotonic() < deadline:
+            time.sleep(0.02)
+
     def stop(self) -> int:
         if self.proc.poll() is None:
             self.proc.terminate()

@@ -95,6 +95,7 @@ def test_malmoenv_runs_the_mission(mock, name):
                     break
     finally:
         env.close()
+    mock.wait_for_count("mission started", 2)
     assert mock.log_text().count("mission started") == 2
 
 

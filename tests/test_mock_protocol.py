@@ -425,6 +425,7 @@ def test_several_missions_in_a_row_on_one_connection(mock, xml):
             assert (obs["XPos"], obs["TotalTime"]) == (3.5, 1)
             while c.quit() != 1:
                 pass
+    mock.wait_for_count("mission started", 3)
     assert mock.log_text().count("mission started") == 3
 
 

@@ -297,7 +297,8 @@ def test_replayed_falls_of_drawn_items_are_the_falls_worked_out_tick_by_tick(reg
     drawing = ('<DrawBlock x="2" y="4" z="1" type="stone_slab"/><DrawItem x="2" y="5" z="1" type="apple"/>'
                '<DrawBlock x="3" y="4" z="1" type="fence"/><DrawItem x="3" y="6" z="1" type="apple"/>'
                '<DrawItem x="1" y="9" z="1" type="diamond"/><DrawItem x="1" y="4" z="2" type="apple"/>'
-               '<DrawItem x="1" y="4" z="2" type="apple"/>')
+               '<DrawItem x="1" y="4" z="2" type="apple"/>'
+               '<DrawItem x="1" y="4" z="4" type="apple"/><DrawItem x="1" y="40" z="4" type="apple"/>')
     parts = MissionParts(extra_drawing=drawing, ranges=(8, 8, 8))
     spec = parse_mission_init(mission_init(representative_mission(parts)), 0)
     cached = [Mission(spec, registry, RunOptions(), seed="s") for _ in range(2)]    # drawn, then a copy
@@ -306,6 +307,9 @@ def test_replayed_falls_of_drawn_items_are_the_falls_worked_out_tick_by_tick(reg
         seen = [m.step("") for m in (*cached, plain)]
         assert seen[0] == seen[1] == seen[2], tick
     assert '"quantity":2' in seen[2]                    # the two apples drawn together merged
+    # the apple dropped from high up lands beside the one at (1, 4, 4) faster than a block a
+    # tick: it merges on landing, on entering the block (not at its 25-tick check)
+    assert '"quantity":3' not in seen[2]
 
 
 _BLOCK = st.tuples(st.integers(-6, 6), st.integers(0, 7), st.integers(-6, 6))
