@@ -131,12 +131,14 @@ def _digest(element: etree._Element) -> str:
     return hashlib.sha256(etree.tostring(element, with_tail=False)).hexdigest()
 
 
-def _tree(element: etree._Element, digests: list[bytes] | None = None) -> Handler:
+def _tree(element: etree._Element, digests: list[bytes] | None = None,
+          known: dict[etree._Element, str] | None = None) -> Handler:
     """The element as Handlers. World-defining elements (the generator, the DrawingDecorators)
-    have their XML's digest appended to ``digests``; a DrawingDecorator read before is reused."""
+    have their XML's digest appended to ``digests`` (from ``known`` when worked out already); a
+    DrawingDecorator read before is reused."""
     if digests is not None and isinstance(element.tag, str) and (
             element.tag == _Q + "DrawingDecorator" or element.tag.endswith("Generator")):
-        digest = _digest(element)
+        digest = (known or {}).get(element) or _digest(element)
         digests.append(digest.encode())
         if element.tag == _Q + "DrawingDecorator":
             with _DRAWINGS_LOCK:
@@ -150,7 +152,7 @@ def _tree(element: etree._Element, digests: list[bytes] | None = None) -> Handle
                 while len(_DRAWINGS) > _DRAWINGS_MAX:
                     _DRAWINGS.popitem(last=False)
             return handler
-    children = tuple(_tree(c, digests) for c in element if isinstance(c.tag, str))
+    children = tuple(_tree(c, digests, known) for c in element if isinstance(c.tag, str))
     # A comment or processing instruction splits an element's text into several text nodes
     # (element.text is only the first): join them, as an XML reader's string value does.
     text = element.text or ""
@@ -184,21 +186,21 @@ _SCHEMA_LOCK = threading.Lock()
 _VALID_DRAWINGS: OrderedDict[str, None] = OrderedDict()
 
 
-def _validate_schema(root: etree._Element) -> None:
+def _validate_schema(root: etree._Element, decorators: dict[etree._Element, str]) -> None:
     """Validate as Malmo does, the whole MissionInit. A DrawingDecorator (most of a town's
     mission) already seen in a mission that validated stands in with its first draw object only:
     the schemas have no identity constraints, so an element's validity depends on its own subtree
-    alone, and the answer is the same at a fraction of the cost."""
+    alone, and the answer is the same at a fraction of the cost. (``decorators``: the digest of
+    each DrawingDecorator.)"""
     directory = os.environ.get("MALMO_XSD_PATH")
     if not directory:
         return
     schema = _schema(directory)
     if schema is None:
         return
-    decorators = [(d, _digest(d)) for d in root.iter(_Q + "DrawingDecorator")]
     with _SCHEMA_LOCK:
         trimmed = []
-        for deco, digest in decorators:
+        for deco, digest in decorators.items():
             children = list(deco)
             first = next((c for c in children if isinstance(c.tag, str)), None)
             if digest in _VALID_DRAWINGS and first is not None and len(children) > 1:
@@ -211,7 +213,7 @@ def _validate_schema(root: etree._Element) -> None:
             for deco, children in trimmed:
                 deco[:] = children
         if valid:
-            for _, digest in decorators:
+            for digest in decorators.values():
                 _VALID_DRAWINGS[digest] = None
             while len(_VALID_DRAWINGS) > _DRAWINGS_MAX:
                 _VALID_DRAWINGS.popitem(last=False)
@@ -237,9 +239,10 @@ def parse_mission_init(xml: bytes, role: int) -> MissionSpec:
         raise NotAMission(f"the MissionInit is not well-formed XML: {exc}") from None
     if root.tag != _Q + "MissionInit":
         raise NotAMission(f"the document's root is {root.tag!r}, not {{{NS}}}MissionInit")
-    _validate_schema(root)
+    decorators = {d: _digest(d) for d in root.iter(_Q + "DrawingDecorator")}
+    _validate_schema(root, decorators)
     digests: list[bytes] = []
-    init = _tree(root, digests)
+    init = _tree(root, digests, decorators)
     world_key = hashlib.sha256(b"".join(digests)).hexdigest()
     mission = _need(init, "Mission")
     for tag in ("ExperimentUID", "ClientRole", "ClientAgentConnection"):

@@ -51,9 +51,9 @@ def not_simulated(spec: MissionSpec) -> list[str]:
             names[f"{h.tag} (flat ground instead)"] += 1
         elif h.tag not in SERVER_HANDLERS:
             names[h.tag] += 1
-    for obj in spec.drawing:
-        if not WorldBuilder.draws(obj.tag):
-            names[obj.tag] += 1
+    for tag, n in Counter(obj.tag for obj in spec.drawing).items():
+        if not WorldBuilder.draws(tag):
+            names[tag] += n
     for h in spec.agent.handlers:
         if h.tag not in AGENT_HANDLERS:
             names[h.tag] += 1
