@@ -141,3 +141,27 @@ def test_a_move_is_clear_unless_the_body_enters_a_blocked_or_unseen_column(block
         assert not clear, entered
     elif clear is False:         # only a graze the sampling missed may tell them apart
         assert any(_crosses(a, b, *c, half + 1e-2) for c in closed - here)
+
+
+@settings(max_examples=300, deadline=None)
+@given(at=st.tuples(st.floats(8.0, 11.99), st.floats(8.0, 11.99)), angle=st.floats(0, 6.2832))
+def test_grid_reach_is_as_far_as_the_body_stays_on_the_last_grid(at, angle):
+    """The longest move towards a point that keeps the whole body (0.6 wide) on the 7 x 7
+    columns the last block_obs showed around the floored feet: from where in its column the
+    agent stands, 2.7 to 3.7 blocks straight ahead, further diagonally."""
+    import math
+
+    m = open_map(size=24)
+    m.observe(at[0], 4.0, at[1], grid_with({}))
+    towards = (at[0] + 10 * math.cos(angle), at[1] + 10 * math.sin(angle))
+    reach = m.grid_reach(at, towards)
+    fx, fz = math.floor(at[0]), math.floor(at[1])
+
+    def body_on_grid(t):
+        x, z = at[0] + (towards[0] - at[0]) * t / 10, at[1] + (towards[1] - at[1]) * t / 10
+        return fx - 3 <= x - 0.3 and x + 0.3 < fx + 4 and fz - 3 <= z - 0.3 and z + 0.3 < fz + 4
+
+    assert 2.69 <= reach <= 3.7 * math.sqrt(2) + 1e-6
+    assert body_on_grid(reach) and not body_on_grid(reach + 0.01)
+    assert m.clear(at, (at[0] + (towards[0] - at[0]) * reach / 10, at[1] + (towards[1] - at[1]) * reach / 10),
+                   half=0.3, seen=True)

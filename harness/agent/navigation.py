@@ -12,8 +12,9 @@ reached at all on what the agent knows ends the leg at the nearest reachable col
 
 ``continuous`` motion follows the route with position feedback, observing every step; when it
 stalls anyway, the column it was pushing into is marked blocked and it backs off and re-plans.
-``teleport`` motion follows the same route in ``tp`` hops of at most ``teleport_hop`` blocks
-(so the body lands on columns ``block_obs`` has shown; further over columns seen already), each
+``teleport`` motion follows the same route in ``tp`` hops of ``teleport_hop`` blocks (so the
+body lands on columns ``block_obs`` has shown), or longer, up to ``teleport_hop_seen``, as far as
+the body stays on columns seen already (the last grid reaches 2.7-3.7 blocks ahead), each
 checked clear for the body first and charged the game time and distance walking it takes
 (:meth:`~harness.agent.body.Body.teleport`), so budgets run out where walking's would. Like the
 walker, it turns for the next route point once within the pass tolerance, and stops within the
@@ -39,8 +40,8 @@ from harness.agent.body import WALK_BLOCKS_PER_TICK, Body, wait_ticks
 from harness.agent.controller import STOP, ControlGains, steer, stop_ticks
 from harness.agent.local_map import BODY_HALF_WIDTH, HALF_WIDTH, BlockMap, near_exits, open_columns
 from harness.world import PathFinder, World
-from harness.world.town import Rect, square_of
 from harness.world.maze import Maze
+from harness.world.town import Rect, square_of
 
 log = logging.getLogger(__name__)
 
