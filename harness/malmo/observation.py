@@ -90,11 +90,14 @@ def _int(v: Any) -> int | None:
 
 
 def _entities(value: list) -> tuple[Entity, ...]:
-    return tuple(
-        Entity(name=str(e.get("name", "")), x=float(e.get("x", 0.0)), y=float(e.get("y", 0.0)),
-               z=float(e.get("z", 0.0)), quantity=int(e.get("quantity", 1)),
-               colour=e.get("colour"), variation=e.get("variation"), id=str(e.get("id", "")))
-        for e in value if isinstance(e, dict))
+    out = []
+    for e in value:
+        if isinstance(e, dict):
+            get = e.get     # (name, x, y, z, quantity, colour, variation, id): positional is faster
+            out.append(Entity(str(get("name", "")), float(get("x", 0.0)), float(get("y", 0.0)),
+                              float(get("z", 0.0)), int(get("quantity", 1)), get("colour"), get("variation"),
+                              str(get("id", ""))))
+    return tuple(out)
 
 
 def _loads(text: str) -> Any:
