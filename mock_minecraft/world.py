@@ -34,11 +34,20 @@ def z_key(z: int) -> int:
 
 class DenseBlocks:
     """The world's blocks as one flat table over the bounding box of its drawn blocks (y, then z,
-    then x), built on first use. Copies of a world share it as they share its blocks."""
+    then x), built on first use. Copies of a world share it as they share its blocks; a copy
+    whose blocks change gets its own. Blocks set outside it later are read from the dict."""
 
     def __init__(self) -> None:
         self.table: array | None = None
         self.x0 = self.z0 = self.y0 = self.nx = self.nz = self.ny = 0
+        #: no block differs from its layer's outside the table (false once one is set there)
+        self.complete = True
+
+    def copy(self) -> "DenseBlocks":
+        other = DenseBlocks()
+        other.__dict__.update(self.__dict__)
+        other.table = array("I", self.table) if self.table is not None else None
+        return other
 
     def build(self, edits: dict[int, int], layers: list[int]) -> None:
         if not edits:
@@ -61,14 +70,17 @@ class DenseBlocks:
     def covers(self, x0: int, x1: int, z0: int, z1: int) -> bool:
         return self.x0 <= x0 and x1 < self.x0 + self.nx and self.z0 <= z0 and z1 < self.z0 + self.nz
 
-    def set(self, x: int, y: int, z: int, state: int) -> bool:
-        """Update one block; False when it lies outside the table (which must then be rebuilt)."""
+    def inside(self, x: int, y: int, z: int) -> bool:
+        return self.covers(x, x, z, z) and self.y0 <= y < self.y0 + self.ny
+
+    def set(self, x: int, y: int, z: int, state: int) -> None:
+        """One block changed (the world's own dict has it: a block outside the table is read there)."""
         if self.table is None:
-            return True
-        if not (self.covers(x, x, z, z) and self.y0 <= y < self.y0 + self.ny):
-            return False
-        self.table[((y - self.y0) * self.nz + z - self.z0) * self.nx + x - self.x0] = state
-        return True
+            return
+        if self.inside(x, y, z):
+            self.table[((y - self.y0) * self.nz + z - self.z0) * self.nx + x - self.x0] = state
+        else:
+            self.complete = False
 
 
 class VoxelWorld:
@@ -112,14 +124,13 @@ class VoxelWorld:
             return
         if self._shared:
             self.layers, self.edits, self._shared = list(self.layers), dict(self.edits), False
-            self._dense = DenseBlocks()
+            self._dense = self._dense.copy()
         key = pack(x, y, z)
         if state == self.layers[y]:
             self.edits.pop(key, None)
         else:
             self.edits[key] = state
-        if not self._dense.set(x, y, z, state):
-            self._dense = DenseBlocks()
+        self._dense.set(x, y, z, state)
         self.version += 1
         if self._regions:
             self._regions = {}
@@ -142,7 +153,7 @@ class VoxelWorld:
                 for _ in range(rows):
                     out.extend(table[i:i + width])
                     i += dense.nx
-            elif covered:                       # no block is drawn at this height
+            elif covered and dense.complete:    # no block is drawn at this height
                 out.extend([self.layers[y]] * (width * rows))
             else:
                 out.extend(self.get(x, y, z) for z in range(z0, z1 + 1) for x in range(x0, x1 + 1))
