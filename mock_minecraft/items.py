@@ -4,7 +4,9 @@
 Items sit in a spatial hash of 8 x 8 block columns so that "what is near the agent" costs a few
 dict probes however many items the world holds. An item that has come to rest (on the ground,
 no motion) is asleep: it costs nothing per tick until it is picked up or despawns, and its
-observation fragment is cached.
+observation fragment is cached. A drawn item's fall, worked out once per drawing (``Fall``), is
+replayed: its state is applied when something looks at the item and at the ticks the fall needs
+the store (a block entered, the end), not tick by tick.
 
 As vanilla ``EntityItem`` does every 25 ticks of its life and whenever it moves into another
 block, an item merges with like stacks within 0.5 blocks sideways (the smaller stack joins the
