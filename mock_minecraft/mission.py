@@ -182,8 +182,8 @@ def _schema(directory: str) -> etree.XMLSchema | None:
 #: One XMLSchema serves every connection, and its error_log belongs to the schema, not to a call:
 #: validating and reading the error must not interleave with another thread's validation.
 _SCHEMA_LOCK = threading.Lock()
-#: Digests of the DrawingDecorators of missions that validated (guarded by _SCHEMA_LOCK).
-_VALID_DRAWINGS: OrderedDict[str, None] = OrderedDict()
+#: (schema folder, digest) of the DrawingDecorators of missions that validated (guarded by _SCHEMA_LOCK).
+_VALID_DRAWINGS: OrderedDict[tuple[str, str], None] = OrderedDict()
 
 
 def _validate_schema(root: etree._Element, decorators: dict[etree._Element, str]) -> None:
@@ -203,8 +203,8 @@ def _validate_schema(root: etree._Element, decorators: dict[etree._Element, str]
         for deco, digest in decorators.items():
             children = list(deco)
             first = next((c for c in children if isinstance(c.tag, str)), None)
-            if digest in _VALID_DRAWINGS and first is not None and len(children) > 1:
-                _VALID_DRAWINGS.move_to_end(digest)
+            if (directory, digest) in _VALID_DRAWINGS and first is not None and len(children) > 1:
+                _VALID_DRAWINGS.move_to_end((directory, digest))
                 deco[:] = [first]
                 trimmed.append((deco, children))
         try:
@@ -214,7 +214,7 @@ def _validate_schema(root: etree._Element, decorators: dict[etree._Element, str]
                 deco[:] = children
         if valid:
             for digest in decorators.values():
-                _VALID_DRAWINGS[digest] = None
+                _VALID_DRAWINGS[(directory, digest)] = None
             while len(_VALID_DRAWINGS) > _DRAWINGS_MAX:
                 _VALID_DRAWINGS.popitem(last=False)
             return
