@@ -122,9 +122,10 @@ def test_location_lookup_is_the_last_grown_rectangle_holding_the_point(world):
     for _ in range(3000):
         x = rng.choice([rng.uniform(e.xmin - 5, e.xmax + 5), rng.choice(edges) + rng.choice([-3, -3.0001, 0, 3])])
         z = rng.uniform(e.zmin - 5, e.zmax + 5)
-        for map_name in ("low", "medium", "high"):
+        for map_name in ("low", "medium", "high", None):                  # None: any map's
+            on_map = town.all_locations if map_name is None else town.locations(map_name)
             for margin in (0.0, 3.0, 5.5):
-                every = [loc for loc in town.locations(map_name) if loc.rect.contains(x, z, margin)]
+                every = [loc for loc in on_map if loc.rect.contains(x, z, margin)]
                 assert town.location_at(x, z, map_name, margin) == (every[-1] if every else None), (x, z)
 
 

@@ -150,6 +150,7 @@ class BlockMap:
         self.x0, self.z0 = x0, z0
         self.ground_y = math.floor(ground_y)
         self.gmin, self.gmax = gmin, gmax
+        self._grid_nx, self._grid_nz = gmax[0] - gmin[0] + 1, gmax[2] - gmin[2] + 1   # block_obs columns
         # flat row-major bytes: 1 = the agent may walk there; with the exit zones taken out
         self.open = bytearray(prior.astype(np.uint8).tobytes())
         zone = exit_zone.ravel()
@@ -189,7 +190,7 @@ class BlockMap:
             return
         self._last = key
         free = _standable_cached(key[2], self.gmin, self.gmax)
-        nx, nz = self.gmax[0] - self.gmin[0] + 1, self.gmax[2] - self.gmin[2] + 1
+        nx, nz = self._grid_nx, self._grid_nz
         c0 = fx + self.gmin[0] - self.x0
         lo, hi = max(0, -c0), min(nx, self.nx - c0)      # the grid's columns that lie on the map
         for dz in range(nz):
@@ -279,18 +280,17 @@ class BlockMap:
                 if i is not None and grid[i] and (known is None or known[i]):
                     continue
                 if here is None:
-                    h = BODY_HALF_WIDTH
-                    here = {(math.floor(ax + sx), math.floor(az + sz)) for sx in (-h, h) for sz in (-h, h)}
+                    here = self.overlapped(a)
                 if (cx, cz) in here:
                     continue
                 if _meets(ax, az, dx, dz, cx - half, cz - half, cx + 1 + half, cz + 1 + half):
                     return False
         return True
 
-    def overlapped(self, at: Point) -> set[int | None]:
-        """The columns the player's body overlaps, standing at ``at``."""
+    def overlapped(self, at: Point) -> set[tuple[int, int]]:
+        """The columns (world x, z) the player's body overlaps, standing at ``at``: on the map or off it."""
         h = BODY_HALF_WIDTH
-        return {self.index(at[0] + sx, at[1] + sz) for sx in (-h, h) for sz in (-h, h)}
+        return {(math.floor(at[0] + sx), math.floor(at[1] + sz)) for sx in (-h, h) for sz in (-h, h)}
 
     def centre(self, i: int) -> Point:
         return (self.x0 + i % self.nx + 0.5, self.z0 + i // self.nx + 0.5)
@@ -306,7 +306,8 @@ class BlockMap:
         if s is None:
             return [], False
         if not grid[s]:     # the agent shares its column with a thin obstacle: start from its open side
-            s = min((i for i in self.overlapped(start) if i is not None and grid[i]),
+            near = (self.index(*column) for column in self.overlapped(start))
+            s = min((i for i in near if i is not None and grid[i]),
                     key=lambda i: (math.dist(self.centre(i), start), i), default=s)
         nx = self.nx
         sr, sc = divmod(s, nx)

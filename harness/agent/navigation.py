@@ -41,7 +41,6 @@ from harness.agent.controller import STOP, ControlGains, steer, stop_ticks
 from harness.agent.local_map import BODY_HALF_WIDTH, HALF_WIDTH, BlockMap, near_exits, open_columns
 from harness.world import PathFinder, World
 from harness.world.maze import Maze
-from harness.world.town import Rect, square_of
 
 log = logging.getLogger(__name__)
 
@@ -97,10 +96,6 @@ class Navigator:
         self.plain = world.paths
         self.safe = PathFinder(_exit_zone_maze(world.maze, self.exits, settings.exit_margin))
         self._rects = tuple(loc.rect for loc in world.town.all_locations)
-        self._rects_near: dict[tuple[int, int], list[Rect]] = {}
-        for r in self._rects:
-            for square in r.squares(NEAR_LOCATION):
-                self._rects_near.setdefault(square, []).append(r)
         prior, x0, z0 = open_columns(world.maze, self._rects)
         self._prior = (prior, x0, z0, near_exits(prior.shape, x0, z0, self.exits, settings.exit_margin))
 
@@ -144,9 +139,8 @@ class Navigator:
         return body.block_map
 
     def _in_location(self, a: Point) -> bool:
-        """Whether ``a`` lies in a location's rectangle or within NEAR_LOCATION of it."""
-        near = self._rects_near.get(square_of(*a), ())
-        return any(r.contains(*a, NEAR_LOCATION) for r in near)
+        """Whether ``a`` lies in a location's rectangle (of any map) or within NEAR_LOCATION of it."""
+        return self.world.town.location_at(a[0], a[1], None, NEAR_LOCATION) is not None
 
     def _same_location(self, a: Point, b: Point, margin: float = 3.0) -> bool:
         return any(r.contains(*a, margin) and r.contains(*b, margin) for r in self._rects)
@@ -267,14 +261,13 @@ class Navigator:
         stopped short by 0.9 of the tolerance, as the walker stops on entering it. None when there
         is nothing left to hop."""
         s = self.settings
-        d = math.dist(here, q)
-        if final:
-            d -= 0.9 * s.waypoint_tolerance
+        full = math.dist(here, q)
+        d = full - 0.9 * s.waypoint_tolerance if final else full    # how far to hop, in all
         if d < 1e-3:
             return None, True, False
 
         def towards(length: float) -> Point:
-            f = length / math.dist(here, q)
+            f = length / full
             return (here[0] + (q[0] - here[0]) * f, here[1] + (q[1] - here[1]) * f)
 
         length, checked = min(d, s.teleport_hop), False
@@ -289,10 +282,12 @@ class Navigator:
                     length, checked = near, True
         # where items lie, land only where every item within pickup reach has been in view: the
         # walker sees each item coming before it walks over it (and picks it up)
-        while length > 0.5 and self._in_location(towards(length)) and not bmap.in_view_near(towards(length)):
+        land = towards(length)
+        while length > 0.5 and self._in_location(land) and not bmap.in_view_near(land):
             length -= 0.25
+            land = towards(length)
         # (a shorter hop the same way crosses part of what was checked: clear as well)
-        return towards(length), length >= d - 1e-9, checked
+        return land, length >= d - 1e-9, checked
 
     def _drive_to(self, body: Body, target: Point, stop_when, budget: int, avoid_exits: bool) -> LegResult:
         s = self.settings

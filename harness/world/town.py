@@ -106,28 +106,29 @@ class Town:
             raise NotOnMap(f"{name!r} is not on the {map_name} map (only on {maps}); {listing}")
         raise NotOnMap(f"{name!r} is not a location; {listing}")
 
-    def location_at(self, x: float, z: float, map_name: str, margin: float = 3.0) -> Location | None:
-        """The location whose rectangle, grown by ``margin``, holds (x, z); the last one in
-        map.xlsx order wins where grown rectangles overlap (as the authors' loop did)."""
+    def location_at(self, x: float, z: float, map_name: str | None, margin: float = 3.0) -> Location | None:
+        """The location of ``map_name`` (None: of any map) whose rectangle, grown by ``margin``,
+        holds (x, z); the last one in map.xlsx order wins where grown rectangles overlap (as the
+        authors' loop did)."""
         found = None
         for loc in self._near(map_name, margin).get(square_of(x, z), ()):
             if loc.rect.contains(x, z, margin):
                 found = loc
         return found
 
-    def _near(self, map_name: str, margin: float) -> dict[tuple[int, int], list[Location]]:
+    def _near(self, map_name: str | None, margin: float) -> dict[tuple[int, int], list[Location]]:
         """Per square, the map's locations whose grown rectangle meets it, in map.xlsx order
-        (worked out once per map and margin: the agent asks at every observation)."""
+        (worked out once per map and margin: the agent asks at every observation and hop)."""
         filed = self._filed.get((map_name, margin))
         if filed is None:
             filed = self._filed[(map_name, margin)] = {}
-            for loc in self.locations(map_name):
+            for loc in self.all_locations if map_name is None else self.locations(map_name):
                 for square in loc.rect.squares(margin):
                     filed.setdefault(square, []).append(loc)
         return filed
 
     @cached_property
-    def _filed(self) -> dict[tuple[str, float], dict[tuple[int, int], list[Location]]]:
+    def _filed(self) -> dict[tuple[str | None, float], dict[tuple[int, int], list[Location]]]:
         return {}
 
 
