@@ -9,7 +9,9 @@ same blocks are also laid out in a dense table over the box that holds every dra
 
 from __future__ import annotations
 
+import copy
 from array import array
+from collections.abc import Iterable
 from math import ceil, floor
 
 from mock_minecraft.blocks import SIDES, Box, BlockRegistry, BlockState
@@ -21,6 +23,14 @@ _OFFSET = 1 << 25          # x and z are stored as x + _OFFSET in 26 bits (Minec
 def pack(x: int, y: int, z: int) -> int:
     """One dict key for a block position (y in 0..255)."""
     return ((x + _OFFSET) << 34) | ((z + _OFFSET) << 8) | y
+
+
+def unpack_all(keys: Iterable[int]) -> tuple[list[int], list[int], list[int]]:
+    """The x, y and z of ``pack`` keys, as three lists (one pass each: tens of thousands at once)."""
+    keys = list(keys)
+    mask = (1 << 26) - 1
+    return ([(k >> 34) - _OFFSET for k in keys], [k & 255 for k in keys],
+            [((k >> 8) & mask) - _OFFSET for k in keys])
 
 
 def x_key(x: int) -> int:
@@ -44,28 +54,30 @@ class DenseBlocks:
         self.complete = True
 
     def copy(self) -> "DenseBlocks":
-        other = DenseBlocks()
-        other.__dict__.update(self.__dict__)
-        other.table = array("I", self.table) if self.table is not None else None
+        other = copy.copy(self)
+        if self.table is not None:
+            other.table = array("I", self.table)
         return other
 
     def build(self, edits: dict[int, int], layers: list[int]) -> None:
         if not edits:
             self.table, self.ny = array("I"), 0
             return
-        mask = (1 << 26) - 1
-        xs = [(k >> 34) - _OFFSET for k in edits]
-        zs = [((k >> 8) & mask) - _OFFSET for k in edits]
-        ys = [k & 255 for k in edits]
+        xs, ys, zs = unpack_all(edits)
         self.x0, self.z0, self.y0 = min(xs), min(zs), min(ys)
         self.nx, self.nz, self.ny = max(xs) - self.x0 + 1, max(zs) - self.z0 + 1, max(ys) - self.y0 + 1
         layer = self.nx * self.nz
         table = array("I")
         for y in range(self.y0, self.y0 + self.ny):
             table.extend(array("I", [layers[y]]) * layer)
-        for x, z, y, state in zip(xs, zs, ys, edits.values()):
-            table[((y - self.y0) * self.nz + z - self.z0) * self.nx + x - self.x0] = state
+        x0, y0, z0, nx, nz = self.x0, self.y0, self.z0, self.nx, self.nz
+        for x, y, z, state in zip(xs, ys, zs, edits.values()):      # index(), inline: ~50k blocks a town
+            table[((y - y0) * nz + z - z0) * nx + x - x0] = state
         self.table = table
+
+    def index(self, x: int, y: int, z: int) -> int:
+        """Where block (x, y, z), which lies inside the table, is in it."""
+        return ((y - self.y0) * self.nz + z - self.z0) * self.nx + x - self.x0
 
     def covers(self, x0: int, x1: int, z0: int, z1: int) -> bool:
         return self.x0 <= x0 and x1 < self.x0 + self.nx and self.z0 <= z0 and z1 < self.z0 + self.nz
@@ -78,7 +90,7 @@ class DenseBlocks:
         if self.table is None:
             return
         if self.inside(x, y, z):
-            self.table[((y - self.y0) * self.nz + z - self.z0) * self.nx + x - self.x0] = state
+            self.table[self.index(x, y, z)] = state
         else:
             self.complete = False
 
@@ -149,7 +161,7 @@ class VoxelWorld:
             if not 0 <= y < WORLD_HEIGHT:
                 out.extend([self.air] * (width * rows))
             elif covered and dense.y0 <= y < dense.y0 + dense.ny:
-                i = ((y - dense.y0) * dense.nz + z0 - dense.z0) * dense.nx + x0 - dense.x0
+                i = dense.index(x0, y, z0)
                 for _ in range(rows):
                     out.extend(table[i:i + width])
                     i += dense.nx

@@ -12,10 +12,11 @@ from __future__ import annotations
 import logging
 import threading
 from collections import OrderedDict
+from typing import NamedTuple
 
 from mock_minecraft.blocks import BlockRegistry, UnknownBlock
 from mock_minecraft.inventory import item_stack
-from mock_minecraft.items import ItemStore, fall_states
+from mock_minecraft.items import Fall, ItemStore, fall_states
 from mock_minecraft.mission import Handler, MissionRefused
 from mock_minecraft.world import WORLD_HEIGHT, VoxelWorld
 
@@ -61,9 +62,21 @@ def flat_layers(registry: BlockRegistry, generator_string: str) -> list[int]:
 
 
 #: Worlds already drawn, by (registry, world key): missions of one trial draw the same town.
-_DRAWN: OrderedDict[tuple[int, str], tuple[VoxelWorld, tuple]] = OrderedDict()
+_DRAWN: OrderedDict[tuple[int, str], tuple[VoxelWorld, tuple["PlacedItem", ...]]] = OrderedDict()
 _DRAWN_MAX = 4
 _DRAWN_LOCK = threading.Lock()
+
+
+class PlacedItem(NamedTuple):
+    """One DrawItem, read once per drawing."""
+    type: str
+    colour: str | None
+    variant: str | None
+    x: int
+    y: int
+    z: int
+    #: its fall, worked out on the drawing (:func:`~mock_minecraft.items.fall_states`), or None
+    fall: Fall | None = None
 
 
 class WorldBuilder:
@@ -82,16 +95,16 @@ class WorldBuilder:
     def build(self, generator: Handler, drawing: tuple[Handler, ...], items: ItemStore,
               key: str | None = None) -> VoxelWorld:
         world, placed = self._blocks(generator, drawing, key)
-        for name, colour, variant, x, y, z, fall in placed:
+        for p in placed:
             # Malmo's placeItem: an item at the block's centre, motion 0, pickup delay 10 ticks
-            items.spawn(item_stack(name, 1, colour, variant), x + 0.5, y + 0.5, z + 0.5, tick=0, fall=fall)
+            items.spawn(item_stack(p.type, 1, p.colour, p.variant), p.x + 0.5, p.y + 0.5, p.z + 0.5, tick=0,
+                        fall=p.fall)
         return world
 
     def _blocks(self, generator: Handler, drawing: tuple[Handler, ...],
-                key: str | None) -> tuple[VoxelWorld, tuple[tuple, ...]]:
-        """The blocks (a copy of the cached drawing for a ``key``), and the DrawItems to spawn:
-        (type, colour, variant, x, y, z, fall), with a key the falls of the drawn items
-        (:func:`~mock_minecraft.items.fall_states`) worked out on the drawing, else None."""
+                key: str | None) -> tuple[VoxelWorld, tuple[PlacedItem, ...]]:
+        """The blocks (a copy of the cached drawing for a ``key``), and the DrawItems to spawn,
+        with a key with their falls worked out on the drawing."""
         if key is None:
             return self._draw_blocks(generator, drawing), self._placed(drawing)
         slot = (id(self.registry), key)
@@ -101,7 +114,7 @@ class WorldBuilder:
                 _DRAWN.move_to_end(slot)
                 return drawn[0].copy(), drawn[1]
         world = self._draw_blocks(generator, drawing)
-        placed = tuple((*p[:6], fall_states(world, p[3] + 0.5, p[4] + 0.5, p[5] + 0.5))
+        placed = tuple(p._replace(fall=fall_states(world, p.x + 0.5, p.y + 0.5, p.z + 0.5))
                        for p in self._placed(drawing))
         with _DRAWN_LOCK:
             _DRAWN[slot] = (world, placed)
@@ -110,9 +123,9 @@ class WorldBuilder:
         return world.copy(), placed
 
     @staticmethod
-    def _placed(drawing: tuple[Handler, ...]) -> tuple[tuple, ...]:
-        return tuple((obj.attrs.get("type", ""), obj.attrs.get("colour"), obj.attrs.get("variant"),
-                      obj.integer("x"), obj.integer("y"), obj.integer("z"), None)
+    def _placed(drawing: tuple[Handler, ...]) -> tuple[PlacedItem, ...]:
+        return tuple(PlacedItem(obj.attrs.get("type", ""), obj.attrs.get("colour"), obj.attrs.get("variant"),
+                                obj.integer("x"), obj.integer("y"), obj.integer("z"))
                      for obj in drawing if obj.tag == "DrawItem")
 
     def _draw_blocks(self, generator: Handler, drawing: tuple[Handler, ...]) -> VoxelWorld:

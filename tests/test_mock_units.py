@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import socket
 import threading
 import time
@@ -177,11 +178,17 @@ def test_mission_parsing_refuses_or_rejects():
 
 
 def test_a_drawing_that_validated_before_leaves_the_rest_of_the_mission_checked():
-    """Missions repeat their town's DrawingDecorator: once it has validated, later missions
-    validate with it standing in as its first object, and still get Malmo's whole answer."""
+    """Missions repeat their town's DrawingDecorator: once it has validated, it is kept as valid
+    and later missions validate with it standing in as its first object, and still get Malmo's
+    whole answer."""
+    from lxml import etree
+
+    import mock_minecraft.mission as mission_module
     town = MissionParts(extra_drawing="".join(f'<DrawBlock x="{x}" y="4" z="3" type="stone"/>' for x in range(9)))
     mission = representative_mission(town)
     first = parse_mission_init(mission_init(mission), 0)
+    deco = etree.fromstring(mission_init(mission)).find(f".//{{{mission_module.NS}}}DrawingDecorator")
+    assert (os.environ["MALMO_XSD_PATH"], mission_module._digest(deco)) in mission_module._VALID_DRAWINGS
     again = parse_mission_init(mission_init(mission), 0)
     assert again.drawing == first.drawing and len(again.drawing) > 9      # all of it, after validating
     with pytest.raises(MissionRefused, match="Abuot"):
@@ -303,13 +310,17 @@ def test_replayed_falls_of_drawn_items_are_the_falls_worked_out_tick_by_tick(reg
     spec = parse_mission_init(mission_init(representative_mission(parts)), 0)
     cached = [Mission(spec, registry, RunOptions(), seed="s") for _ in range(2)]    # drawn, then a copy
     plain = Mission(dataclasses.replace(spec, world_key=None), registry, RunOptions(), seed="s")
+    apples_at_4 = {}                                    # TotalTime -> the apple stacks over (1, 4, 4)
     for tick in range(60):
         seen = [m.step("") for m in (*cached, plain)]
         assert seen[0] == seen[1] == seen[2], tick
+        obs = json.loads(seen[0])
+        apples_at_4[obs["TotalTime"]] = [e["quantity"] for e in obs["item_obs"]
+                                         if e["name"] == "apple" and (e["x"], e["z"]) == (1.5, 4.5)]
     assert '"quantity":2' in seen[2]                    # the two apples drawn together merged
-    # the apple dropped from high up lands beside the one at (1, 4, 4) faster than a block a
-    # tick: it merges on landing, on entering the block (not at its 25-tick check)
-    assert '"quantity":3' not in seen[2]
+    # the apple dropped from y = 40 falls faster than a block a tick and merges with the one at
+    # (1, 4, 4) on the tick it lands (it enters a block), not at its 25-tick check (tick 50)
+    assert apples_at_4[48] == [1, 1] and apples_at_4[49] == [2]
 
 
 _BLOCK = st.tuples(st.integers(-6, 6), st.integers(0, 7), st.integers(-6, 6))
