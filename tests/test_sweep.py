@@ -65,10 +65,12 @@ def test_kill_9_mid_sweep_then_resume_runs_every_trial_exactly_once(tmp_path, cl
     deadline = time.monotonic() + 240
     before: dict = {}
     while time.monotonic() < deadline:
-        if (out / "results.sqlite").exists():
+        try:
             before = {k: v for k, v in stored(out).items() if v[0] == "done"}
-            if len(before) >= 3:
-                break
+        except sqlite3.OperationalError:       # the store or its table is not there yet
+            before = {}
+        if len(before) >= 3:
+            break
         time.sleep(0.2)
     os.killpg(proc.pid, signal.SIGKILL)        # the driver, its workers and their mock servers
     proc.wait(10)
@@ -118,7 +120,7 @@ def mock_pids_under(pid: int) -> list[int]:
 
 
 def test_a_killed_mock_is_replaced_and_the_sweep_completes(tmp_path):
-    cfg = load_config(small(tmp_path, "grid: {maps: [low], tasks: [lava], construals: [similarity], seeds: [0, 1, 2]}",
+    cfg = load_config(small(tmp_path, "grid: {maps: [low], tasks: [lava], construals: [similarity], seeds: [0, 1, 2, 3]}",
                             "agent: {motion: continuous}", "trial: {max_plans: 3}"))
     out = tmp_path / "out"
     result = {}
@@ -128,15 +130,18 @@ def test_a_killed_mock_is_replaced_and_the_sweep_completes(tmp_path):
     deadline = time.monotonic() + 120
     while killed is None and time.monotonic() < deadline and sweep.is_alive():
         pids = mock_pids_under(os.getpid())
-        if pids and (out / "results.sqlite").exists():
-            time.sleep(1.0)                 # into a continuous-motion trial
+        try:
+            started = pids and len(stored(out)) >= 1    # one trial stored: the next ones are still to run
+        except sqlite3.OperationalError:
+            started = False
+        if started:
             os.kill(pids[0], signal.SIGKILL)
             killed = pids[0]
-        time.sleep(0.1)
+        time.sleep(0.05)
     sweep.join(600)
     assert killed is not None and not sweep.is_alive()
     summary = result["s"]
-    assert summary.done == 3 and summary.errors == 0
+    assert summary.done == 4 and summary.errors == 0
     rows = stored(out)
     assert max(v[1] for v in rows.values()) == 2          # the interrupted trial ran again
     assert killed not in mock_pids_under(os.getpid())
