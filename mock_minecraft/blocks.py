@@ -46,6 +46,8 @@ class BlockState:
     slipperiness: float
     opaque: bool
     connect: ConnectRule | None
+    #: Vanilla's ``World.isBlockFullCube``: an item pushed out of a block does not go this way.
+    blocks_push: bool = False
 
     @property
     def full_cube(self) -> bool:
@@ -125,7 +127,8 @@ class BlockRegistry:
         state = BlockState(
             index=len(self.states), name=name, meta=meta, boxes=boxes,
             slipperiness=slip.get(name, slip["_default"]),
-            opaque=not block.get("transparent", False), connect=self._connect_rules.get(name))
+            opaque=not block.get("transparent", False), connect=self._connect_rules.get(name),
+            blocks_push=_average_edge(boxes) >= 1.0)
         self.states.append(state)
         self._index[key] = state.index
         return state.index
@@ -150,3 +153,12 @@ class BlockRegistry:
         if rule.to_full_cubes and neighbour.full_cube:
             return True
         return rule.to_opaque_full_cubes and neighbour.full_cube and neighbour.opaque
+
+
+def _average_edge(boxes: tuple[Box, ...]) -> float:
+    """The average edge of the boxes' bounding box (0 for no box): vanilla's full-cube test is
+    this >= 1 on a block's collision bounding box, so stairs count and slabs, chests and fence
+    posts do not (a fence's or pane's arms towards its neighbours are left out here)."""
+    if not boxes:
+        return 0.0
+    return sum(max(b[i + 3] for b in boxes) - min(b[i] for b in boxes) for i in range(3)) / 3.0

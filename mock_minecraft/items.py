@@ -8,6 +8,14 @@ observation fragment is cached. A drawn item's fall, worked out once per drawing
 replayed: its state is applied when something looks at the item and at the ticks the fall needs
 the store (a block entered, the end), not tick by tick.
 
+An item inside a block is pushed out as vanilla's ``Entity.pushOutOfBlocks`` does, first thing in
+each tick after gravity: towards the nearest face (west, east, north, south, up, a later face only
+when strictly nearer) whose neighbour is not a full cube, up when none is free, by ``0.1 + 0.2 u``
+added to that axis's motion, and that tick's move ignores blocks. A drawn item covered by a later
+``DrawBlock`` therefore rises through the block and lands on its top. The draw ``u`` comes from a
+generator of the item's own, seeded by its place in the drawing, so a drawing settles the same way
+every time.
+
 As vanilla ``EntityItem`` does every 25 ticks of its life and whenever it moves into another
 block, an item merges with like stacks within 0.5 blocks sideways (the smaller stack joins the
 larger, up to a full stack): that is how a NearbyEntities ``quantity`` above 1 comes about. A
@@ -35,6 +43,12 @@ DROPPED_PICKUP_DELAY = 40
 MERGE_EVERY = 25
 MERGE_REACH = 0.5
 CELL = 8
+#: The faces an item inside a block is pushed towards, in vanilla's order: neighbour offset, the
+#: motion axis and its sign, and which of the test point's offsets (0..1 in its block) gives the
+#: face's distance (``flip``: 1 - offset).
+PUSH_FACES = (((-1, 0, 0), 0, -1.0, False), ((1, 0, 0), 0, 1.0, True), ((0, 0, -1), 2, -1.0, False),
+              ((0, 0, 1), 2, 1.0, True), ((0, 1, 0), 1, 1.0, True))
+_PUSH_SCALE, _PUSH_BASE = to_float32(0.2), to_float32(0.1)
 
 
 def _fall(world: VoxelWorld, box: list[float], m: list[float]) -> bool:
@@ -51,11 +65,37 @@ def _fall(world: VoxelWorld, box: list[float], m: list[float]) -> bool:
     return False
 
 
+def push_out_of_blocks(world: VoxelWorld, box: list[float], m: list[float], rng: random.Random) -> bool:
+    """``Entity.pushOutOfBlocks`` at the box's centre: False when no block's collision box meets
+    the item's box; otherwise the push is added to the motion ``m`` and True is returned (the
+    tick's move then ignores blocks: vanilla's ``noClip``)."""
+    if not world.collision_boxes(*box):
+        return False
+    x, y, z = (box[0] + box[3]) / 2.0, (box[1] + box[4]) / 2.0, (box[2] + box[5]) / 2.0
+    bx, by, bz = floor(x), floor(y), floor(z)
+    offsets = (x - bx, y - by, z - bz)
+    axis, sign, best = 1, 1.0, float("inf")     # up, when no face is free
+    states = world.states
+    for (ox, oy, oz), face_axis, face_sign, flip in PUSH_FACES:
+        distance = 1.0 - offsets[face_axis] if flip else offsets[face_axis]
+        if distance < best and not states[world.get(bx + ox, by + oy, bz + oz)].blocks_push:
+            axis, sign, best = face_axis, face_sign, distance
+    # Java: rand.nextFloat() * 0.2F + 0.1F, in float arithmetic
+    push = to_float32(to_float32(rng.getrandbits(24) / 16777216.0 * _PUSH_SCALE) + _PUSH_BASE)
+    m[axis] += sign * push
+    return True
+
+
+#: An item's state after a tick: its box, its motion, whether it is on the ground.
+ItemState = tuple[tuple[float, ...], tuple[float, float, float], bool]
+
+
 class Fall(NamedTuple):
     """A drawn item's fall worked out once (see ``fall_states``): its state after each tick, and
     the ticks that need the item store (state indices): where it moves into another block (a
-    merge check, as vanilla's) and the last, after which it ticks as any other item."""
-    states: tuple[tuple[float, float, float, bool], ...]
+    merge check, as vanilla's, and a new filing if it was pushed sideways) and the last, after
+    which it ticks as any other item."""
+    states: tuple[ItemState, ...]
     moves: frozenset[int]
     events: tuple[int, ...]
 
@@ -64,7 +104,7 @@ class ItemEntity(FeetPosition):
     """One ``EntityItem``: a stack lying (or falling) in the world."""
     __slots__ = ("seq", "uuid", "stack", "box", "motion", "on_ground", "yaw", "pickable_at",
                  "despawn_at", "spawned_at", "cell", "_json", "removed", "merge_scheduled", "fall", "fall_at",
-                 "fall_event")
+                 "fall_event", "rng")
 
     def __init__(self, seq: int, ident: str, stack: Stack, x: float, y: float, z: float,
                  yaw: float, spawned_at: int, pickup_delay: int):
@@ -88,6 +128,8 @@ class ItemEntity(FeetPosition):
         self.fall: Fall | None = None
         self.fall_at = 0
         self.fall_event = 0
+        #: The generator of its pushes out of blocks (None: the store's).
+        self.rng: random.Random | None = None
 
     @property
     def asleep(self) -> bool:
@@ -124,14 +166,25 @@ class ItemEntity(FeetPosition):
         if applied != self.fall_at:
             self.fall_at = applied
             if applied:
-                self.box[1], self.box[4], self.motion[1], self.on_ground = states[applied - 1]
+                box, motion, self.on_ground = states[applied - 1]
+                self.box[:] = box
+                self.motion[:] = motion
             self.json_changed()
 
-    def tick(self, world: VoxelWorld) -> None:
-        """``EntityItem.onUpdate``: gravity, collision move, friction, a small bounce."""
+    def tick(self, world: VoxelWorld, rng: random.Random) -> None:
+        """``EntityItem.onUpdate``: gravity, a push out of the block it is in (then no collision
+        this tick), collision move, friction, a small bounce."""
         m = self.motion
         m[1] -= ITEM_GRAVITY
-        if m[0] == 0.0 and m[2] == 0.0:
+        if push_out_of_blocks(world, self.box, m, self.rng or rng):
+            b = self.box
+            b[0] += m[0]
+            b[3] += m[0]
+            b[1] += m[1]
+            b[4] += m[1]
+            b[2] += m[2]
+            b[5] += m[2]
+        elif m[0] == 0.0 and m[2] == 0.0:
             self.on_ground = _fall(world, self.box, m)
         else:
             result = move(world, self.box, m[0], m[1], m[2])
@@ -154,18 +207,21 @@ class ItemEntity(FeetPosition):
         self.json_changed()
 
 
-def fall_states(world: VoxelWorld, x: float, y: float, z: float, max_ticks: int = 100) -> Fall:
-    """(bottom, top, vertical motion, on ground) after each tick of an item let go at (x, y, z)
-    with no motion, until it rests. Nothing but the blocks acts on a falling item (it is picked
-    up or merged only after it has landed), so every copy of a drawn world can replay its
-    drawn items' falls instead of working them out again."""
+def fall_states(world: VoxelWorld, x: float, y: float, z: float, rng: random.Random,
+                max_ticks: int = 100) -> Fall:
+    """An item's state after each tick once let go at (x, y, z) with no motion, until it rests,
+    its pushes out of blocks drawn from ``rng``. Nothing but the blocks acts on a falling item
+    (it is picked up or merged only after it has landed), so every copy of a drawn world can
+    replay its drawn items' falls instead of working them out again."""
     item = ItemEntity(0, "", None, x, y, z, 0.0, 0, 0)  # type: ignore[arg-type]
-    states, moves, block = [], set(), floor(y)
+    item.rng = rng
+    states: list[ItemState] = []
+    moves, block = set(), item.block()
     for k in range(max_ticks):
-        item.tick(world)
-        states.append((item.box[1], item.box[4], item.motion[1], item.on_ground))
-        if floor(item.box[1]) != block:
-            block = floor(item.box[1])
+        item.tick(world, rng)
+        states.append((tuple(item.box), (item.motion[0], item.motion[1], item.motion[2]), item.on_ground))
+        if item.block() != block:
+            block = item.block()
             moves.add(k)
         if item.asleep:
             break
@@ -199,12 +255,15 @@ class ItemStore:
     def spawn(self, stack: Stack, x: float, y: float, z: float, tick: int,
               pickup_delay: int = DRAW_ITEM_PICKUP_DELAY,
               motion: tuple[float, float, float] = (0.0, 0.0, 0.0),
-              fall: Fall | None = None) -> ItemEntity:
+              fall: Fall | None = None, rng: random.Random | None = None) -> ItemEntity:
+        """A new item; ``fall`` replays its first ticks, ``rng`` draws its pushes out of blocks
+        (None: the store's generator)."""
         self._seq += 1
         ident = uuid4_text(self._rng.getrandbits(128))
         yaw = to_float32(self._rng.random() * 360.0)
         item = ItemEntity(self._seq, ident, stack, x, y, z, yaw, tick, pickup_delay)
         item.motion[:] = motion
+        item.rng = rng
         if fall is not None and fall.states:
             item.fall = fall
             self._falling += 1
@@ -266,18 +325,36 @@ class ItemStore:
         item.cell = (floor(item.x) // CELL, floor(item.z) // CELL)
         self.cells.setdefault(item.cell, {})[item.seq] = item
 
-    def remove(self, item: ItemEntity) -> None:
-        if item.removed:
-            return
-        item.removed = True
-        if item.fall is not None:
-            item.fall = None
-            self._falling -= 1
+    def _unfile(self, item: ItemEntity) -> None:
         cell = self.cells.get(item.cell)
         if cell is not None:
             cell.pop(item.seq, None)
             if not cell:
                 del self.cells[item.cell]
+
+    def _refile(self, item: ItemEntity) -> None:
+        """File an item that has moved under the cell it is in now."""
+        if (floor(item.x) // CELL, floor(item.z) // CELL) != item.cell:
+            self._unfile(item)
+            self._place(item)
+
+    def _replay(self, item: ItemEntity, now: int) -> None:
+        """Apply a replayed fall's state; an item pushed sideways is filed anew (the fall's
+        events include every block it enters, so its filing is never more than a block old)."""
+        item.replay_to(now)
+        self._refile(item)
+
+    def _fall_over(self, item: ItemEntity) -> None:
+        item.fall = None
+        self._falling -= 1
+
+    def remove(self, item: ItemEntity) -> None:
+        if item.removed:
+            return
+        item.removed = True
+        if item.fall is not None:
+            self._fall_over(item)
+        self._unfile(item)
         self.awake.pop(item.seq, None)
         self.count -= 1
 
@@ -296,7 +373,7 @@ class ItemStore:
         if self._falling:
             for item in found:
                 if item.fall is not None:
-                    item.replay_to(self._now)
+                    self._replay(item, self._now)
         return found
 
     def tick(self, world: VoxelWorld, tick: int) -> None:
@@ -307,14 +384,9 @@ class ItemStore:
             for item in list(self.awake.values()):
                 if item.fall is not None:       # replayed: see below
                     continue
-                old_cell, old_block = item.cell, item.block()
-                item.tick(world)
-                new_cell = (floor(item.x) // CELL, floor(item.z) // CELL)
-                if new_cell != old_cell:
-                    self.cells[old_cell].pop(item.seq, None)
-                    if not self.cells[old_cell]:
-                        del self.cells[old_cell]
-                    self._place(item)
+                old_block = item.block()
+                item.tick(world, self._rng)
+                self._refile(item)
                 if item.block() != old_block:
                     moved.append(item)
                 if item.asleep:
@@ -325,13 +397,12 @@ class ItemStore:
             if item.removed or item.fall is None:
                 continue
             fall = item.fall
-            item.replay_to(tick)
+            self._replay(item, tick)
             k = fall.events[item.fall_event]
             if k in fall.moves:
                 moved.append(item)
             if k == len(fall.states) - 1:       # the fall is over: it ticks as any item from now
-                item.fall = None
-                self._falling -= 1
+                self._fall_over(item)
                 if item.asleep:
                     del self.awake[item.seq]
             else:

@@ -1,5 +1,13 @@
 """Builds a mission's world: the generator's layers, then the DrawingDecorator in document order.
 
+Drawing follows Malmo's ``BlockDrawingHelper`` (``../shared/malmo/REFERENCE.md`` section 9): every
+object in document order, in one go before the first tick. ``DrawItem`` spawns an item at the
+block's centre; ``DrawCuboid`` first removes the items whose box meets the box between its corner
+coordinates (strictly: the far row of cells and a cuboid one block thick remove nothing);
+``DrawLine`` and ``DrawSphere`` remove, for each block they set, the items meeting the box of
+half-width 0.5 around the block's corner; ``DrawBlock`` removes nothing, so an item it covers is
+inside a block and is pushed out on the first ticks (``mock_minecraft.items``).
+
 FlatWorldGenerator reads Minecraft 1.11's flat preset ``version;layers;biome;options``: layers
 bottom-up from y=0, each ``[count*]block[:meta]`` (``countx`` before version 3), with numeric ids
 or (``minecraft:``) names. An unreadable string falls back to the game's default preset, as the
@@ -10,13 +18,16 @@ flat ground, bedrock at y=0, stone to y=59, dirt to y=62 and grass at y=63 (stan
 from __future__ import annotations
 
 import logging
+import math
+import random
 import threading
 from collections import OrderedDict
 from typing import NamedTuple
 
 from mock_minecraft.blocks import BlockRegistry, UnknownBlock
 from mock_minecraft.inventory import item_stack
-from mock_minecraft.items import Fall, ItemStore, fall_states
+from mock_minecraft.jsonfmt import to_float32
+from mock_minecraft.items import ITEM_HALF_WIDTH, ITEM_HEIGHT, Fall, ItemStore, fall_states
 from mock_minecraft.mission import Handler, MissionRefused
 from mock_minecraft.world import WORLD_HEIGHT, VoxelWorld
 
@@ -68,25 +79,35 @@ _DRAWN_LOCK = threading.Lock()
 
 
 class PlacedItem(NamedTuple):
-    """One DrawItem, read once per drawing."""
+    """One DrawItem that the rest of the drawing left in the world, read once per drawing."""
     type: str
     colour: str | None
     variant: str | None
     x: int
     y: int
     z: int
+    #: its place among the drawing's DrawItems, which seeds its pushes out of blocks
+    index: int = 0
     #: its fall, worked out on the drawing (:func:`~mock_minecraft.items.fall_states`), or None
     fall: Fall | None = None
+
+    def push_rng(self) -> random.Random:
+        return random.Random(f"DrawItem {self.index}")
+
+    def overlaps(self, x1: float, y1: float, z1: float, x2: float, y2: float, z2: float) -> bool:
+        """Whether the item as drawn (its 0.25 box from the block's centre) meets the box, strictly."""
+        x, y, z = self.x + 0.5, self.y + 0.5, self.z + 0.5
+        return (x + ITEM_HALF_WIDTH > x1 and x - ITEM_HALF_WIDTH < x2 and y + ITEM_HEIGHT > y1 and y < y2
+                and z + ITEM_HALF_WIDTH > z1 and z - ITEM_HALF_WIDTH < z2)
 
 
 class WorldBuilder:
     """Applies a mission's generator and drawing objects to a new VoxelWorld.
 
-    Blocks and items are drawn apart: drawing an item spawns an entity and touches no block, so
-    the blocks of a world are drawn once per distinct world-defining XML (``key``, a digest of the
-    generator and the DrawingDecorators) and copied for each mission, while every mission spawns
-    its own items (their ids and yaws come from the mission's random stream), which replay the
-    falls worked out on the first drawing.
+    A drawing is worked out once per distinct world-defining XML (``key``, a digest of the
+    generator and the DrawingDecorators): its blocks, and the DrawItems it leaves in the world
+    with their falls. Each mission gets a copy of the blocks and spawns its own items (their ids
+    and yaws come from the mission's random stream), which replay those falls.
     """
 
     def __init__(self, registry: BlockRegistry):
@@ -98,7 +119,7 @@ class WorldBuilder:
         for p in placed:
             # Malmo's placeItem: an item at the block's centre, motion 0, pickup delay 10 ticks
             items.spawn(item_stack(p.type, 1, p.colour, p.variant), p.x + 0.5, p.y + 0.5, p.z + 0.5, tick=0,
-                        fall=p.fall)
+                        fall=p.fall, rng=None if p.fall else p.push_rng())
         return world
 
     def _blocks(self, generator: Handler, drawing: tuple[Handler, ...],
@@ -106,40 +127,43 @@ class WorldBuilder:
         """The blocks (a copy of the cached drawing for a ``key``), and the DrawItems to spawn,
         with a key with their falls worked out on the drawing."""
         if key is None:
-            return self._draw_blocks(generator, drawing), self._placed(drawing)
+            return self._draw(generator, drawing)
         slot = (id(self.registry), key)
         with _DRAWN_LOCK:
             drawn = _DRAWN.get(slot)
             if drawn is not None and drawn[0].registry is self.registry:
                 _DRAWN.move_to_end(slot)
                 return drawn[0].copy(), drawn[1]
-        world = self._draw_blocks(generator, drawing)
-        placed = tuple(p._replace(fall=fall_states(world, p.x + 0.5, p.y + 0.5, p.z + 0.5))
-                       for p in self._placed(drawing))
+        world, left = self._draw(generator, drawing)
+        placed = tuple(p._replace(fall=fall_states(world, p.x + 0.5, p.y + 0.5, p.z + 0.5, p.push_rng()))
+                       for p in left)
         with _DRAWN_LOCK:
             _DRAWN[slot] = (world, placed)
             while len(_DRAWN) > _DRAWN_MAX:
                 _DRAWN.popitem(last=False)
         return world.copy(), placed
 
-    @staticmethod
-    def _placed(drawing: tuple[Handler, ...]) -> tuple[PlacedItem, ...]:
-        return tuple(PlacedItem(obj.attrs.get("type", ""), obj.attrs.get("colour"), obj.attrs.get("variant"),
-                                obj.integer("x"), obj.integer("y"), obj.integer("z"))
-                     for obj in drawing if obj.tag == "DrawItem")
-
-    def _draw_blocks(self, generator: Handler, drawing: tuple[Handler, ...]) -> VoxelWorld:
+    def _draw(self, generator: Handler, drawing: tuple[Handler, ...]) -> tuple[VoxelWorld, tuple[PlacedItem, ...]]:
+        """The world's blocks and the DrawItems left in it, drawing in document order."""
         if generator.tag == "FlatWorldGenerator":
             layers = flat_layers(self.registry, generator.attrs.get("generatorString", "3;7,2*3,2;1;village"))
         else:
             layers = flat_layers(self.registry, DEFAULT_GROUND)
         world = VoxelWorld(self.registry, layers)
+        items = _Drawn()
         for obj in drawing:
+            if obj.tag == "DrawItem":
+                items.add(PlacedItem(obj.attrs.get("type", ""), obj.attrs.get("colour"), obj.attrs.get("variant"),
+                                     obj.integer("x"), obj.integer("y"), obj.integer("z"), items.drawn))
+                continue
             draw = getattr(self, f"_draw_{obj.tag}", None)
-            # DrawItem is spawned by build; the others are named in the mission's "not simulated" line
+            # the others are named in the mission's "not simulated" line
             if draw is not None:
-                draw(world, obj, None)
-        return world
+                draw(world, obj, items)
+        if items.removed:
+            log.info("drawing: %d of %d DrawItems removed by later cuboids, lines or spheres",
+                     items.removed, items.drawn)
+        return world, items.left()
 
     @classmethod
     def draws(cls, tag: str) -> bool:
@@ -153,23 +177,24 @@ class WorldBuilder:
         except UnknownBlock as exc:
             raise MissionRefused(f"<{obj.tag}>: {exc}") from None
 
-    def _draw_DrawBlock(self, world: VoxelWorld, obj: Handler, items: ItemStore | None) -> None:
+    def _draw_DrawBlock(self, world: VoxelWorld, obj: Handler, items: _Drawn) -> None:
         world.set(obj.integer("x"), obj.integer("y"), obj.integer("z"), self._block(obj))
 
     _draw_DrawSign = _draw_DrawBlock
     _draw_DrawContainer = _draw_DrawBlock   # the block only; its contents are not modelled
 
-    def _draw_DrawCuboid(self, world: VoxelWorld, obj: Handler, items: ItemStore | None) -> None:
+    def _draw_DrawCuboid(self, world: VoxelWorld, obj: Handler, items: _Drawn) -> None:
         state = self._block(obj)
         x1, x2 = sorted((obj.integer("x1"), obj.integer("x2")))
         y1, y2 = sorted((obj.integer("y1"), obj.integer("y2")))
         z1, z2 = sorted((obj.integer("z1"), obj.integer("z2")))
+        items.clear(x1, y1, z1, x2, y2, z2)     # the corners' box, not the cells'
         for x in range(x1, x2 + 1):
             for z in range(z1, z2 + 1):
                 for y in range(max(y1, 0), min(y2, WORLD_HEIGHT - 1) + 1):
                     world.set(x, y, z, state)
 
-    def _draw_DrawSphere(self, world: VoxelWorld, obj: Handler, items: ItemStore | None) -> None:
+    def _draw_DrawSphere(self, world: VoxelWorld, obj: Handler, items: _Drawn) -> None:
         state = self._block(obj)
         cx, cy, cz, r = (obj.integer(a) for a in ("x", "y", "z", "radius"))
         for x in range(cx - r, cx + r + 1):
@@ -177,14 +202,55 @@ class WorldBuilder:
                 for z in range(cz - r, cz + r + 1):
                     if (x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2 <= r * r:
                         world.set(x, y, z, state)
+                        items.clear_around(x, y, z)
 
-    def _draw_DrawLine(self, world: VoxelWorld, obj: Handler, items: ItemStore | None) -> None:
-        """A straight run of blocks: one per step along the longest axis (``steptype`` ignored)."""
+    def _draw_DrawLine(self, world: VoxelWorld, obj: Handler, items: _Drawn) -> None:
+        """Malmo's line: one block per step along the longest axis (float steps, Java rounding),
+        plus a block where x and z both change so that the line stays 4-connected; ``steptype``
+        for the blocks where y changes."""
         state = self._block(obj)
+        step_state = self._block(obj, "steptype") if obj.attrs.get("steptype") else state
         a = [obj.integer(k) for k in ("x1", "y1", "z1")]
         b = [obj.integer(k) for k in ("x2", "y2", "z2")]
-        steps = max(abs(b[i] - a[i]) for i in range(3))
-        for s in range(steps + 1):
-            t = s / steps if steps else 0.0
-            world.set(*(round(a[i] + (b[i] - a[i]) * t) for i in range(3)), state)
+        steps = max(float(int(max(abs(to_float32(float(b[i] - a[i]))) for i in range(3)))), 1.0)
+        d = [to_float32(to_float32(float(b[i] - a[i])) / steps) for i in range(3)]
+        px, py, pz = a
+        for s in range(int(steps) + 1):
+            x, y, z = (math.floor(to_float32(a[i] + to_float32(s * d[i])) + 0.5) for i in range(3))
+            items.clear_around(x, y, z)
+            world.set(x, y, z, state if y == py else step_state)
+            if x != px and z != pz:
+                items.clear_around(x, y, pz)
+                world.set(x, y, pz, state if y == py else step_state)
+            px, py, pz = x, y, z
+
+
+class _Drawn:
+    """The DrawItems drawn so far, and which later objects removed."""
+
+    def __init__(self) -> None:
+        self.items: list[PlacedItem | None] = []
+        self.removed = 0
+
+    @property
+    def drawn(self) -> int:
+        return len(self.items)
+
+    def add(self, item: PlacedItem) -> None:
+        self.items.append(item)
+
+    def clear(self, x1: float, y1: float, z1: float, x2: float, y2: float, z2: float) -> None:
+        """Remove the items meeting the box (vanilla's ``getEntitiesWithinAABB``: strict)."""
+        for i, item in enumerate(self.items):
+            if item is not None and item.overlaps(x1, y1, z1, x2, y2, z2):
+                self.items[i] = None
+                self.removed += 1
+
+    def clear_around(self, x: int, y: int, z: int) -> None:
+        """What DrawLine and DrawSphere clear for a block: the box 0.5 around its corner."""
+        if self.drawn - self.removed:
+            self.clear(x - 0.5, y - 0.5, z - 0.5, x + 0.5, y + 0.5, z + 0.5)
+
+    def left(self) -> tuple[PlacedItem, ...]:
+        return tuple(item for item in self.items if item is not None)
 

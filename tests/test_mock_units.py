@@ -4,6 +4,7 @@ generation, mission parsing and collision."""
 from __future__ import annotations
 
 import json
+from math import floor
 import math
 import os
 import socket
@@ -305,7 +306,12 @@ def test_replayed_falls_of_drawn_items_are_the_falls_worked_out_tick_by_tick(reg
                '<DrawBlock x="3" y="4" z="1" type="fence"/><DrawItem x="3" y="6" z="1" type="apple"/>'
                '<DrawItem x="1" y="9" z="1" type="diamond"/><DrawItem x="1" y="4" z="2" type="apple"/>'
                '<DrawItem x="1" y="4" z="2" type="apple"/>'
-               '<DrawItem x="1" y="4" z="4" type="apple"/><DrawItem x="1" y="40" z="4" type="apple"/>')
+               '<DrawItem x="1" y="4" z="4" type="apple"/><DrawItem x="1" y="40" z="4" type="apple"/>'
+               # pushed out of the blocks drawn over them: up, or off sideways into other cells
+               + "".join(f'<DrawItem x="{x}" y="5" z="{z}" type="{kind}"/><DrawBlock x="{x}" y="5" z="{z}" type="stone"/>'
+                         for x, z, kind in ((0, -2, "egg"), (1, -3, "bone"), (0, -4, "egg"), (1, -5, "book"),
+                                            (-1, -2, "coal"), (4, -3, "bowl")))
+               + '<DrawBlock x="4" y="6" z="-3" type="stone"/>')
     parts = MissionParts(extra_drawing=drawing, ranges=(8, 8, 8))
     spec = parse_mission_init(mission_init(representative_mission(parts)), 0)
     cached = [Mission(spec, registry, RunOptions(), seed="s") for _ in range(2)]    # drawn, then a copy
@@ -318,9 +324,31 @@ def test_replayed_falls_of_drawn_items_are_the_falls_worked_out_tick_by_tick(reg
         apples_at_4[obs["TotalTime"]] = [e["quantity"] for e in obs["item_obs"]
                                          if e["name"] == "apple" and (e["x"], e["z"]) == (1.5, 4.5)]
     assert '"quantity":2' in seen[2]                    # the two apples drawn together merged
+    assert {e["name"] for e in obs["item_obs"] if floor(e["x"]) < 0} >= {"egg"}  # some popped west, across a cell
     # the apple dropped from y = 40 falls faster than a block a tick and merges with the one at
     # (1, 4, 4) on the tick it lands (it enters a block), not at its 25-tick check (tick 50)
     assert apples_at_4[48] == [1, 1] and apples_at_4[49] == [2]
+
+
+def test_items_pushed_across_a_cell_border_are_found_there_while_and_after_they_are_replayed(registry):
+    """Items pushed out of blocks in the columns x = 0, 1 (the store's cell 0) that pop off
+    westwards land in cell -1, where an agent whose item_obs covers cell -1 alone sees them as a
+    mission that works every tick out does."""
+    import dataclasses
+
+    kinds = ("diamond", "apple", "book", "coal", "bone", "egg", "arrow", "paper", "stick", "sugar", "bowl", "flint")
+    drawing = "".join(f'<DrawItem x="{k % 2}" y="5" z="{-1 - k}" type="{kind}"/>'
+                      f'<DrawBlock x="{k % 2}" y="5" z="{-1 - k}" type="stone"/>' for k, kind in enumerate(kinds))
+    parts = MissionParts(items=[], extra_drawing=drawing, ranges=(3, 8, 3), placement=(-5.5, 4, -1.5, 0.0, 0.0))
+    spec = parse_mission_init(mission_init(representative_mission(parts)), 0)
+    cached = Mission(spec, registry, RunOptions(), seed="s")
+    plain = Mission(dataclasses.replace(spec, world_key=None), registry, RunOptions(), seed="s")
+    seen_west = set()
+    for tick in range(50):
+        a, b = cached.step(""), plain.step("")
+        assert a == b, tick
+        seen_west |= {e["name"] for e in json.loads(a)["item_obs"] if e["name"] != "Agent"}
+    assert seen_west                               # some did pop off west into cell -1
 
 
 _BLOCK = st.tuples(st.integers(-6, 6), st.integers(0, 7), st.integers(-6, 6))
