@@ -170,8 +170,15 @@ class MissionConfig:
     time_limit_ms: int = _spec(600_000, gt=0, doc="ServerQuitFromTimeUp per mission (game time)")
     ms_per_tick: int = _spec(50, gt=0, doc="ModSettings/MsPerTick (real clients: smaller is faster)")
     start_yaw: float = _spec(90.0, ge=-360.0, le=360.0)
-    placement: Literal["every_item", "one_per_type"] = _spec(
-        "every_item", doc="every_item: each truth.xlsx row drawn; one_per_type: the authors' one per Malmo type")
+    placement: Literal["every_item", "one_per_type", "authors_exact"] = _spec(
+        "every_item", doc="every_item: each truth.xlsx row drawn, laid out to be seen; one_per_type: the authors' "
+                          "one per Malmo type at their x and z, settled to be seen; authors_exact: their DrawItems and "
+                          "DrawBlocks as their code wrote them (y 4 for the first of each, 5 for the rest), so Malmo "
+                          "hides items under later blocks as it did for them")
+    terrain: Literal["authors", "none"] | None = _spec(
+        None, doc="authors: the authors' terrain edits (data/authors_terrain.yaml: planks floors, dirt and flowers, "
+                  "fences, iron bars, glass panes, glowstone...) drawn before the items, as their document did; none: "
+                  "not drawn; null: authors in a file world (their saved town had them), none in a built one")
     video_width: int = _spec(32, gt=0)
     video_height: int = _spec(24, gt=0)
 

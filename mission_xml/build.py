@@ -116,17 +116,21 @@ def _text_content(text: str) -> str:
 
 
 def _world(handlers: etree._Element, world: World, cfg: MissionConfig, map_name: str) -> etree._Element:
-    """The world generator and the DrawingDecorator with its scenery (items are added after)."""
+    """The world generator and the DrawingDecorator with its scenery: the built town (or none
+    on a saved map), then the authors' terrain edits where ``mission.terrain`` asks for them
+    (items are added after, as their document drew them)."""
     if cfg.world == "built":
         # forceReset: a fresh world per mission, or Malmo would reuse the last one, items and all
         child(handlers, "FlatWorldGenerator", generatorString=load_palette().generator_string(), forceReset="true")
-        scenery = town_cuboids(world, map_name)
+        scenery = list(town_cuboids(world, map_name))
     else:
         if not cfg.world_file:
             raise ConfigError("mission.world_file: must name the saved town map (FileWorldGenerator src) "
                               "when mission.world is 'file'")
         child(handlers, "FileWorldGenerator", src=cfg.world_file, forceReset="true")
-        scenery = authors_terrain(world, map_name)
+        scenery = []
+    if (cfg.terrain or ("authors" if cfg.world == "file" else "none")) == "authors":
+        scenery += authors_terrain(world, map_name)
     decorator = child(handlers, "DrawingDecorator")
     for c in scenery:
         draw_cuboid(decorator, c)

@@ -18,7 +18,16 @@ columns), so the blocks are laid out to keep the location walkable and everythin
   standing block takes, so the agent can stand where its search leads it;
 - colour and variant come from the display name (``orange stained glass`` is drawn orange).
 
-``one_per_type``: the authors' scheme (:mod:`mission_xml.authors_placement`): one draw per
+``authors_exact``: the DrawItems and DrawBlocks exactly as the authors' code wrote them
+(:mod:`mission_xml.authors_placement`): one per distinct Malmo type, in their order (items, then
+blocks), at their x and z, at y = 4 for the first item and the first block and y = 5 for all the
+others, with nothing moved or stacked and no colour or variant (they drew the defaults). Types on
+our hazard list that theirs lacked are drawn as they drew them; a type Malmo's schema refuses
+cannot be (Malmo would refuse the mission) and is left out with a WARNING. In Malmo, and in the
+mock, many of these items end inside a later block and are pushed out of it, mostly onto its top,
+out of ``item_obs`` from the ground; blocks at y = 5 float at head height.
+
+``one_per_type``: the authors' scheme settled to be seen: one draw per
 distinct Malmo type, at the first row's survey location, at their (x, z). Their y was 4 for the
 very first item and block and 5 for all others (an artefact of how they built the string): here
 heights follow the same rule as above (a full cube in the floor, other blocks on the ground, a
@@ -32,6 +41,7 @@ row (the authors drew the default).
 
 from __future__ import annotations
 
+import logging
 import math
 import random
 from collections.abc import Sequence
@@ -40,16 +50,18 @@ from functools import lru_cache
 from typing import Literal
 
 from harness.world import MAP_SETS, DataError, Item, Location, World
-from mission_xml.authors_placement import ColumnDraw, authors_draws
+from mission_xml.authors_placement import ColumnDraw, authors_draws, their_draws
 from mission_xml.datafiles import whole_number
 from harness.world.blocks import collision_top, is_full_cube
 from mission_xml.geometry import FLOOR_Y, GROUND_Y, INTERIOR_MARGIN, TOP_VISIBLE_Y
 from mission_xml.skips import skipped_items
 
-PlacementMode = Literal["every_item", "one_per_type"]
-PLACEMENT_MODES: tuple[str, ...] = ("every_item", "one_per_type")
+PlacementMode = Literal["every_item", "one_per_type", "authors_exact"]
+PLACEMENT_MODES: tuple[str, ...] = ("every_item", "one_per_type", "authors_exact")
 
 Column = tuple[int, int]
+
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -69,10 +81,12 @@ class Placed:
 @lru_cache(maxsize=64)
 def item_placements(world: World, map_name: str, seed: int,
                     mode: PlacementMode = "every_item") -> tuple[Placed, ...]:
-    """Every drawn item's position: ``every_item`` in truth.xlsx order, ``one_per_type`` in the
-    authors' draw order."""
+    """Every drawn item's position: ``every_item`` in truth.xlsx order, ``one_per_type`` and
+    ``authors_exact`` in the authors' draw order."""
     if map_name not in MAP_SETS:
         raise ValueError(f"map {map_name!r} is not one of {', '.join(MAP_SETS)}")
+    if mode == "authors_exact":
+        return _exact(world, map_name, seed)
     if mode == "every_item":
         draws = _every_item(world, map_name, seed)
     elif mode == "one_per_type":
@@ -126,6 +140,21 @@ def settle(draws: Sequence[ColumnDraw], interiors: dict[str, list[Column]]) -> t
             y = GROUND_Y + len(standing.get((x, z), ()))
         out.append(Placed(item.name, item.malmo_type, item.draw, x, y, z, location, item.colour, item.variant))
     return tuple(out)
+
+
+def _exact(world: World, map_name: str, seed: int) -> tuple[Placed, ...]:
+    out = []
+    for d in their_draws(world, map_name, seed):
+        if d.rejected:
+            log.warning("authors_exact: their %s of %s (%s, at %d, %d, %d in the %s) is left out: Malmo's schema "
+                        "refuses the type, and would refuse the whole mission", _ELEMENT[d.first.draw],
+                        d.first.malmo_type, d.first.name, d.x, d.y, d.z, d.location)
+            continue
+        out.append(Placed(d.first.name, d.first.malmo_type, d.first.draw, d.x, d.y, d.z, d.location))
+    return tuple(out)
+
+
+_ELEMENT = {"item": "DrawItem", "block": "DrawBlock"}
 
 
 def interior_columns(location: Location) -> list[Column]:

@@ -1,10 +1,14 @@
-"""The authors' terrain edits on their saved town (``data/authors_terrain.yaml``), drawn in
-``mission.world: file`` missions on top of the user's copy of that map.
+"""The authors' terrain edits on their saved town (``data/authors_terrain.yaml``), drawn with
+``mission.terrain: authors`` (the default in ``mission.world: file`` missions, on top of the
+user's copy of that map; ``configs/paper.yaml`` draws them over the built town too), first in the
+DrawingDecorator, before the items, where their document drew them.
 
 The edits use blocks that are also items of truth.xlsx (glowstone over the landfill, dirt and
 flowers in the farm and garden, a blue shulker box floor in the lake, fences, iron bars, glass
-panes...), so in a file world the agent sees them in ``block_obs`` and counts them as sightings,
-as the authors' agent did; the ``built`` world keeps its scenery out of the item types."""
+panes, planks floors...), so the agent sees them in ``block_obs`` and, identifying by type,
+counts them as sightings, as the authors' agent did; the ``built`` town's own scenery keeps out of
+the item types. Each edit is one ``DrawCuboid`` (they wrote a ``DrawBlock`` per block: the same
+blocks, and since nothing is drawn before them, no item for a cuboid to clear)."""
 
 from __future__ import annotations
 
