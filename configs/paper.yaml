@@ -52,7 +52,8 @@ mission:
   world: built
   time_limit_ms: 600000
   ms_per_tick: 50
-  placement: one_per_type                # the authors drew one of each Malmo type
+  placement: authors_exact               # their DrawItems and DrawBlocks as their code wrote them
+  terrain: authors                       # their terrain edits (planks floors, fences, flowers...) drawn too
 
 agent:
   motion: continuous

@@ -26,6 +26,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", type=Path, help="config whose mission section to use (default: built-in)")
     p.add_argument("--xml", type=Path, metavar="FILE", help="draw this Malmo mission file instead of generating one")
     p.add_argument("-o", "--output", type=Path, help="PNG path (default out/mission_map_<map>.png)")
+    p.add_argument("--no-census", dest="census", action="store_false",
+                   help="do not run the world on a mock server to mark the items it hides on blocks or removes")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -52,9 +54,16 @@ def run(args: argparse.Namespace) -> int:
     else:
         xml = build_mission(world, cfg.mission, map_name=args.map, seed=args.seed).encode("utf-8")
         source = f"{cfg.mission.world} world, seed {args.seed}"
+    census = None
+    if args.census:
+        from harness.experiment.census import take_census
+        from harness.malmo.backends import mock_servers
+
+        with mock_servers(1) as (address,):
+            census = take_census(xml.decode("utf-8"), world.town, args.map, address.host, address.port)
     try:
         render(top_view(xml, world.town.extent), world.town.locations(args.map), out,
-               f"Mission XML, {args.map} map ({source}), seen from above")
+               f"Mission XML, {args.map} map ({source}), seen from above", census)
     except OSError as exc:
         raise ConfigError(f"-o: cannot write {str(out)!r}: {exc.strerror or exc}") from None
     print(out)

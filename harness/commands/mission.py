@@ -26,6 +26,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_set_option(p)
     p.add_argument("-o", "--output", type=Path, help="write here instead of stdout")
     p.add_argument("--validate", type=Path, metavar="FILE", help="validate FILE against Mission.xsd and exit")
+    p.add_argument("--census", action="store_true",
+                   help="run the mission's world for its first ticks (on a mock server it starts, or --backend "
+                        "malmo) and print, per location, the items drawn, seen from the ground, moved, hidden on "
+                        "blocks and removed, the blocks drawn and left, the floating blocks, and the types seen")
+    p.add_argument("--backend", choices=("mock", "malmo"), default="mock",
+                   help="where --census runs the world (default: a mock server it starts; malmo: backend.malmo)")
     p.set_defaults(func=run)
 
 
@@ -57,6 +63,10 @@ def run(args: argparse.Namespace) -> int:
                             summary=mission_summary(task, map_name, seed, plan))
     except ConfigError as exc:  # a mission.* value of the config
         raise ConfigError(f"{cfg.source}: {exc}") from None
+    if args.census:
+        _print_census(xml, world, cfg, map_name, seed, args.backend)
+        if args.output is None:
+            return 0
     if args.output is None:
         sys.stdout.write(xml)
         return 0
@@ -66,6 +76,19 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError(f"-o: cannot write {str(args.output)!r}: {exc.strerror}") from None
     print(f"wrote {args.output} ({len(xml.encode('utf-8'))} bytes)", file=sys.stderr)
     return 0
+
+
+def _print_census(xml: str, world, cfg: Config, map_name: str, seed: int, backend: str) -> None:
+    from harness.config import with_overrides
+    from harness.experiment.census import census_lines, take_census
+    from harness.malmo.backends import services
+
+    with services(with_overrides(cfg, backend={"kind": backend}).backend, 1) as (address,):
+        census = take_census(xml, world.town, map_name, address.host, address.port)
+    print(f"census of the {map_name} map, seed {seed} (placement {cfg.mission.placement}, terrain "
+          f"{cfg.mission.terrain or 'default'}, {cfg.mission.world} world), after its first ticks on {backend}:")
+    for line in census_lines(census):
+        print(line)
 
 
 def _validate(path: Path) -> int:

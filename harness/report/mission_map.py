@@ -2,9 +2,11 @@
 
 The picture is made from the generated document itself (ground layer, every DrawCuboid in
 order, every DrawBlock and DrawItem, the Placement and the exit markers), so it shows what
-Malmo will build, not what the builder meant to write:
+Malmo will build, not what the builder meant to write; with a census
+(:mod:`harness.experiment.census`, run on a mock unless ``--no-census``) it marks the items the
+world hides on blocks or removes, and where pushed items end:
 
-    clt map --map high [--seed 0] [--config C] [--xml FILE] [-o PNG]
+    clt map --map high [--seed 0] [--config C] [--xml FILE] [--no-census] [-o PNG]
     python -m harness.report.mission_map ...   (the same)
 """
 
@@ -16,6 +18,7 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
+from harness.experiment.census import Census
 from harness.world import Location, Rect
 from mission_xml.geometry import FLOOR_Y
 from mission_xml.xmltree import MALMO_NS
@@ -85,7 +88,8 @@ def top_view(xml: str | bytes, extent: Rect) -> TopView:
     return view
 
 
-def render(view: TopView, locations: tuple[Location, ...], out: Path, title: str) -> Path:
+def render(view: TopView, locations: tuple[Location, ...], out: Path, title: str,
+           census: Census | None = None) -> Path:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -105,6 +109,8 @@ def render(view: TopView, locations: tuple[Location, ...], out: Path, title: str
     if view.blocks:
         xs, zs = np.array(view.blocks).T + 0.5
         ax.scatter(xs, zs, s=4, c="#111111", marker="s", linewidths=0, label=f"DrawBlock ({len(view.blocks)})")
+    if census is not None:
+        _mark_fates(ax, census)
     labels: list[tuple[float, float, float]] = []  # (x centre, z, half width) of labels placed so far
     for loc in locations:
         r = loc.rect
@@ -134,6 +140,23 @@ def render(view: TopView, locations: tuple[Location, ...], out: Path, title: str
     fig.savefig(out)
     plt.close(fig)
     return out
+
+
+#: How the census's fates are marked: (marker, face colour, edge colour, size, label).
+FATE_MARKS = {"hidden": ("x", "#e00000", "#e00000", 18, "item hidden on a block"),
+              "removed": ("X", "#000000", "#000000", 22, "item removed by a later draw"),
+              "moved": ("o", "#ffffff", "#000000", 14, "item pushed out of a block, where it ended")}
+
+
+def _mark_fates(ax, census: Census) -> None:
+    for fate, (marker, face, edge, size, label) in FATE_MARKS.items():
+        ended = [d for d in census.items if d.fate == fate]
+        if not ended:
+            continue
+        points = [(d.at[0], d.at[2]) if fate == "moved" and d.at else (d.x + 0.5, d.z + 0.5) for d in ended]
+        xs, zs = np.array(points).T
+        ax.scatter(xs, zs, s=size, c=face, edgecolors=edge, marker=marker, linewidths=0.8,
+                   label=f"{label} ({len(ended)})")
 
 
 def main(argv: list[str] | None = None) -> int:
