@@ -56,11 +56,10 @@ def run(args: argparse.Namespace) -> int:
         source = f"{cfg.mission.world} world, seed {args.seed}"
     census = None
     if args.census:
-        from harness.experiment.census import take_census
-        from harness.malmo.backends import mock_servers
+        from harness.experiment.census import census_service, take_census
 
-        with mock_servers(1) as (address,):
-            census = take_census(xml.decode("utf-8"), world.town, args.map, address.host, address.port)
+        with census_service() as (host, port):
+            census = take_census(xml.decode("utf-8"), world.town, args.map, host, port)
     try:
         render(top_view(xml, world.town.extent), world.town.locations(args.map), out,
                f"Mission XML, {args.map} map ({source}), seen from above", census)

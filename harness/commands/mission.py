@@ -80,11 +80,10 @@ def run(args: argparse.Namespace) -> int:
 
 def _print_census(xml: str, world, cfg: Config, map_name: str, seed: int, backend: str) -> None:
     from harness.config import with_overrides
-    from harness.experiment.census import census_lines, take_census
-    from harness.malmo.backends import services
+    from harness.experiment.census import census_lines, census_service, take_census
 
-    with services(with_overrides(cfg, backend={"kind": backend}).backend, 1) as (address,):
-        census = take_census(xml, world.town, map_name, address.host, address.port)
+    with census_service(with_overrides(cfg, backend={"kind": backend}).backend) as (host, port):
+        census = take_census(xml, world.town, map_name, host, port)
     print(f"census of the {map_name} map, seed {seed} (placement {cfg.mission.placement}, terrain "
           f"{cfg.mission.terrain or 'default'}, {cfg.mission.world} world), after its first ticks on {backend}:")
     for line in census_lines(census):

@@ -13,6 +13,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", type=Path, help="where to write the report (default: the first DIR/report)")
     p.add_argument("--compare-paper", action="store_true",
                    help="set each table and the figure next to the paper's published numbers, with the difference")
+    p.add_argument("--census", action="store_true",
+                   help="take the census of every trial world on a mock server and report, per task and map, the "
+                        "share of seeds in which the task can be seen (or made from what is seen)")
     p.set_defaults(func=run)
 
 
@@ -20,7 +23,7 @@ def run(args: argparse.Namespace) -> int:
     from harness.report.build import build_report
 
     out = args.out or (args.dirs[0] if args.dirs[0].is_dir() else args.dirs[0].parent) / "report"
-    report = build_report(args.dirs, out, compare_paper=args.compare_paper)
+    report = build_report(args.dirs, out, compare_paper=args.compare_paper, census=args.census)
     print(f"Table 4: by construal method ({sum(c.trials for c in report.conditions)} trials, "
           f"{len(report.conditions)} condition(s))\n")
     print(report.headline)

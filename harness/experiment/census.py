@@ -27,11 +27,13 @@ from __future__ import annotations
 import logging
 import math
 from collections import defaultdict
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 from lxml import etree
 
+from harness.config import BackendConfig
 from harness.world.blocks import collision_top
 from harness.world.town import Location, Town
 from mission_xml.geometry import FLOOR_Y, GROUND_Y
@@ -229,6 +231,20 @@ def _match(drawn: list[DrawnItem], items: Sequence[dict]) -> list[DrawnItem]:
 
 
 # --------------------------------------------------------------------------- running
+
+@contextmanager
+def census_service(backend: BackendConfig | None = None) -> Iterator[tuple[str, int]]:
+    """Where a census runs: a mock server started for it (by default), which runs the census's
+    ticks in one Step, or the first Malmo client of ``backend`` (kind malmo), in real time."""
+    from harness.malmo.backends import mock_servers, services
+
+    if backend is None or backend.kind == "mock":
+        with mock_servers(1, ticks_per_step=CENSUS_TICKS) as (address,):
+            yield address.host, address.port
+    else:
+        with services(backend, 1) as (address,):
+            yield address.host, address.port
+
 
 def take_census(mission_xml: str, town: Town, map_name: str, host: str, port: int) -> Census:
     """Run the census mission on the MalmoEnv service at ``host:port`` and count it."""

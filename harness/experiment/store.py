@@ -40,6 +40,15 @@ CREATE TABLE IF NOT EXISTS trials (
 """
 COLUMNS = ("key", "config_hash", "condition", "task", "construal", "map", "seed", "status", "attempts", "error",
            "row", "finished_at")
+#: The resolved config of each condition, so the store alone says how its trials were run (the
+#: report rebuilds a condition's missions from it for the world census).
+_CONDITIONS_SCHEMA = """
+CREATE TABLE IF NOT EXISTS conditions (
+    config_hash TEXT PRIMARY KEY,
+    condition TEXT NOT NULL,
+    settings TEXT NOT NULL
+)
+"""
 
 
 def trial_key(config_hash: str, task: str, construal: str, map_name: str, seed: int) -> str:
@@ -64,6 +73,7 @@ class ResultStore:
                 self._db.execute("PRAGMA journal_mode=WAL")
                 self._db.execute("PRAGMA synchronous=NORMAL")
                 self._db.execute(_SCHEMA)
+                self._db.execute(_CONDITIONS_SCHEMA)
                 self._db.commit()
             found = [r[1] for r in self._db.execute("PRAGMA table_info(trials)")]
         except sqlite3.DatabaseError as exc:
@@ -101,6 +111,12 @@ class ResultStore:
         with self._db:
             self._db.execute(f"INSERT OR REPLACE INTO trials ({', '.join(COLUMNS)}) VALUES "
                              f"({', '.join('?' * len(COLUMNS))})", (*values, now))
+
+    def put_condition(self, config_hash: str, condition: str, settings: dict[str, Any]) -> None:
+        """Record a condition's resolved config (``harness.config.resolved_settings``)."""
+        with self._db:
+            self._db.execute("INSERT OR REPLACE INTO conditions (config_hash, condition, settings) VALUES (?, ?, ?)",
+                             (config_hash, condition, json.dumps(settings, sort_keys=True)))
 
     # -- reading ---------------------------------------------------------------------------
     def done_keys(self, config_hash: str | None = None) -> set[str]:

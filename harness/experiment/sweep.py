@@ -26,7 +26,7 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from harness.config import Config, ConfigError, check_tasks, config_hash
+from harness.config import Config, ConfigError, check_tasks, config_hash, resolved_settings
 from harness.experiment.store import ResultStore, trial_key
 from harness.experiment.trial import TrialSpec
 from harness.malmo.client import MalmoUnavailable
@@ -85,6 +85,7 @@ def run_sweep(cfg: Config, out: Path, *, workers: int | None = None, executor: s
     digest = config_hash(cfg)
     t0 = time.perf_counter()
     with ResultStore(out) as store:
+        store.put_condition(digest, cfg.name, resolved_settings(cfg))
         done = store.done_keys(digest)
         trials = grid(cfg)
         todo = [s for s in trials if trial_key(digest, s.task, s.construal, s.map, s.seed) not in done]

@@ -44,6 +44,7 @@ FILES = {
     "report": "report.md", "table2": "table2_by_task.csv", "table3": "table3_by_map.csv",
     "table4": "table4_by_construal.csv", "ttests": "ttests_success.csv",
     "figure5_csv": "figure5_success_by_map.csv", "figure5": "figure5.png", "xlsx": "trials.xlsx",
+    "census": "census_by_task.csv", "census_totals": "census_totals_by_map.csv",
 }
 
 
@@ -72,8 +73,10 @@ class Section:
         return f"## {self.title}\n\n{self.note}\n\n{markdown_table(self.cells, self.index_title)}\n"
 
 
-def build_report(directories: Sequence[Path], out: Path, *, compare_paper: bool = False) -> Report:
-    """Read the stores, compute every table per condition and write the report into ``out``."""
+def build_report(directories: Sequence[Path], out: Path, *, compare_paper: bool = False,
+                 census: bool = False) -> Report:
+    """Read the stores, compute every table per condition and write the report into ``out``;
+    ``census``: with the census of every trial world (:mod:`harness.report.visibility`)."""
     rows, sources = read_results(list(directories))
     rows, conditions = label_conditions(rows, reserved=(PAPER,))
     paper = paper_results()
@@ -95,6 +98,7 @@ def build_report(directories: Sequence[Path], out: Path, *, compare_paper: bool 
         table_section("table4", "Table 4: by construal method", "Plan time* (minutes) and distance* over "
                       "successful trials only.", "Construal Method", by_construal, TABLE4,
                       compared.construals if compared else None, CONSTRUALS, paper.construal_names),
+        *(census_sections(rows, sources, paper) if census else ()),
         ttest_section(each(welch_success_tests), compared, paper),
         table_section("figure5_csv", "Figure 5: success rate (%) by map complexity",
                       "Per construal method and map; the last column is the change from the low to the high map "
@@ -110,7 +114,7 @@ def build_report(directories: Sequence[Path], out: Path, *, compare_paper: bool 
     text = report_markdown(sections, conditions, sources, compare_paper) + failed_section(failed)
     (out / FILES["report"]).write_text(text, encoding="utf-8")
     log.info("report of %d trials in %d condition(s) written to %s", len(rows), len(conditions), out)
-    headline = sections[2]
+    headline = next(s for s in sections if s.key == "table4")
     return Report(out=out, headline=markdown_table(headline.cells, headline.index_title), conditions=conditions,
                   sources=sources)
 
@@ -190,6 +194,42 @@ def table_section(key: str, title: str, note: str, index_title: str, per_conditi
                    numeric, renamed(cells, names))
 
 
+def census_sections(rows: pd.DataFrame, sources: Sequence[Source], paper: PaperResults) -> list[Section]:
+    """Per task and map, the share of seeds in which the task can be seen or made from what is
+    seen, beside its success rate; and per map the census totals."""
+    from harness.config import Config
+    from harness.report.visibility import census_totals, condition_censuses, task_visibility
+    from harness.world import load_world
+
+    world = load_world(Config().clt_dir)
+    censuses = condition_censuses(rows, sources, world)
+    if not censuses:
+        return []
+    several = len(censuses) > 1
+    by_task, totals = [], []
+    for label, worlds in censuses.items():
+        tag = f" [{label}]" if several else ""
+        table = task_visibility(rows[rows["label"] == label], worlds, world, paper.task_order)
+        by_task.append(table.add_suffix(tag))
+        totals.append(census_totals(worlds).add_suffix(tag))
+    numeric = pd.concat(by_task, axis=1)
+    cells = numeric.map(lambda v: "" if pd.isna(v) else f"{v:.0f}")
+    counts = pd.concat(totals, axis=1)
+    return [
+        Section("census", "Table 2, census: can the task be seen?",
+                "Per task and map, the share (%) of seeds whose world, as Malmo draws it and vanilla settles it "
+                "(the world census, `clt mission --census`), shows the task item to an agent on the ground "
+                "(seen: an item or block of its Malmo type in some location), or lets it be made from what is "
+                "seen (makeable: the item, or every item of one of its recipe expansion depths), and the success "
+                "rate (%) of the same trials.", "Task Item", numeric, renamed(cells, task_display(paper))),
+        Section("census_totals", "Census totals by map", "DrawItems summed over the seeds: drawn, seen on the "
+                "ground in their column, moved (pushed out of a block and off it, still on the ground), hidden "
+                "(on a block: out of item_obs from the ground), removed (by a later cuboid, line or sphere); "
+                "DrawBlocks and floating blocks (at head height over a free column).", "Map",
+                counts, counts.astype("Int64").astype(str)),
+    ]
+
+
 def ttest_section(per_condition: Mapping[str, pd.DataFrame], paper: PaperResults | None,
                   names: PaperResults) -> Section:
     """Welch's t-tests, written as the paper writes them, per condition (and the paper's; Δ |t|)."""
@@ -242,7 +282,8 @@ def report_markdown(sections: Sequence[Section], conditions: Sequence[Condition]
         lines.append(s.markdown())
         if s.key == "figure5_csv":
             lines += [f"![Figure 5: success rate by map complexity and construal]({FILES['figure5']})", ""]
-    files = ", ".join(f"`{name}`" for name in FILES.values() if name != FILES["report"])
+    written = {FILES[s.key] for s in sections} | {FILES["figure5"], FILES["xlsx"]}
+    files = ", ".join(f"`{name}`" for name in FILES.values() if name in written)
     lines += ["## Files", "", f"Next to this report: {files}. `trials.xlsx` holds the trial rows under the "
               "authors' results columns, one sheet per condition.", ""]
     return "\n".join(lines)

@@ -143,8 +143,8 @@ def render(view: TopView, locations: tuple[Location, ...], out: Path, title: str
 
 
 #: How the census's fates are marked: (marker, face colour, edge colour, size, label).
-FATE_MARKS = {"hidden": ("x", "#e00000", "#e00000", 18, "item hidden on a block"),
-              "removed": ("X", "#000000", "#000000", 22, "item removed by a later draw"),
+FATE_MARKS = {"hidden": ("x", "#e00000", None, 18, "item hidden on a block"),
+              "removed": ("X", "#000000", None, 22, "item removed by a later draw"),
               "moved": ("o", "#ffffff", "#000000", 14, "item pushed out of a block, where it ended")}
 
 

@@ -11,7 +11,8 @@ from __future__ import annotations
 import json
 import logging
 import sqlite3
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import pandas as pd
@@ -57,6 +58,8 @@ class Source:
     store: Path
     done: int
     errors: int
+    #: The resolved config of each condition (config_hash -> settings), where the sweep recorded it.
+    settings: Mapping[str, dict] = field(default_factory=dict)
 
 
 def store_path(directory: Path) -> Path:
@@ -82,18 +85,33 @@ def read_store(directory: Path) -> tuple[pd.DataFrame, Source]:
         if missing:
             raise ResultsError(f"{path}: not a results store: table 'trials' has no column(s) {', '.join(missing)}")
         stored = con.execute("SELECT key, status, row FROM trials ORDER BY key").fetchall()
+        settings = _settings(path, con)
     except sqlite3.DatabaseError as exc:
         raise ResultsError(f"{path}: not a readable SQLite results store: {exc}") from None
     finally:
         con.close()
     rows = [parse_row(path, key, text) for key, status, text in stored if status == "done"]
-    source = Source(directory, path, done=len(rows), errors=sum(1 for _, s, _ in stored if s != "done"))
+    source = Source(directory, path, done=len(rows), errors=sum(1 for _, s, _ in stored if s != "done"),
+                    settings=settings)
     if not rows:
         raise ResultsError(f"{path}: no finished trials (status 'done') to report ({source.errors} stored with an error)")
     frame = pd.DataFrame(rows, columns=[*ROW_FIELDS, *OPTIONAL_FIELDS])
     frame["source"] = str(directory)
     frame["store_key"] = [key for key, status, _ in stored if status == "done"]
     return frame, source
+
+
+def _settings(path: Path, con: sqlite3.Connection) -> dict[str, dict]:
+    """The conditions' resolved configs (none in stores written before the sweep recorded them)."""
+    if not con.execute("SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'conditions'").fetchone():
+        return {}
+    out = {}
+    for config_hash, text in con.execute("SELECT config_hash, settings FROM conditions"):
+        try:
+            out[config_hash] = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise ResultsError(f"{path}: condition {config_hash}: its settings are not JSON ({exc})") from None
+    return out
 
 
 def parse_row(path: Path, key: str, text: str | None) -> dict:
