@@ -45,7 +45,7 @@ sweep-mock: $(VENV)
 RESULTS ?= $$(cat results/.last_sweep 2>/dev/null || echo results/paper)
 
 report: $(VENV)
-	$(PY) -m harness --log-level WARNING report $(RESULTS) --compare-paper
+	$(PY) -m harness --log-level WARNING report $(RESULTS) --compare-paper --census
 
 bench: $(VENV)
 	$(PY) benchmarks/astar.py
