@@ -24,7 +24,8 @@ from mission_xml.geometry import GROUND_Y
 from mission_xml.placement import interior_columns
 
 MOTIONS = ("continuous", "teleport")
-PAPER_PLACEMENT = load_config(PROJECT_ROOT / "configs" / "paper.yaml").mission.placement
+PAPER_MISSION = load_config(PROJECT_ROOT / "configs" / "paper.yaml").mission
+PAPER_PLACEMENT = PAPER_MISSION.placement
 SEED = 0
 
 
@@ -37,7 +38,7 @@ def mock():
 
 def config(motion: str, **agent):
     return config_from_mapping({"agent": {"motion": motion, **agent}, "backend": {"kind": "mock"},
-                                "mission": {"placement": PAPER_PLACEMENT}})
+                                "mission": {"placement": PAPER_PLACEMENT, "terrain": PAPER_MISSION.terrain}})
 
 
 def most_crowded(world, map_name: str):
@@ -76,14 +77,18 @@ def test_the_most_crowded_location_is_searched_to_the_end_in_both_motions(world,
               if p.location == location.name]
     standing = {(p.x, p.z) for p in placed if p.draw == "block" and p.y >= GROUND_Y}
     assert len(standing) > len(interior_columns(location)) / 3      # crowded indeed
-    runs = {}
+    runs, reached = {}, {}
     for motion in MOTIONS:
         result, body, points = search(world, mock, motion, location)
         assert result.reason == "pattern_done", (motion, result)
-        assert result.points_visited == ("entrance", "middle", "north", "east", "south", "west"), motion
-        assert result.unreachable == ()
+        # the authors' draws wall some points in (blocks at head height): skipped, the rest visited
+        assert sorted(result.points_visited + result.unreachable) == sorted(
+            ("entrance", "middle", "north", "east", "south", "west")), motion
+        assert len(result.points_visited) >= 4
         assert result.ticks < search_ticks(config(motion))           # well within the budget
         runs[motion] = (result.ticks, body.stats.distance_cm)
+        reached[motion] = (result.points_visited, result.unreachable)
+    assert reached["continuous"] == reached["teleport"]
     (walk_ticks, walk_cm), (hop_ticks, hop_cm) = runs["continuous"], runs["teleport"]
     assert hop_ticks == pytest.approx(walk_ticks, rel=0.2) and hop_cm == pytest.approx(walk_cm, rel=0.2)
 
@@ -143,7 +148,8 @@ def test_the_missions_time_limit_ends_a_teleport_run_where_it_ends_a_walk(world,
     runs = {}
     for motion in MOTIONS:
         cfg = config_from_mapping({"agent": {"motion": motion}, "backend": {"kind": "mock"},
-                                   "mission": {"placement": PAPER_PLACEMENT, "time_limit_ms": 5000}})
+                                   "mission": {"placement": PAPER_PLACEMENT, "terrain": PAPER_MISSION.terrain,
+                                               "time_limit_ms": 5000}})
         with client_for(mock, cfg) as client:
             runs[motion] = run_plan(client, world, navigator(world, cfg), map_name="high",
                                     plan=[PlanVisit("farm", ("no such item",))], start=(111.0, 713.0),
