@@ -177,3 +177,16 @@ def test_every_known_error_type_exists():
 
     for name in _KNOWN:
         assert isinstance(known_type(name), type), name
+
+
+def test_mission_census_prints_each_location_and_what_was_left_out():
+    out = clt("--log-level", "ERROR", "mission", "--config", "configs/paper.yaml", "--map", "low", "--task", "cake",
+              "--seed", "0", "--census")
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    assert lines[0].startswith("census of the low map, seed 0 (placement authors_exact, terrain authors")
+    assert lines[1].split()[:6] == ["location", "items", "seen", "moved", "hidden", "removed"]
+    assert [line.split()[0] for line in lines[3:9]] == ["landfill", "lake", "restaurant", "brewery", "house", "church"]
+    total = lines[-2].split()
+    assert total[0] == "all" and int(total[1]) == sum(int(line.split()[1]) for line in lines[3:9])
+    assert lines[-1].startswith("not drawn: their item end_crystal (end crystal")

@@ -88,6 +88,13 @@ def _print_census(xml: str, world, cfg: Config, map_name: str, seed: int, backen
           f"{cfg.mission.terrain or 'default'}, {cfg.mission.world} world), after its first ticks on {backend}:")
     for line in census_lines(census):
         print(line)
+    if cfg.mission.placement == "authors_exact":
+        from mission_xml.authors_placement import their_draws
+
+        for d in their_draws(world, map_name, seed):
+            if d.rejected:
+                print(f"not drawn: their {d.first.draw} {d.first.malmo_type} ({d.first.name}, at {d.x}, {d.y}, {d.z} "
+                      f"in the {d.location}): Malmo's schema refuses the type, and would refuse the mission")
 
 
 def _validate(path: Path) -> int:
