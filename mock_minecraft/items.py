@@ -12,9 +12,11 @@ An item inside a block is pushed out as vanilla's ``Entity.pushOutOfBlocks`` doe
 each tick after gravity: towards the nearest face (west, east, north, south, up, a later face only
 when strictly nearer) whose neighbour is not a full cube, up when none is free, by ``0.1 + 0.2 u``
 added to that axis's motion, and that tick's move ignores blocks. A drawn item covered by a later
-``DrawBlock`` therefore rises through the block and lands on its top. The draw ``u`` comes from a
-generator of the item's own, seeded by its place in the drawing, so a drawing settles the same way
-every time.
+``DrawBlock`` therefore rises through the block and mostly lands on its top; but once its centre
+has passed the top while its box is still in the block, the block tested is the air above, whose
+west face is nearer than up: such an item pops off westwards and lands beside the block. The draw
+``u`` comes from a generator of the item's own, seeded by its place in the drawing, so a drawing
+settles the same way every time.
 
 As vanilla ``EntityItem`` does every 25 ticks of its life and whenever it moves into another
 block, an item merges with like stacks within 0.5 blocks sideways (the smaller stack joins the
@@ -214,7 +216,6 @@ def fall_states(world: VoxelWorld, x: float, y: float, z: float, rng: random.Ran
     (it is picked up or merged only after it has landed), so every copy of a drawn world can
     replay its drawn items' falls instead of working them out again."""
     item = ItemEntity(0, "", None, x, y, z, 0.0, 0, 0)  # type: ignore[arg-type]
-    item.rng = rng
     states: list[ItemState] = []
     moves, block = set(), item.block()
     for k in range(max_ticks):
@@ -339,8 +340,8 @@ class ItemStore:
             self._place(item)
 
     def _replay(self, item: ItemEntity, now: int) -> None:
-        """Apply a replayed fall's state; an item pushed sideways is filed anew (the fall's
-        events include every block it enters, so its filing is never more than a block old)."""
+        """Apply a replayed fall's state and file the item where it is now (the fall's events
+        include every block it enters, so it is filed anew before it can be in another cell)."""
         item.replay_to(now)
         self._refile(item)
 
