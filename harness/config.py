@@ -96,7 +96,8 @@ class TrialConfig:
     expansion: Literal["paper", "authors"] = _spec(
         "paper", doc="paper: an item with no predicted location is replaced by its ingredients, depth by depth, "
                      "and items found earlier are in possession; authors: depth d+1 is planned only while depth d "
-                     "has a plan, and found items are sought again")
+                     "has a plan, found items are sought again, and tied plans are ordered, shuffled and dropped "
+                     "as their plan()/review() do (locations in conceptnet.xlsx's set*_pLoc order)")
     plan_cap: int = _spec(2000, ge=1, doc="plans enumerated per depth and level (fewest locations first); a trial "
                                           "row counts the depths that hit it")
 

@@ -68,6 +68,7 @@ class MapContext:
     nav: Navigator
     params: ConstrualParams
     config_hash: str
+    tie_order: tuple[str, ...] | None = None   # authors expansion: conceptnet.xlsx's location order
 
     @classmethod
     def build(cls, cfg: Config, world: World, map_name: str, knowledge: Knowledge | None = None) -> MapContext:
@@ -75,8 +76,14 @@ class MapContext:
             from harness.knowledge.build import build_knowledge
 
             knowledge = build_knowledge(world, map_name, cfg)
+        tie_order = None
+        if cfg.trial.expansion == "authors":
+            from harness.knowledge import authors
+
+            table = authors.load_table(cfg.clt_dir, cfg.data.verify_checksums)
+            tie_order = authors.location_order(table, map_name, knowledge.locations)
         return cls(cfg, world, map_name, knowledge, Recipes.from_items(world.items), navigator(world, cfg),
-                   ConstrualParams.from_config(cfg.construal), config_hash(cfg))
+                   ConstrualParams.from_config(cfg.construal), config_hash(cfg), tie_order)
 
 
 @dataclass(frozen=True)
@@ -94,11 +101,13 @@ def level_values(method: str, params: ConstrualParams) -> tuple[float, ...]:
     return params.similarity_thresholds
 
 
-def planner_settings(cfg: Config, method: str, n_locations: int, params: ConstrualParams) -> PlannerSettings:
+def planner_settings(cfg: Config, method: str, n_locations: int, params: ConstrualParams,
+                     tie_order: tuple[str, ...] | None = None) -> PlannerSettings:
     t = cfg.trial
     rule = ScoreRule(t.scoring, n_locations, params.levels(method), t.location_weight, t.abstraction_weight,
                      t.make_penalty)
-    return PlannerSettings(t.expansion, t.max_expansions, t.plan_cap, rule, keep_top=t.plans_per_replan)
+    return PlannerSettings(t.expansion, t.max_expansions, t.plan_cap, rule, keep_top=t.plans_per_replan,
+                           tie_order=tie_order)
 
 
 def run_trial(ctx: MapContext, spec: TrialSpec, client: MalmoEnvClient, *,
@@ -110,7 +119,7 @@ def run_trial(ctx: MapContext, spec: TrialSpec, client: MalmoEnvClient, *,
     t_start = time.perf_counter()
     method = spec.construal
     knowledge, params = ctx.knowledge, ctx.params
-    settings = planner_settings(cfg, method, len(knowledge.locations), params)
+    settings = planner_settings(cfg, method, len(knowledge.locations), params, ctx.tie_order)
     values = level_values(method, params)
     beliefs = initial_beliefs(knowledge)
     memory = TrialMemory(cfg.agent.negative_facts, _kinds(world, cfg.agent.identification),

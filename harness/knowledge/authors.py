@@ -70,13 +70,21 @@ def load_table(clt_dir: Path, verify: bool = True) -> AuthorsTable:
     return _load(data_file(Path(clt_dir), "conceptnet.xlsx", verify).resolve())
 
 
+def location_order(table: AuthorsTable, map_name: str, locations: Sequence[str]) -> tuple[str, ...]:
+    """The map's ``locations`` as ``setk_pLoc`` lists them: the order the authors' planner listed
+    plans in, which decides how their seeded shuffle breaks ties."""
+    k = MAP_SETS[map_name]
+    if set(table.locations[k]) != set(locations) or len(table.locations[k]) != len(locations):
+        raise DataError(f"{table.source}: set{k}_pLoc lists {sorted(table.locations[k])}, but the "
+                        f"{map_name} map has {sorted(locations)}")
+    return table.locations[k]
+
+
 def authors_levels(table: AuthorsTable, items: Sequence[str], locations: Sequence[str],
                    map_name: str) -> dict[int, Beliefs]:
     """hop -> the locations first reached at that hop, over ``locations`` (the map's, in map order)."""
     k = MAP_SETS[map_name]
-    if set(table.locations[k]) != set(locations):
-        raise DataError(f"{table.source}: set{k}_pLoc lists {sorted(table.locations[k])}, but the "
-                        f"{map_name} map has {sorted(locations)}")
+    location_order(table, map_name, locations)
     missing = [it for it in items if it not in table.concepts]
     if missing:
         raise DataError(f"{table.source}: no row for item(s) {', '.join(missing[:5])}")

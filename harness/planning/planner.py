@@ -4,12 +4,17 @@ For each level (most concrete first) and each recipe depth, the needed items are
 their predicted locations (:mod:`.plans`), scored (:mod:`.scoring`) and pooled (:mod:`.ranking`).
 Which depths are planned is ``expansion``:
 
-- ``authors`` (their ``plan()``): depth d+1 is tried only while depth d produced a plan, i.e.
-  every item needed at depth d is predicted somewhere; the first depth with an unpredicted item
-  contributes no plan and ends the expansion, so a task item with no predicted location has no
-  plan at all. Their code also drops the last plan of each level's list, which is normally the
-  empty marker of the failed depth, and a real plan when every depth up to the limit had plans;
-  that is kept. Nothing is ever in possession (their list is never filled).
+- ``authors`` (their ``plan()`` and ``review()``): depth d+1 is tried only while depth d produced
+  a plan, i.e. every item needed at depth d is predicted somewhere; the first depth with an
+  unpredicted item contributes no plan and ends the expansion, so a task item with no predicted
+  location has no plan at all. Nothing is ever in possession (their list is never filled). Their
+  ties are kept as they broke them: each depth's plans are listed in their ``itertools.product``
+  order (items in table order, each item's locations in ``tie_order``, conceptnet.xlsx's
+  ``set*_pLoc``), which the pool's stable sort keeps among equal scores before the seeded
+  shuffle; their code drops the last plan of each level's list, normally the empty marker of the
+  failed depth, and when every depth up to the limit had plans the last of the deepest depth
+  (every item at its last location in that order); and a level with no plan leaves the pool as
+  it is, not sorted or shuffled again.
 - ``paper`` (the text): every depth is planned; an item with no predicted location is replaced
   by its ingredients, depth by depth, until every needed item is predicted or the depth limit is
   reached (the plan's depth is the deepest expansion it used); items in possession need no visit
@@ -21,6 +26,7 @@ Pure: beliefs in, plans out.
 from __future__ import annotations
 
 import heapq
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -42,6 +48,10 @@ class PlannerSettings:
     #: how many of the ranked plans matter (the plans run per session); plans that cannot rank
     #: among them are not enumerated. None: enumerate every plan (up to the cap).
     keep_top: int | None = None
+    #: ``authors`` expansion: the map's locations in the order the authors' planner listed them
+    #: (conceptnet.xlsx ``set*_pLoc``), which decides the order of tied plans before the seeded
+    #: shuffle. None: the map's order.
+    tie_order: tuple[str, ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -83,10 +93,11 @@ def plan_session(levels: Sequence[Level], task: str, recipes: Recipes, possessio
     bar = _Bar(settings.keep_top)
     for level in levels:
         if settings.expansion == "authors":
-            plans = _authors_level(level, task, recipes, settings, reports, bar)
+            plans, listed = _authors_level(level, task, recipes, settings, reports, bar)
+            if listed:                 # else their review leaves the pool as it is
+                ranking.add(plans, keep_repeats=True)
         else:
-            plans = _paper_level(level, task, recipes, possession, settings, reports, bar)
-        ranking.add(plans)
+            ranking.add(_paper_level(level, task, recipes, possession, settings, reports, bar))
     return PlanningSession(tuple(ranking.ranked), tuple(reports))
 
 
@@ -122,7 +133,7 @@ class _Bar:
 
 
 def _plans(level: Level, needed: tuple[str, ...], depth: int, settings: PlannerSettings,
-           reports: list[DepthReport], report_depth: int, bar: _Bar) -> list[Plan]:
+           reports: list[DepthReport], report_depth: int, bar: _Bar) -> tuple[list[Plan], str]:
     b = level.predictions
     options = {item: b.locations_of(item) for item in needed}
 
@@ -140,22 +151,46 @@ def _plans(level: Level, needed: tuple[str, ...], depth: int, settings: PlannerS
 
 
 def _authors_level(level: Level, task: str, recipes: Recipes, settings: PlannerSettings,
-                   reports: list[DepthReport], bar: _Bar) -> list[Plan]:
-    depths = expansion_depths(recipes, task, settings.max_expansions)
+                   reports: list[DepthReport], bar: _Bar) -> tuple[list[Plan], bool]:
+    """The level's plans (those the bar lets through), in their order, and whether their
+    ``plan()`` listed any plan at all for it (when not, their ``review`` leaves the pool alone)."""
+    b = level.predictions
+    rank = _tie_ranks(b.locations, settings.tie_order)
+
+    def product_order(plan: Plan) -> tuple[int, ...]:
+        return tuple(rank[k] for k in plan.where)
+
     plans: list[Plan] = []
-    for depth, needed in enumerate(depths):
-        unpredicted = tuple(i for i in needed if not level.predictions.locations_of(i))
-        if unpredicted:
+    listed = 0                         # plans their plan() lists, the dropped last one not counted
+    for depth, needed in enumerate(expansion_depths(recipes, task, settings.max_expansions)):
+        options = [[b.location_index(loc) for loc in b.locations_of(i)] for i in needed]
+        if not all(options):
+            unpredicted = tuple(i for i, o in zip(needed, options) if not o)
             reports.append(DepthReport(level.index, depth, needed, unpredicted, 0, False))
-            return plans               # their empty marker, dropped as the last plan
-        made, ended = _plans(level, needed, depth, settings, reports, depth, bar)
-        if depth == settings.max_expansions and ended != "unwanted":
-            # every depth had plans: their code drops the last real plan (when the bar ended the
-            # enumeration, the last plan was one of those never made)
-            made = made[:-1]
+            return plans, listed > 0   # their empty marker, dropped as the last plan
+        made, _ = _plans(level, needed, depth, settings, reports, depth, bar)
+        made.sort(key=product_order)
+        listed += math.prod(len(o) for o in options)
+        if depth == settings.max_expansions:
+            # every depth had plans: their last plan is the deepest depth's last in product
+            # order, each item at its last location (not made when the bar ended the enumeration)
+            last = tuple(max(o, key=rank.__getitem__) for o in options)
+            made = [p for p in made if p.where != last]
+            listed -= 1
         bar.offer(made)
         plans += made
-    return plans                       # the recipes ran out: their next depth was an empty marker
+    return plans, listed > 0           # the recipes ran out: their next depth was an empty marker
+
+
+def _tie_ranks(locations: Sequence[str], tie_order: Sequence[str] | None) -> list[int]:
+    """Each of ``locations``' position in ``tie_order`` (None: the map's own order)."""
+    if tie_order is None:
+        return list(range(len(locations)))
+    if sorted(tie_order) != sorted(locations):
+        raise ValueError(f"tie order {', '.join(tie_order)} is not an order of the map's locations "
+                         f"{', '.join(locations)}")
+    position = {loc: n for n, loc in enumerate(tie_order)}
+    return [position[loc] for loc in locations]
 
 
 def _paper_level(level: Level, task: str, recipes: Recipes, possession: frozenset[str],

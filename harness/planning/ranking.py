@@ -4,7 +4,9 @@ As the authors' ``review`` does after each level: a plan already in the pool (th
 location -> items assignment) is not added again, so the first level to find it keeps it (the
 more concrete one, which scores at least as high); the pool is sorted by score, keeping the
 order of equal scores; and the plans tied at the top are shuffled with a generator seeded by
-the trial seed, so which of equally good plans runs first is repeatable.
+the trial seed, so which of equally good plans runs first is repeatable. (Under the authors'
+expansion a level that listed no plan is not pooled at all, as their ``review`` leaves the pool
+unsorted and unshuffled then: :mod:`.planner`.)
 """
 
 from __future__ import annotations
@@ -23,12 +25,17 @@ class PlanPool:
         self.ranked: list[Plan] = []
         self._seen: set = set()
 
-    def add(self, new: Sequence[Plan]) -> None:
-        """Add the plans the pool lacks, re-sort, shuffle the plans tied at the top."""
+    def add(self, new: Sequence[Plan], keep_repeats: bool = False) -> None:
+        """Add the plans the pool lacks, re-sort, shuffle the plans tied at the top.
+
+        ``keep_repeats``: a plan ``new`` lists more than once is added each time, as the authors'
+        ``review`` compares new plans with the pool as it was only (two depths of a cyclic recipe
+        can need the same items).
+        """
+        known = frozenset(self._seen) if keep_repeats else self._seen
         for plan in new:
-            key = plan.key
-            if key not in self._seen:
-                self._seen.add(key)
+            if plan.key not in known:
+                self._seen.add(plan.key)
                 self.ranked.append(plan)
         out = self.ranked
         if not out:
