@@ -28,7 +28,7 @@ METHODS = ("none", "direct", "similarity", "clustering")
 
 def session(ctx: MapContext, method: str, task: str, facts: Facts, seed: int = 0):
     params, knowledge = ctx.params, ctx.knowledge
-    settings = planner_settings(ctx.cfg, method, len(knowledge.locations), params)
+    settings = planner_settings(ctx.cfg, method, len(knowledge.locations), params, ctx.tie_order)
     values = level_values(method, params)
     beliefs = initial_beliefs(knowledge)
     t0 = time.perf_counter()
