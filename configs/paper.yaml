@@ -60,6 +60,7 @@ agent:
   search_seconds: 60
   identification: type                   # authors' process(): a seen type counts for every row of that type
   negative_facts: observation            # authors: a failed search at every observation before the item is seen
+  location_lookup: authors               # authors' get_loc: all 18 locations, the last match wins
 
 backend:
   kind: malmo

@@ -1,7 +1,8 @@
 # The paper's experiment as its text describes it, where the authors' code differs: equation
 # (1)-(2) scores, ingredients planned for an unpredicted item, found items kept, facts that
 # win over every construal, items identified by colour and variant, a failed search recorded
-# when a search ends. Compare with configs/paper.yaml (the authors' code).
+# when a search ends, sightings filed under the map's locations. Compare with configs/paper.yaml
+# (the authors' code).
 extends: paper.yaml
 name: paper-text
 
@@ -20,6 +21,7 @@ construal:
 agent:
   identification: narrowed
   negative_facts: search
+  location_lookup: map                   # a sighting goes to a location of the map
 
 knowledge:
   related_to: symmetric

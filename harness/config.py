@@ -191,6 +191,12 @@ class AgentConfig:
         "search", doc="search: a failed search is recorded when a location's search ends without the item; "
                       "observation (the authors'): at every observation inside the location while the item is not "
                       "yet seen there, and it outlasts a later sighting")
+    location_lookup: Literal["map", "authors"] = _spec(
+        "map", doc="which location a sighting (and the agent, for a search) is in: map: the trial's map location "
+                   "whose rectangle grown by 3 blocks holds the position (the last in map.xlsx order where they "
+                   "overlap); authors (their get_loc): the position rounded to whole blocks against all 18 "
+                   "locations of map.xlsx, the last match winning, so a sighting in overlapping margins can go to "
+                   "a location off the map (counted as an observation, dropped from beliefs)")
 
 
 @dataclass(frozen=True)

@@ -70,3 +70,43 @@ def test_missed_on_arrival_counts_observations_inside_before_the_first_sighting(
     assert log.missed_on_arrival("apple", "church", since)
     assert not log.missed_on_arrival("bone", "church", since)     # seen there before the search began
     assert log.missed_on_arrival("cake", "church", since)         # never seen there
+
+
+def authors_get_loc(world, x, z):
+    """The authors' rule, re-derived: the position rounded to whole blocks (half to even), every
+    location of map.xlsx grown by 3 blocks (bounds included), the last one holding it wins."""
+    x, z, found = round(x), round(z), None
+    for loc in world.town.all_locations:
+        r = loc.rect
+        if r.xmin - 3 <= x <= r.xmax + 3 and r.zmin - 3 <= z <= r.zmax + 3:
+            found = loc.name
+    return found
+
+
+def test_the_authors_lookup_is_the_last_of_all_18_locations(world):
+    map_lookup = SightingLog(world.items, world.town, "medium")
+    authors = SightingLog(world.items, world.town, "medium", lookup="authors")
+    e = world.town.extent
+    differ = 0
+    for x in (e.xmin + 0.7 * i for i in range(int((e.xmax - e.xmin) / 0.7) + 1)):
+        for z in (e.zmin + 0.7 * k for k in range(int((e.zmax - e.zmin) / 0.7) + 1)):
+            loc = authors.location_of(x, z)
+            assert (loc.name if loc else None) == authors_get_loc(world, x, z), (x, z)
+            differ += loc != map_lookup.location_of(x, z)
+    assert differ > 0
+    # where the bedroom's and the kitchen's margins overlap, the kitchen (high map only) wins
+    assert authors.location_of(145.0, 648.0).name == "kitchen"
+    assert map_lookup.location_of(145.0, 648.0).name == "bedroom"
+    # positions are rounded first: 133.6 is 134, the bedroom's margin, for the authors only
+    assert authors.location_of(133.6, 648.0).name == "bedroom" and map_lookup.location_of(133.6, 648.0) is None
+
+
+def test_a_sighting_in_overlapping_margins_goes_off_the_map_under_the_authors_lookup(world):
+    here = (25.0, 751.0)          # the restaurant's margin and the hospital's (not on the low map)
+    apple = Entity("apple", here[0], 4.0, here[1])
+    logs = {lookup: SightingLog(world.items, world.town, "low", lookup=lookup) for lookup in ("map", "authors")}
+    for log in logs.values():
+        log(obs(*here, items=[apple]))
+    assert logs["map"].pairs() == (("apple", "restaurant"),)
+    assert logs["authors"].pairs() == (("apple", "hospital"),)     # kept, though off the map
+    assert logs["authors"].first_inside("hospital", 0) == 1 and logs["authors"].first_inside("restaurant", 0) is None

@@ -71,11 +71,12 @@ def order_route(plan: Sequence[PlanVisit], here: Point, world: World, nav: Navig
 def run_plan(client: MalmoEnvClient, world: World, nav: Navigator, *, map_name: str,
              plan: Sequence[PlanVisit], start: Point, mission_for: Callable[[Point], str],
              route_mode: str = "listed", search_ticks: int = 1200, identification: str = "narrowed",
-             keep_path: bool = False) -> PlanRunResult:
+             location_lookup: str = "map", keep_path: bool = False) -> PlanRunResult:
     """Run ``plan`` in a new mission built by ``mission_for(agent_position)``; every location of the
     plan must be on ``map_name`` (:class:`~harness.world.town.NotOnMap` before any mission starts).
 
-    ``identification``: how what is seen is matched to display names (see :class:`SightingLog`);
+    ``identification``: how what is seen is matched to display names and ``location_lookup``: which
+    location it is filed under (both: see :class:`SightingLog`);
     ``keep_path``: also return every observed position (for pictures of the run).
     """
     for visit in plan:
@@ -85,8 +86,10 @@ def run_plan(client: MalmoEnvClient, world: World, nav: Navigator, *, map_name: 
     start = nav.safe_point(*start)
     if client.recorder is not None:
         client.recorder.note("plan_run_start", map=map_name, visits=list(plan), start=start,
-                             route_mode=route_mode, motion=nav.settings.motion, identification=identification)
-    sightings = SightingLog(world.items, world.town, map_name, identification=identification)
+                             route_mode=route_mode, motion=nav.settings.motion, identification=identification,
+                             location_lookup=location_lookup)
+    sightings = SightingLog(world.items, world.town, map_name, identification=identification,
+                            lookup=location_lookup)
     first = client.start_mission(mission_for(start))
     body = Body(client, first, sightings, keep_trace=keep_path, time_limit_ticks=client.time_limit_ticks)
     visits = {v.location: v.items for v in plan}

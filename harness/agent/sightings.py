@@ -1,9 +1,18 @@
 """From observations to sightings: which items the agent has seen, and at which location.
 
 Dropped items in the ``item_obs`` range and blocks in the ``block_obs`` grid both count, whether
-the agent was looking for them or not. A sighting's location is the map location whose rectangle,
-grown by 3 blocks, the agent stands in (the authors' rule); sightings elsewhere are not located
-and not kept. One Malmo type can stand for several display names (16 colours of ``wool``...):
+the agent was looking for them or not. A sighting's location is found by one of two lookups:
+
+- ``map``: the location of the trial's map whose rectangle, grown by 3 blocks, holds the agent's
+  position (the last in map.xlsx order where grown rectangles overlap);
+- ``authors`` (their ``get_loc``): the position rounded to whole blocks, as their observation loop
+  rounded it, tried against all 18 locations of map.xlsx, whatever the map; the last match wins,
+  so where margins overlap a sighting can go to a location that is not on the map. Such
+  sightings are kept (they count as observations, as the authors' did); beliefs drop them, as
+  their ``revise`` did.
+
+Sightings outside every grown rectangle are not located and not kept. The same lookup says
+which location the agent is inside, for searches. One Malmo type can stand for several display names (16 colours of ``wool``...):
 a sighting counts for every name it may be, narrowed by the colour or variation a dropped item
 reports (``identification="narrowed"``), or by its type alone (``"type"``, the authors' ``process()``:
 one seen type counts for every row of that type, so it also satisfies a search for any of them).
@@ -20,20 +29,25 @@ from collections import defaultdict
 
 from harness.malmo.observation import Observation
 from harness.world.items import ItemTable
-from harness.world.town import Town
+from harness.world.town import Location, Town
 
 
 IDENTIFICATIONS = ("narrowed", "type")
+LOOKUPS = ("map", "authors")
 
 
 class SightingLog:
     def __init__(self, items: ItemTable, town: Town, map_name: str, range_name: str = "item_obs",
-                 grid_name: str = "block_obs", margin: float = 3.0, identification: str = "narrowed"):
+                 grid_name: str = "block_obs", margin: float = 3.0, identification: str = "narrowed",
+                 lookup: str = "map"):
         if identification not in IDENTIFICATIONS:
             raise ValueError(f"identification {identification!r} is not one of {', '.join(IDENTIFICATIONS)}")
+        if lookup not in LOOKUPS:
+            raise ValueError(f"location lookup {lookup!r} is not one of {', '.join(LOOKUPS)}")
         self.items, self.town, self.map_name = items, town, map_name
         self.range_name, self.grid_name, self.margin = range_name, grid_name, margin
         self.by_type_only = identification == "type"
+        self.authors_lookup = lookup == "authors"
         self.seen: dict[str, set[str]] = defaultdict(set)   # display name -> locations
         self.observations = 0                                # observations given so far
         self.first_seen: dict[tuple[str, str], int] = {}     # (name, location) -> observation number
@@ -59,11 +73,17 @@ class SightingLog:
                 names.update(self._names(block))
         return names
 
+    def location_of(self, x: float, z: float) -> Location | None:
+        """The location a sighting made at (x, z) is filed under (see the module docstring)."""
+        if self.authors_lookup:
+            return self.town.location_at(round(x), round(z), None, self.margin)   # half to even, as numpy
+        return self.town.location_at(x, z, self.map_name, self.margin)
+
     def __call__(self, obs: Observation) -> None:
         n = self.observations = self.observations + 1
         if not obs.has_position:
             return
-        loc = self.town.location_at(obs.x, obs.z, self.map_name, self.margin)  # type: ignore[arg-type]
+        loc = self.location_of(obs.x, obs.z)  # type: ignore[arg-type]
         if loc is None:
             return
         self._inside[loc.name].append(n)

@@ -182,7 +182,8 @@ def _run(ctx: MapContext, spec: TrialSpec, client: MalmoEnvClient, plan: Plan, p
     visits = [PlanVisit(loc, items) for loc, items in plan.visits]
     return run_plan(client, ctx.world, ctx.nav, map_name=spec.map, plan=visits, start=position, mission_for=build,
                     route_mode=cfg.agent.route, search_ticks=search_ticks(cfg),
-                    identification=cfg.agent.identification, keep_path=keep_path)
+                    identification=cfg.agent.identification, location_lookup=cfg.agent.location_lookup,
+                    keep_path=keep_path)
 
 
 def _entry(index: int, plan: Plan, no_plan: bool, r: PlanRunResult) -> RunEntry:
