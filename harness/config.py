@@ -195,8 +195,8 @@ class AgentConfig:
         "map", doc="which location a sighting (and the agent, for a search) is in: map: the trial's map location "
                    "whose rectangle grown by 3 blocks holds the position (the last in map.xlsx order where they "
                    "overlap); authors (their get_loc): the position rounded to whole blocks against all 18 "
-                   "locations of map.xlsx, the last match winning, so a sighting in overlapping margins can go to "
-                   "a location off the map (counted as an observation, dropped from beliefs)")
+                   "locations of map.xlsx, the last match winning, so a sighting on an off-map location's ground "
+                   "or in its margin goes to it (counted as an observation, dropped from beliefs)")
 
 
 @dataclass(frozen=True)

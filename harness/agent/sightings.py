@@ -6,16 +6,18 @@ the agent was looking for them or not. A sighting's location is found by one of 
 - ``map``: the location of the trial's map whose rectangle, grown by 3 blocks, holds the agent's
   position (the last in map.xlsx order where grown rectangles overlap);
 - ``authors`` (their ``get_loc``): the position rounded to whole blocks, as their observation loop
-  rounded it, tried against all 18 locations of map.xlsx, whatever the map; the last match wins,
-  so where margins overlap a sighting can go to a location that is not on the map. Such
-  sightings are kept (they count as observations, as the authors' did); beliefs drop them, as
-  their ``revise`` did.
+  rounded it, tried against all 18 locations of map.xlsx, whatever the map; the last match wins.
+  A sighting on the ground of a location that is not on the map, or where its margin overlaps
+  that of a map location listed before it, goes to that location. Such sightings are kept (they
+  count as observations, as the authors' did); beliefs drop them, as their ``revise`` did.
 
 Sightings outside every grown rectangle are not located and not kept. The same lookup says
-which location the agent is inside, for searches. One Malmo type can stand for several display names (16 colours of ``wool``...):
-a sighting counts for every name it may be, narrowed by the colour or variation a dropped item
-reports (``identification="narrowed"``), or by its type alone (``"type"``, the authors' ``process()``:
-one seen type counts for every row of that type, so it also satisfies a search for any of them).
+which location the agent is inside, for searches.
+
+One Malmo type can stand for several display names (16 colours of ``wool``...): a sighting
+counts for every name it may be, narrowed by the colour or variation a dropped item reports
+(``identification="narrowed"``), or by its type alone (``"type"``, the authors' ``process()``: one
+seen type counts for every row of that type, so it also satisfies a search for any of them).
 
 The log numbers the observations it is given and remembers when each (name, location) was first
 seen and when the agent was inside each location, so a search can tell whether an item was
