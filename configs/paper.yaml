@@ -61,6 +61,7 @@ agent:
   identification: type                   # authors' process(): a seen type counts for every row of that type
   negative_facts: observation            # authors: a failed search at every observation before the item is seen
   location_lookup: authors               # authors' get_loc: all 18 locations, the last match wins
+  astar: authors                         # authors' makePath: unit steps, squared-distance heuristic
 
 backend:
   kind: malmo

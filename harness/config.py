@@ -191,6 +191,12 @@ class AgentConfig:
         "search", doc="search: a failed search is recorded when a location's search ends without the item; "
                       "observation (the authors'): at every observation inside the location while the item is not "
                       "yet seen there, and it outlasts a later sighting")
+    astar: Literal["ours", "authors"] = _spec(
+        "ours", doc="the coarse routes legs follow: ours: shortest paths on the maze (world distances, an admissible "
+                    "heuristic), pulled taut on the block map, and block-level paths inside a location; authors (their "
+                    "makePath): unit steps, a squared-distance heuristic, neighbours west, east, north, south, ties as "
+                    "their heap leaves them, their start and goal nodes, so routes can be longer than the shortest; "
+                    "every leg, inside locations too, walks each of their waypoints in turn")
     location_lookup: Literal["map", "authors"] = _spec(
         "map", doc="which location a sighting (and the agent, for a search) is in: map: the trial's map location "
                    "whose rectangle grown by 3 blocks holds the position (the last in map.xlsx order where they "

@@ -22,6 +22,10 @@ waypoint tolerance of the target; in and around locations it lands only where ev
 pickup reach has been in ``item_obs`` range, since walking there it would have seen them coming
 (landing on an unseen item picks it up before any observation shows it).
 
+Under the authors' A* (``astar: authors``, :mod:`harness.world.authors_astar`) the coarse route
+is theirs and every leg, inside a location as well, heads for each of its waypoints in turn (as
+their agent walked), each piece still checked on the block map as above.
+
 A leg ends when the target is reached, when a ``stop_when`` test says so (e.g. every item
 looked for has been seen), when its game-time budget runs out, or after too many recoveries.
 The nine exit markers end the mission when the agent comes within their tolerance, so legs other
@@ -40,6 +44,7 @@ from harness.agent.body import WALK_BLOCKS_PER_TICK, Body, wait_ticks
 from harness.agent.controller import STOP, ControlGains, steer, stop_ticks
 from harness.agent.local_map import BODY_HALF_WIDTH, HALF_WIDTH, BlockMap, near_exits, open_columns
 from harness.world import PathFinder, World
+from harness.world.authors_astar import AuthorsPathFinder
 from harness.world.maze import Maze
 
 log = logging.getLogger(__name__)
@@ -50,6 +55,7 @@ Point = tuple[float, float]
 @dataclass(frozen=True)
 class NavigationSettings:
     motion: str = "continuous"          # continuous | teleport
+    astar: str = "ours"                 # ours | authors: the coarse routes (see harness.config AgentConfig.astar)
     waypoint_tolerance: float = 1.0     # blocks, at the leg's final target
     pass_tolerance: float = 1.6         # blocks, at intermediate waypoints
     leg_ticks: int = 1200               # game ticks a leg may take at least (60 s)
@@ -84,6 +90,8 @@ def _exit_zone_maze(maze: Maze, exits: Sequence[tuple[float, float, float]], mar
     return Maze(blocked, maze.extent)
 
 
+ASTARS = ("ours", "authors")
+
 #: Blocks around a location's rectangle in which a teleport lands only where it has seen the items.
 NEAR_LOCATION = 3.0
 
@@ -93,8 +101,12 @@ class Navigator:
                  settings: NavigationSettings = NavigationSettings()):
         self.world, self.settings = world, settings
         self.exits = tuple(exits)
-        self.plain = world.paths
-        self.safe = PathFinder(_exit_zone_maze(world.maze, self.exits, settings.exit_margin))
+        if settings.astar not in ASTARS:
+            raise ValueError(f"astar {settings.astar!r} is not one of {', '.join(ASTARS)}")
+        self.authors_routes = settings.astar == "authors"
+        finder = AuthorsPathFinder if self.authors_routes else PathFinder
+        self.plain = AuthorsPathFinder(world.maze) if self.authors_routes else world.paths
+        self.safe = finder(_exit_zone_maze(world.maze, self.exits, settings.exit_margin))
         self._rects = tuple(loc.rect for loc in world.town.all_locations)
         prior, x0, z0 = open_columns(world.maze, self._rects)
         self._prior = (prior, x0, z0, near_exits(prior.shape, x0, z0, self.exits, settings.exit_margin))
@@ -105,17 +117,9 @@ class Navigator:
         return self.safe.maze.snap(x, z)
 
     def waypoints(self, start: Point, target: Point, avoid_exits: bool = True) -> list[Point]:
-        """Cell centres from the agent's cell to the target's, ending at the target itself when it
-        lies in a free cell. The first centre is dropped when the agent already stands in that cell:
-        the straight line from anywhere in a cell to the next cell's centre stays inside the two."""
-        finder = self.safe if avoid_exits else self.plain
-        maze = finder.maze
-        pts = finder.path(start, target)
-        if len(pts) > 1 and maze.cell_of(*start) == maze.cell_of(*pts[0]):
-            pts = pts[1:]
-        if maze.cell_of(*target) == maze.cell_of(*pts[-1]) and maze.is_free(maze.cell_of(*target)):
-            pts[-1] = target
-        return pts
+        """The coarse waypoints of a leg from ``start`` to ``target`` (see the path finders'
+        ``waypoints``); empty when the authors' search found no path."""
+        return (self.safe if avoid_exits else self.plain).waypoints(start, target)
 
     def route_distance(self, a: Point, b: Point) -> float:
         return self.safe.distance(a, b)
@@ -152,8 +156,19 @@ class Navigator:
 
         The coarse waypoints are pulled taut: from each point the route goes straight to the
         furthest of the next ``lookahead`` waypoints in clear sight; when none is, a block-level
-        path leads to the waypoint after next (past what is in the way)."""
-        coarse = [target] if self._same_location(start, target) else self.waypoints(start, target, avoid_exits)
+        path leads to the waypoint after next (past what is in the way). Under the authors' A*
+        every leg follows their waypoints one by one, as their agent did, and a route on which their
+        search gave up short of the target is not reachable (the leg ends where it stops)."""
+        complete = True
+        if self.authors_routes:      # their agent walked every waypoint of every leg
+            coarse, lookahead = self.waypoints(start, target, avoid_exits), 1
+            complete = (self.safe if avoid_exits else self.plain).reaches(start, target)
+            if not coarse:
+                return [], False
+        elif self._same_location(start, target):
+            coarse = [target]
+        else:
+            coarse = self.waypoints(start, target, avoid_exits)
         out: list[Point] = []
         here, k = start, 0
         while k < len(coarse):
@@ -175,7 +190,7 @@ class Navigator:
                 k = m + 1           # make for the waypoints after it instead
                 continue
             k = m + 1
-        return out, True
+        return out, complete
 
     @staticmethod
     def _still_clear(bmap: BlockMap, here: Point, route: list[Point], i: int, avoid_exits: bool,
@@ -205,7 +220,7 @@ class Navigator:
         else:
             finder = self.safe if avoid_exits else self.plain
             walk_ticks = finder.distance(body.position, target) / WALK_BLOCKS_PER_TICK
-            budget = max(self.settings.leg_ticks, math.ceil(3 * walk_ticks))
+            budget = max(self.settings.leg_ticks, math.ceil(3 * walk_ticks) if math.isfinite(walk_ticks) else 0)
         if self.settings.motion == "teleport":
             return self._hop_to(body, target, stop_when, budget, avoid_exits)
         return self._drive_to(body, target, stop_when, budget, avoid_exits)

@@ -20,7 +20,7 @@ def navigation_settings(cfg: Config) -> NavigationSettings:
     from mission_xml.handlers import TURN_SPEED_DEGS
 
     return NavigationSettings(
-        motion=cfg.agent.motion, waypoint_tolerance=cfg.agent.waypoint_tolerance,
+        motion=cfg.agent.motion, astar=cfg.agent.astar, waypoint_tolerance=cfg.agent.waypoint_tolerance,
         leg_ticks=search_ticks(cfg), ground_y=float(mission_xml.GROUND_Y),
         gains=ControlGains(turn_speed_degs=float(TURN_SPEED_DEGS)))
 

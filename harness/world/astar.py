@@ -3,8 +3,9 @@
 Costs are world distances (a step east or west costs the cell width 4.72, north or south the
 cell height 4.2), with the Manhattan distance in blocks as the heuristic, which is admissible
 and consistent, so the paths are optimal. Unlike the authors' A* (unit steps, a squared-distance
-heuristic that is not admissible, and a silent partial path when it gives up), an unreachable
-goal is an error, raised before any search when the two cells lie in different components.
+heuristic that is not admissible, and a silent partial path when it gives up: kept, for their
+routes, in :mod:`harness.world.authors_astar`), an unreachable goal is an error, raised before
+any search when the two cells lie in different components.
 
 The neighbour table and the connected components are computed once per maze; a query is then a
 plain heap-based A* over integer cell ids, and its answer is kept (a trial asks for the same few
@@ -121,6 +122,19 @@ class PathFinder:
         a = self.maze.nearest_free(*start)
         b = self.maze.nearest_free(*goal)
         return [self.maze.centre(c) for c in self.cell_path(a, b)]
+
+    def waypoints(self, start: tuple[float, float], target: tuple[float, float]) -> list[tuple[float, float]]:
+        """The points a leg heads for: cell centres from the agent's cell to the target's, ending at
+        the target itself when it lies in a free cell. The first centre is dropped when the agent
+        already stands in that cell: the straight line from anywhere in a cell to the next cell's
+        centre stays inside the two."""
+        maze = self.maze
+        pts = self.path(start, target)
+        if len(pts) > 1 and maze.cell_of(*start) == maze.cell_of(*pts[0]):
+            pts = pts[1:]
+        if maze.cell_of(*target) == maze.cell_of(*pts[-1]) and maze.is_free(maze.cell_of(*target)):
+            pts[-1] = target
+        return pts
 
     def distance(self, start: tuple[float, float], goal: tuple[float, float]) -> float:
         """Walking distance in blocks along the optimal cell path (centre to centre)."""
