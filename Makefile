@@ -49,6 +49,8 @@ report: $(VENV)
 
 bench: $(VENV)
 	$(PY) benchmarks/astar.py
+	$(PY) benchmarks/authors_astar.py
+	$(PY) benchmarks/location_lookup.py
 	$(PY) benchmarks/mission_build.py
 	$(PY) benchmarks/mock_steps.py
 	$(PY) benchmarks/plan_run.py
