@@ -228,6 +228,8 @@ class BackendConfig:
                                                         "mission's first frame (a real client's world generation)")
     mock_tick_jitter: float = _spec(0.0, ge=0.0, le=0.9, doc="mock, free clock: each tick lasts ms_per_tick x "
                                                               "(1 + u), u uniform in [-jitter, jitter]")
+    mock_step_waits: bool = _spec(True, doc="mock, free clock: a Step with no new tick waits for the next (up to "
+                                            "3 s), as Malmo's does; false: it answers at once with no observation")
     connect_timeout_s: float = _spec(30.0, gt=0.0)
     read_timeout_s: float = _spec(60.0, gt=0.0)
     start_timeout_s: float = _spec(180.0, gt=0.0, doc="seconds a mission may take to start (world generation)")

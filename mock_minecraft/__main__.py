@@ -95,6 +95,9 @@ def add_arguments(parser: argparse.ArgumentParser, log_level_default: str | None
                              "MissionInit within S/2 s of the last mission's end is refused (default 0)")
     parser.add_argument("--tick-jitter", type=_fraction, default=0.0, metavar="F",
                         help="free clock: each tick lasts MsPerTick x (1 + u), u uniform in [-F, F] (default 0)")
+    parser.add_argument("--no-step-wait", dest="step_waits", action="store_false",
+                        help="free clock: a Step with no new tick answers at once with no observation, instead "
+                             "of waiting (up to 3 s) for the next tick as Malmo's does")
     parser.add_argument("--strict", action="store_true",
                         help="refuse (started flag 0) a mission with anything the mock does not simulate "
                              "(a MazeDecorator, DrawEntity, a default world...), naming it; by default such a "
@@ -136,7 +139,7 @@ def _serve(args: argparse.Namespace) -> int:
         return EXIT_USAGE
     logging.basicConfig(level=args.log_level, stream=sys.stderr,
                         format="%(asctime)s %(levelname)s %(name)s: %(message)s")
-    free = FreeClockOptions(args.start_delay, args.tick_jitter) if args.clock == "free" else None
+    free = FreeClockOptions(args.start_delay, args.tick_jitter, args.step_waits) if args.clock == "free" else None
     options = RunOptions(ticks_per_step=args.ticks_per_step, lag=args.lag, realtime=args.realtime,
                          spin_us=args.spin_us, hello_timeout=args.hello_timeout, strict=args.strict,
                          free_clock=free)

@@ -9,9 +9,12 @@ running one would be by then:
   ``1 + u`` with ``u`` uniform in ``[-jitter, +jitter]`` (seeded by the mission token);
 - the first tick (TotalTime 0's observation) falls ``start_delay`` seconds after the MissionInit:
   world generation on a real client takes seconds, and until then there is no frame;
-- a Step returns the latest tick's observation JSON if no Step has returned it yet, else ``""``
-  (the client sees the same observation again); its commands act after that observation was
-  produced, from the next tick on, as Malmo runs queued commands after a tick's ``sendData``;
+- a Step returns the latest tick's observation JSON that no Step has returned yet; when there is
+  none it waits for the next tick (up to Malmo's 3 s), as a real MalmoEnv Step blocks until there
+  is a frame it has not returned, so a client that steps faster than the game ticks gets every
+  tick once (``step_waits`` False answers at once instead, ``""`` when no tick passed: the client
+  sees the same observation again). Its commands act after that observation was produced, from
+  the next tick on, as Malmo runs queued commands after a tick's ``sendData``;
 - continuous ``turn``/``pitch`` integrate wall-clock time, ``Δyaw = v · turnSpeedDegs ·
   (50 / MsPerTick) · Δt``, so a tick that lasts longer than MsPerTick turns further.
 """
@@ -38,6 +41,9 @@ class FreeClockOptions:
     start_delay: float = 0.0
     #: Largest relative deviation of a tick's length from MsPerTick (0 = every tick exactly MsPerTick).
     tick_jitter: float = 0.0
+    #: A Step with no new tick waits for the next one (up to 3 s), as Malmo's does; False: it
+    #: answers at once with no observation.
+    step_waits: bool = True
 
 
 class FreeClock:
@@ -47,6 +53,7 @@ class FreeClock:
                  now: Callable[[], float] = time.monotonic, sleep: Callable[[float], None] = time.sleep):
         self.mission = mission
         self.jitter = options.tick_jitter
+        self.step_waits = options.step_waits
         self._now, self._sleep = now, sleep
         self._rng = random.Random(seed)
         self.nominal = mission.spec.ms_per_tick / 1000.0
@@ -87,6 +94,19 @@ class FreeClock:
         if ran:
             self._unseen = True
         return ran
+
+    def wait_for_unseen(self) -> None:
+        """Block until a tick no Step has returned is in (up to Malmo's 3 s), as a MalmoEnv Step
+        waits for a frame it has not returned."""
+        if not self.step_waits:
+            return
+        deadline = self._now() + FRAME_WAIT_SECONDS
+        while not self._unseen and self.mission.ended is None:
+            now = self._now()
+            if now >= deadline:
+                return
+            self._sleep(max(0.0, min(self._next_tick_at, deadline) - now))
+            self.catch_up()
 
     def step(self, actions: str) -> str:
         """The latest observation not yet returned ("" if none), then this Step's commands

@@ -306,6 +306,8 @@ class Session:
             elif state.clock is not None and not state.clock.running:
                 pass                         # no frame yet: sent 0, as Malmo after its 3 s wait
             else:
+                if state.clock is not None:
+                    state.clock.wait_for_unseen()
                 info = mission.step(actions) if state.clock is None else state.clock.step(actions)
                 sent = 1
                 reward = mission.take_reward()

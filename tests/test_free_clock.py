@@ -30,7 +30,16 @@ def config(ms_per_tick: int, motion: str = "continuous", **backend):
 
 @pytest.fixture(scope="module")
 def free_mock():
+    """The free clock as Malmo's: a Step waits for a tick it has not returned."""
     server = MockServer(extra_args=["--clock", "free"])
+    yield server.address
+    server.stop()
+
+
+@pytest.fixture(scope="module")
+def answering_mock():
+    """The free clock with Steps that answer at once (no observation when no tick passed)."""
+    server = MockServer(extra_args=["--clock", "free", "--no-step-wait"])
     yield server.address
     server.stop()
 
@@ -67,9 +76,19 @@ def raw_mission(world, address, cfg):
     return conn, document
 
 
-def test_the_world_runs_between_steps_and_a_step_returns_the_latest_observation(world, free_mock):
-    cfg = config(100)
+def test_a_step_sent_faster_than_the_ticks_returns_each_ticks_observation_once(world, free_mock):
+    cfg = config(50)
     nav, client, body = start_body(world, free_mock, cfg)
+    with client:
+        replies = [client.step([]) for _ in range(20)]      # as fast as the socket allows
+    assert all(r.fresh for r in replies)                    # never an empty reply
+    times = [r.observation.total_time for r in replies]
+    assert times == list(range(times[0], times[0] + 20))    # every tick, each once
+
+
+def test_the_world_runs_between_steps_and_a_step_returns_the_latest_observation(world, answering_mock):
+    cfg = config(100, mock_step_waits=False)
+    nav, client, body = start_body(world, answering_mock, cfg)
     with client:
         steps, first = body.stats.steps, body.ticks
         while body.ticks < first + 5:
@@ -160,7 +179,8 @@ def test_walk_trial_and_sweep_backends_start_the_mock_on_the_configured_clock(wo
     from harness.malmo.backends import services
 
     for clock, repeats in (("free", True), ("stepped", False)):
-        cfg = config_from_mapping({"mission": {"ms_per_tick": 500}, "backend": {"kind": "mock", "mock_clock": clock}})
+        cfg = config_from_mapping({"mission": {"ms_per_tick": 500},
+                                   "backend": {"kind": "mock", "mock_clock": clock, "mock_step_waits": False}})
         with services(cfg.backend, 1) as (address,):             # clt walk, clt trial
             assert repeats_an_observation(world, address, cfg) == repeats, clock
         worker = TrialWorker(cfg, tmp_path)                      # the sweep's workers
@@ -173,6 +193,8 @@ def test_walk_trial_and_sweep_backends_start_the_mock_on_the_configured_clock(wo
 def test_the_backend_passes_the_clock_options_to_the_mock():
     cfg = config(50, mock_start_delay_s=1.5, mock_tick_jitter=0.2)
     assert mock_clock_args(cfg.backend) == ["--clock", "free", "--start-delay", "1.5", "--tick-jitter", "0.2"]
+    answering = config(50, mock_step_waits=False)
+    assert mock_clock_args(answering.backend)[-1] == "--no-step-wait"
     assert mock_clock_args(config_from_mapping({"backend": {"kind": "mock"}}).backend) == []
 
 
@@ -205,12 +227,12 @@ def test_walks_in_real_time(world, free_mock):
     tour(world, free_mock, config(50), ["post office", "school"])
 
 
-def test_an_observation_repeated_over_many_steps_is_no_stall(world, free_mock):
+def test_an_observation_repeated_over_many_steps_is_no_stall(world, answering_mock):
     # ticks of 100 ms: every observation comes back for several Steps, while the agent walks north
     # along a clear street; counted in Steps it would look stalled, counted in ticks it is not
-    cfg = config(100)
+    cfg = config(100, mock_step_waits=False)
     start, target = (120.0, 690.0), (120.0, 678.0)
-    leg, body = walk(world, free_mock, cfg, target, start=start)
+    leg, body = walk(world, answering_mock, cfg, target, start=start)
     assert leg.outcome == "reached" and leg.recoveries == 0
     assert body.stats.steps > 2 * body.stats.ticks
 

@@ -69,7 +69,7 @@ def mock_clock_args(cfg: BackendConfig) -> list[str]:
     if cfg.mock_clock == "stepped":
         return []
     return ["--clock", "free", "--start-delay", repr(cfg.mock_start_delay_s),
-            "--tick-jitter", repr(cfg.mock_tick_jitter)]
+            "--tick-jitter", repr(cfg.mock_tick_jitter), *([] if cfg.mock_step_waits else ["--no-step-wait"])]
 
 
 class MockServer:
