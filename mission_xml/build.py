@@ -37,7 +37,7 @@ def mission_summary(task: str, map_name: str, seed: int, plan: int | None = None
 
 
 def build_mission(world: World, cfg: MissionConfig, *, map_name: str, seed: int,
-                  agent_at: tuple[float, float] | None = None, summary: str = "") -> str:
+                  agent_at: tuple[float, float] | None = None, summary: str = "", look_around: bool = False) -> str:
     """The mission XML for one plan run on ``map_name`` with the trial's ``seed``.
 
     ``agent_at`` None starts the agent where a trial's first mission starts
@@ -46,16 +46,17 @@ def build_mission(world: World, cfg: MissionConfig, *, map_name: str, seed: int,
 
     A trial's plan runs differ only in where the agent starts (and the summary), so the rest of
     the document is written and validated once per (map, seed, config) and those two are filled
-    in: the same bytes as :func:`write_mission` writes from scratch.
+    in: the same bytes as :func:`write_mission` writes from scratch. ``look_around``: with the
+    teleporting agent's wider observation ranges.
     """
     x, z = agent_start(world, seed) if agent_at is None else start_position(world, agent_at)
     summary = summary or f"CLT mission: map {map_name}, seed {seed}"
-    template = _template(world, cfg, map_name, seed)
+    template = _template(world, cfg, map_name, seed, look_around)
     return template.fill(summary, x, z)
 
 
 def write_mission(world: World, cfg: MissionConfig, *, map_name: str, seed: int, x: float, z: float,
-                  summary: str, validate: bool = True) -> str:
+                  summary: str, validate: bool = True, look_around: bool = False) -> str:
     """The whole document written from scratch (no cached part), agent at (x, z)."""
     mission = etree.Element(tag("Mission"), nsmap={None: MALMO_NS})
     child(child(mission, "About"), "Summary", summary)
@@ -68,7 +69,7 @@ def write_mission(world: World, cfg: MissionConfig, *, map_name: str, seed: int,
     for p in placed:
         draw_placed(decorator, p)
     server_quits(handlers, cfg)
-    agent_section(mission, cfg, x, z)
+    agent_section(mission, cfg, x, z, look_around)
     xml = XML_DECLARATION + etree.tostring(mission, pretty_print=True, encoding="UTF-8")
     if validate:
         validate_mission(xml)
@@ -90,12 +91,12 @@ _X, _Z = 987654.25, -987654.75    # stand-ins for the agent's x and z (no other 
 
 
 @lru_cache(maxsize=16)
-def _template(world: World, cfg: MissionConfig, map_name: str, seed: int) -> _Template:
+def _template(world: World, cfg: MissionConfig, map_name: str, seed: int, look_around: bool) -> _Template:
     """Write the document once with stand-ins, validated with real values in their place (a
     decimal and a string put where a decimal and a string stood keep it valid)."""
     start = agent_start(world, seed)
     doc = write_mission(world, cfg, map_name=map_name, seed=seed, x=_X, z=_Z, summary="summary",
-                        validate=False)
+                        validate=False, look_around=look_around)
     summary_at = f"<Summary>{_text_content('summary')}</Summary>"
     placement = f'x="{decimal_text(_X)}" y="{decimal_text(GROUND_Y)}" z="{decimal_text(_Z)}"'
     if doc.count(summary_at) != 1 or doc.count(placement) != 1:

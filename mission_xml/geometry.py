@@ -23,3 +23,12 @@ TOP_VISIBLE_Y = GROUND_Y + BLOCK_OBS_MAX[1]
 
 #: Items are drawn this many blocks in from the edges of their location's rectangle (the authors').
 INTERIOR_MARGIN = 3
+
+#: Teleporting agents' missions also carry wider ranges, ``item_look`` and ``block_look``, this
+#: many blocks each way around the body (the grid's y as ``block_obs``'s), from which the agent
+#: cuts what its walker would see along the next stretch (``harness.agent.views``); ``item_look``
+#: reaches ``LOOK_UP`` blocks up and down, so that it shows items still falling or pushed up.
+LOOK_AROUND = 8
+LOOK_UP = 4
+ITEM_LOOK = "item_look"
+BLOCK_LOOK = "block_look"

@@ -14,7 +14,8 @@ from lxml import etree
 
 from harness.config import MissionConfig
 from mission_xml.exits import exit_markers
-from mission_xml.geometry import BLOCK_OBS_MAX, BLOCK_OBS_MIN, GROUND_Y, ITEM_OBS_RANGE
+from mission_xml.geometry import (BLOCK_LOOK, BLOCK_OBS_MAX, BLOCK_OBS_MIN, GROUND_Y, ITEM_LOOK, ITEM_OBS_RANGE,
+                                  LOOK_AROUND, LOOK_UP)
 from mission_xml.xmltree import child, decimal_text
 
 AGENT_NAME = "Agent"
@@ -41,7 +42,9 @@ def server_quits(handlers: etree._Element, cfg: MissionConfig) -> None:
     child(handlers, "ServerQuitWhenAnyAgentFinishes")
 
 
-def agent_section(mission: etree._Element, cfg: MissionConfig, x: float, z: float) -> None:
+def agent_section(mission: etree._Element, cfg: MissionConfig, x: float, z: float, look_around: bool = False) -> None:
+    """The agent: Creative, its observations and commands, the exit markers; ``look_around``
+    adds the teleporting agent's wider ranges (``mission_xml.geometry.LOOK_AROUND``)."""
     section = child(mission, "AgentSection", mode="Creative")
     child(section, "Name", AGENT_NAME)
     start = child(section, "AgentStart")
@@ -52,9 +55,16 @@ def agent_section(mission: etree._Element, cfg: MissionConfig, x: float, z: floa
     nearby = child(handlers, "ObservationFromNearbyEntities")
     xr, yr, zr = ITEM_OBS_RANGE
     child(nearby, "Range", name="item_obs", xrange=str(xr), yrange=str(yr), zrange=str(zr))
-    grid = child(child(handlers, "ObservationFromGrid"), "Grid", name="block_obs")
+    if look_around:
+        child(nearby, "Range", name=ITEM_LOOK, xrange=str(LOOK_AROUND), yrange=str(LOOK_UP), zrange=str(LOOK_AROUND))
+    grids = child(handlers, "ObservationFromGrid")
+    grid = child(grids, "Grid", name="block_obs")
     child(grid, "min", **dict(zip("xyz", map(str, BLOCK_OBS_MIN))))
     child(grid, "max", **dict(zip("xyz", map(str, BLOCK_OBS_MAX))))
+    if look_around:
+        wide = child(grids, "Grid", name=BLOCK_LOOK)
+        child(wide, "min", x=str(-LOOK_AROUND), y=str(BLOCK_OBS_MIN[1]), z=str(-LOOK_AROUND))
+        child(wide, "max", x=str(LOOK_AROUND), y=str(BLOCK_OBS_MAX[1]), z=str(LOOK_AROUND))
     child(handlers, "ObservationFromFullInventory")
     child(handlers, "ContinuousMovementCommands", turnSpeedDegs=str(TURN_SPEED_DEGS))
     child(handlers, "AbsoluteMovementCommands")

@@ -97,15 +97,6 @@ def test_what_is_seen_overrides_the_prior_and_what_was_walked_into_stays_blocked
     assert m.passable(m.index(10.5, 13.5))
 
 
-def test_only_landings_whose_pickup_reach_has_been_in_item_range_are_in_view():
-    m = open_map()
-    m.observe(10.5, 4.0, 10.5, None)                 # item_obs reaches centres within 3 blocks
-    assert m.in_view_near((11.9, 10.5))              # centres 10.5..12.5 are within reach: all in view
-    assert not m.in_view_near((12.5, 10.5))          # the centre 13.5 is 3 blocks off: not in view
-    m.observe(13.0, 4.0, 10.5, None)
-    assert m.in_view_near((12.5, 10.5))
-
-
 def _crosses(a, b, cx, cz, half):
     """Whether the straight move a -> b of a body of half-width ``half`` enters column (cx, cz)
     by more than rounding: sampled finely along the move (a slow, independent check of
@@ -121,47 +112,20 @@ def _crosses(a, b, cx, cz, half):
 
 @settings(max_examples=200, deadline=None)
 @given(blocked=st.sets(st.tuples(st.integers(0, 11), st.integers(0, 11)), max_size=12),
-       unseen=st.sets(st.tuples(st.integers(0, 11), st.integers(0, 11)), max_size=30),
        a=st.tuples(st.floats(-1, 13), st.floats(-1, 13)), b=st.tuples(st.floats(-1, 13), st.floats(-1, 13)),
-       half=st.sampled_from([0.3, 0.4]), seen=st.booleans())
-def test_a_move_is_clear_unless_the_body_enters_a_blocked_or_unseen_column(blocked, unseen, a, b, half, seen):
-    """On and off the map's edge (columns off the map are blocked), with and without ``seen``;
-    the columns the body overlaps where it stands do not count."""
+       half=st.sampled_from([0.3, 0.4]))
+def test_a_move_is_clear_unless_the_body_enters_a_blocked_column(blocked, a, b, half):
+    """On and off the map's edge (columns off the map are blocked); the columns the body
+    overlaps where it stands do not count."""
     m = open_map(blocked, size=12)
-    for x in range(12):
-        for z in range(12):
-            if (x, z) not in unseen:
-                m.seen[z * 12 + x] = 1
     here = {(int(np.floor(a[0] + dx)), int(np.floor(a[1] + dz))) for dx in (-0.3, 0.3) for dz in (-0.3, 0.3)}
     closed = {(x, z) for x in range(-3, 16) for z in range(-3, 16)
-              if not (0 <= x < 12 and 0 <= z < 12) or (x, z) in blocked or (seen and (x, z) in unseen)}
+              if not (0 <= x < 12 and 0 <= z < 12) or (x, z) in blocked}
     entered = [c for c in closed - here if _crosses(a, b, *c, half)]
-    clear = m.clear(a, b, half=half, seen=seen)
+    clear = m.clear(a, b, half=half)
     if entered:
         assert not clear, entered
     elif clear is False:         # only a graze the sampling missed may tell them apart
         assert any(_crosses(a, b, *c, half + 1e-2) for c in closed - here)
 
 
-@settings(max_examples=300, deadline=None)
-@given(at=st.tuples(st.floats(8.0, 11.99), st.floats(8.0, 11.99)), angle=st.floats(0, 6.2832))
-def test_grid_reach_is_as_far_as_the_body_stays_on_the_last_grid(at, angle):
-    """The longest move towards a point that keeps the whole body (0.6 wide) on the 7 x 7
-    columns the last block_obs showed around the floored feet: from where in its column the
-    agent stands, 2.7 to 3.7 blocks straight ahead, further diagonally."""
-    import math
-
-    m = open_map(size=24)
-    m.observe(at[0], 4.0, at[1], grid_with({}))
-    towards = (at[0] + 10 * math.cos(angle), at[1] + 10 * math.sin(angle))
-    reach = m.grid_reach(at, towards)
-    fx, fz = math.floor(at[0]), math.floor(at[1])
-
-    def body_on_grid(t):
-        x, z = at[0] + (towards[0] - at[0]) * t / 10, at[1] + (towards[1] - at[1]) * t / 10
-        return fx - 3 <= x - 0.3 and x + 0.3 < fx + 4 and fz - 3 <= z - 0.3 and z + 0.3 < fz + 4
-
-    assert 2.69 <= reach <= 3.7 * math.sqrt(2) + 1e-6
-    assert body_on_grid(reach) and not body_on_grid(reach + 0.01)
-    assert m.clear(at, (at[0] + (towards[0] - at[0]) * reach / 10, at[1] + (towards[1] - at[1]) * reach / 10),
-                   half=0.3, seen=True)

@@ -161,35 +161,30 @@ def test_the_missions_time_limit_ends_a_teleport_run_where_it_ends_a_walk(world,
     assert hopped.end == pytest.approx(walked.end, abs=4.0)          # about as far along the way
 
 
-def test_a_teleport_picks_up_only_items_it_has_been_shown(world, mock):
-    # every item drawn, in the most crowded location: hops land among them, but never where an
-    # item within pickup reach has not been in item_obs range (walking, the agent sees each coming)
-    placed = mission_xml.item_placements(world, "low", SEED, "every_item")
-    standing = Counter(p.location for p in placed if p.draw == "block" and p.y >= GROUND_Y)
-    location = max(world.town.locations("low"), key=lambda loc: standing[loc.name] / len(interior_columns(loc)))
-    cfg = config_from_mapping({"agent": {"motion": "teleport"}, "backend": {"kind": "mock"},
-                               "mission": {"placement": "every_item"}})
-    shown: set[tuple[str, str | None]] = set()
-    unshown_pickups = []
-    held = Counter()
-
-    def watch(obs):
-        now = Counter()
-        for slot in obs.held():
-            now[(slot.item, slot.colour)] += slot.size
-        unshown_pickups.extend(k for k, n in now.items() if n > held[k] and k not in shown)
-        held.clear()
-        held.update(now)
-        shown.update((e.name, e.colour) for e in obs.items_in("item_obs"))
-
-    with client_for(mock, cfg) as client:
-        log = SightingLog(world.items, world.town, "low")
-        xml = mission_factory(world, cfg, map_name="low", seed=SEED)(location.entrance)
-        body = Body(client, client.start_mission(xml), lambda o: (log(o), watch(o)))
-        body.wait_for_position()
-        for _ in range(12):                              # past the drawn items' pickup delay
-            body.act([])
-        result = search_location(navigator(world, cfg), body, log, location, ("no such item",), search_ticks(cfg))
-    assert sum(held.values()) >= 5                       # it did walk over items
-    assert unshown_pickups == []
-    assert result.reason == "pattern_done"
+def test_a_teleport_search_is_the_walk_fast_forwarded(world, mock):
+    """In the most crowded location, the teleporting agent's walker takes the walker's path to the
+    last bit wherever it is shown a view (a view at every tick it sees anything new), sees the
+    same things, and ends where, when and how far the walker does."""
+    location = most_crowded(world, "low")
+    runs = {}
+    for motion in MOTIONS:
+        cfg = config(motion)
+        shown: dict[int, tuple[float, float]] = {}
+        with client_for(mock, cfg) as client:
+            log = SightingLog(world.items, world.town, "low", identification="type")
+            xml = mission_factory(world, cfg, map_name="low", seed=SEED)(location.entrance)
+            body = Body(client, client.start_mission(xml),
+                        lambda o: (log(o), shown.__setitem__(o.total_time, (o.x, o.z))))
+            body.wait_for_position()
+            result = search_location(navigator(world, cfg), body, log, location, ("no such item",),
+                                     search_ticks(cfg))
+        runs[motion] = (result, body, shown, {k: set(v) for k, v in log.seen.items()})
+    (walked, walker, steps, seen), (hopped, hopper, views, hop_seen) = runs["continuous"], runs["teleport"]
+    assert hop_seen == seen and len(seen) > 20
+    assert (hopped.points_visited, hopped.unreachable, hopped.reason) == \
+        (walked.points_visited, walked.unreachable, walked.reason)
+    assert (hopper.ticks, hopper.stats.distance_cm) == (walker.ticks, walker.stats.distance_cm)
+    assert hopper.position == pytest.approx(walker.position, abs=1e-3)      # tp writes 3 decimals
+    moved = [t for t in views if t > 0]
+    assert len(moved) > 100 and all(views[t] == steps[t] for t in moved)     # to the last bit
+    assert hopper.stats.steps * 5 < walker.stats.steps                      # and it is fast

@@ -19,7 +19,6 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from harness.agent.controller import RESTART_TICKS, ControlGains, heading_to, turn_ticks
 from harness.malmo.client import MalmoEnvClient
 from harness.malmo.observation import Observation
 
@@ -48,8 +47,8 @@ class BodyStats:
     last_distance: int | None = None
     path_blocks: float = 0.0
     wall_s: float = 0.0
-    #: Teleport hops are charged the game time and distance walking them would take: the ticks
-    #: beyond those the server ran for the hop, and the centimetres DistanceTravelled leaves out.
+    #: Teleporting, the mission's clock and distance are its walker's: the ticks it walked beyond
+    #: those the server ran, and the centimetres DistanceTravelled leaves out.
     hop_ticks: float = 0.0
     hop_cm: float = 0.0
 
@@ -86,6 +85,8 @@ class Body:
         self.time_limit_ticks = time_limit_ticks
         #: The navigator's block-level knowledge of this mission (harness.agent.local_map.BlockMap).
         self.block_map = None
+        #: Teleporting: the walker this body stands in for (harness.agent.motion.Teleporting)
+        self.walker = None
         self.done = False
         #: (ticks, x, z, yaw, commands) per step, when asked for (``clt walk`` prints it)
         self.trace: list[tuple[int, float | None, float | None, float | None, tuple[str, ...]]] | None = \
@@ -123,8 +124,10 @@ class Body:
             s.first_distance = obs.distance_travelled if s.first_distance is None else s.first_distance
             s.last_distance = obs.distance_travelled
 
-    def act(self, commands: Sequence[str]) -> Observation:
-        """Send one step's commands; return the newest observation. Raises MissionOver when done."""
+    def act(self, commands: Sequence[str], dispatch: bool = True) -> Observation:
+        """Send one step's commands; return the newest observation. Raises MissionOver when done.
+        ``dispatch`` False keeps a fresh observation from the sightings and the block map (a
+        teleporting body's look-around: what it shows them is its walker's views)."""
         if self.done:
             raise MissionOver("the mission has ended")
         before = self.obs
@@ -141,10 +144,8 @@ class Body:
                 self.stats.path_blocks += math.hypot(obs.x - before.x, obs.z - before.z)  # type: ignore[operator]
             self.obs = obs
             self._account(obs)
-            if self.on_observation is not None:
-                self.on_observation(obs)
-            for watch in self.watchers:
-                watch(obs)
+            if dispatch:
+                self.dispatch(obs)
             self._repeats = 0
         elif not result.done:
             first, last = REPEAT_PAUSE_S
@@ -155,37 +156,32 @@ class Body:
             raise MissionOver("the mission has ended")
         return self.obs
 
-    def teleport(self, x: float, y: float, z: float, gains: ControlGains = ControlGains(),
-                 from_rest: bool = False) -> Observation:
-        """``tp`` to (x, y, z), facing the way it went, charged the game time and distance walking
-        there straight takes (the caller checks that the way is clear): turning towards it as the
-        controller does (and getting going again after a stop), then walking at Minecraft's
-        speed. Past the mission's time limit the mission is over, as walking would have found it."""
-        (ax, az), before = self.position, self.stats.server_ticks
-        blocks = math.dist((ax, az), (x, z))
-        heading = heading_to(ax, az, x, z) if blocks > 1e-6 else self.yaw
-        turning = turn_ticks(heading - self.yaw, gains)
-        charge = blocks / WALK_BLOCKS_PER_TICK + (turning or (RESTART_TICKS if from_rest else 0))
+    def dispatch(self, obs: Observation) -> None:
+        """Show an observation to the sightings log and the watchers (the block map)."""
+        if self.on_observation is not None:
+            self.on_observation(obs)
+        for watch in self.watchers:
+            watch(obs)
+
+    def jump(self, x: float, y: float, z: float, yaw: float, ticks: int, distance_cm: int) -> Observation:
+        """``tp`` to where the walker the body stands in for has walked, facing its way, and take
+        the mission's clock and distance to be the walker's (``ticks`` since the mission began,
+        ``distance_cm`` walked). Returns the observation that shows the body there (not
+        dispatched). Past the mission's time limit the mission is over, as walking would find it."""
         try:
-            self.act([f"tp {x:.3f} {y:g} {z:.3f}", f"setYaw {heading:.3f}"])
-            self._wait_until_at(x, z)
-        finally:        # the hop that reaches an exit marker ends the mission: it is charged too
-            self.stats.hop_ticks += charge - (self.stats.server_ticks - before)
-            self.stats.hop_cm += blocks * 100.0
+            self.act([f"tp {x:.3f} {y:g} {z:.3f}", f"setYaw {yaw:.3f}"], dispatch=False)
+            window = TickWindow(self, LANDING_TICKS)
+            # a real client runs a Step's commands after the observation it returns: wait (a few
+            # ticks at most) for one that shows the body where it went (a stepped mock's does)
+            while math.dist(self.position, (x, z)) > 0.01 and window.open():
+                self.act([], dispatch=False)
+        finally:        # the jump that reaches an exit marker ends the mission: its time counts too
+            s = self.stats
+            s.hop_ticks = ticks - s.server_ticks
+            walked = 0 if s.first_distance is None or s.last_distance is None else s.last_distance - s.first_distance
+            s.hop_cm = distance_cm - walked
         self._check_time_limit()
         return self.obs
-
-    def _wait_until_at(self, x: float, z: float) -> None:
-        """A real client runs a Step's commands after the observation it returns: wait (a few
-        ticks at most) for one that shows the body where it went. A stepped mock's does already."""
-        window = TickWindow(self, LANDING_TICKS)
-        while math.dist(self.position, (x, z)) > 0.01 and window.open():
-            self.act([])
-
-    def charge_ticks(self, ticks: float) -> None:
-        """Game time walking would have spent where a teleport spends none (slowing to a stop)."""
-        self.stats.hop_ticks += ticks
-        self._check_time_limit()
 
     def _check_time_limit(self) -> None:
         if self.time_limit_ticks is not None and self.ticks >= self.time_limit_ticks:

@@ -26,16 +26,12 @@ import numpy as np
 from harness.world.blocks import collision_top
 from harness.world.maze import Maze
 from harness.world.town import Rect
-from mission_xml.geometry import BLOCK_OBS_MAX, BLOCK_OBS_MIN, ITEM_OBS_RANGE
+from mission_xml.geometry import BLOCK_OBS_MAX, BLOCK_OBS_MIN
 
 STEP_HEIGHT = 0.6       # a player walks up this much without jumping
 BODY_HALF_WIDTH = 0.3   # the player's box is 0.6 wide
 HALF_WIDTH = 0.4        # what planned pieces keep clear: the body with room for steering
 GRID_MIN, GRID_MAX = BLOCK_OBS_MIN, BLOCK_OBS_MAX   # the missions' block_obs grid
-ITEM_RANGE = (ITEM_OBS_RANGE[0], ITEM_OBS_RANGE[2])  # item_obs shows items whose centre is this near
-#: A player picks up an item whose box meets its own grown by 1 block sideways: an item's centre
-#: within 0.3 + 1.0 + 0.125 blocks (Minecraft's EntityItem.onCollideWithPlayer).
-PICKUP_REACH = 1.425
 _SQRT2 = math.sqrt(2.0)
 _STEPS = ((1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0),
           (1, 1, _SQRT2), (1, -1, _SQRT2), (-1, 1, _SQRT2), (-1, -1, _SQRT2))
@@ -156,9 +152,9 @@ class BlockMap:
         zone = exit_zone.ravel()
         self.safe = bytearray((prior.ravel() & ~zone).astype(np.uint8).tobytes())
         self._zone = bytes(zone.astype(np.uint8).tobytes())
-        self.seen = bytearray(self.nz * self.nx)
-        self.view = bytearray(self.nz * self.nx)     # columns whose centre item_obs has had in range
         self.learned: set[int] = set()   # columns found blocked by walking into them
+        #: per column seen from the ground, the blocks at the feet and at head height
+        self.blocks: dict[int, tuple[str, str]] = {}
         self.version = 0         # bumped whenever a column changes from what was assumed
         self._last: tuple[int, int, tuple[str, ...]] | None = None
 
@@ -175,13 +171,10 @@ class BlockMap:
             self.open[i] = is_open
             self.safe[i] = is_open and not self._zone[i]
             self.version += 1
-        self.seen[i] = 1
 
     def observe(self, x: float | None, y: float | None, z: float | None, grid: Sequence[str] | None) -> None:
-        """Take in one observation: where its ``item_obs`` reached, and its ``block_obs`` (only from
-        the ground: the grid is relative to the feet)."""
-        if x is not None and z is not None:
-            self._note_view(x, z)
+        """Take in one observation's ``block_obs`` (only from the ground: the grid is relative to
+        the feet)."""
         if grid is None or x is None or y is None or z is None or math.floor(y) != self.ground_y:
             return
         fx, fz = math.floor(x), math.floor(z)
@@ -193,54 +186,22 @@ class BlockMap:
         nx, nz = self._grid_nx, self._grid_nz
         c0 = fx + self.gmin[0] - self.x0
         lo, hi = max(0, -c0), min(nx, self.nx - c0)      # the grid's columns that lie on the map
+        layer = nx * nz
+        feet, head = -self.gmin[1] * layer, (1 - self.gmin[1]) * layer
+        blocks = self.blocks
         for dz in range(nz):
             r = fz + dz + self.gmin[2] - self.z0
             if not 0 <= r < self.nz or lo >= hi:
                 continue
             i0 = r * self.nx + c0
+            for k in range(lo, hi):
+                blocks[i0 + k] = (grid[feet + dz * nx + k], grid[head + dz * nx + k])
             new = free[dz * nx + lo:dz * nx + hi]
-            self.seen[i0 + lo:i0 + hi] = b"\x01" * (hi - lo)
             if self.open[i0 + lo:i0 + hi] == new:
                 continue
             for k in range(lo, hi):      # a change: column by column (learned blocks stay blocked)
                 if i0 + k not in self.learned:
                     self.set_column(i0 + k, bool(new[k - lo]))
-
-    def grid_reach(self, at: Point, towards: Point) -> float:
-        """How far a body at ``at`` can move straight towards ``towards`` with all of it on the
-        columns of the last ``block_obs`` grid (inf without one): the grid is seen around the
-        floored feet, so how far depends on where in its column the body stands."""
-        if self._last is None:
-            return math.inf
-        fx, fz, _ = self._last
-        reach = math.inf
-        for p, u, lo, hi in ((at[0], towards[0] - at[0], fx + self.gmin[0], fx + self.gmax[0] + 1),
-                             (at[1], towards[1] - at[1], fz + self.gmin[2], fz + self.gmax[2] + 1)):
-            if u > 1e-12:
-                reach = min(reach, (hi - BODY_HALF_WIDTH - 1e-3 - p) / u)
-            elif u < -1e-12:
-                reach = min(reach, (p - lo - BODY_HALF_WIDTH - 1e-3) / -u)
-        d = math.dist(at, towards)
-        return max(0.0, reach * d) if d > 0 else 0.0
-
-    def _centres_within(self, x: float, z: float, rx: float, rz: float) -> tuple[range, range]:
-        """(rows, columns) on the map whose centre lies strictly within (rx, rz) of (x, z)."""
-        c0, c1 = math.floor(x - rx - 0.5) + 1, math.ceil(x + rx - 0.5) - 1
-        r0, r1 = math.floor(z - rz - 0.5) + 1, math.ceil(z + rz - 0.5) - 1
-        return (range(max(r0 - self.z0, 0), min(r1 - self.z0 + 1, self.nz)),
-                range(max(c0 - self.x0, 0), min(c1 - self.x0 + 1, self.nx)))
-
-    def _note_view(self, x: float, z: float) -> None:
-        rows, cols = self._centres_within(x, z, *ITEM_RANGE)
-        if cols:
-            for r in rows:
-                self.view[r * self.nx + cols.start:r * self.nx + cols.stop] = b"\x01" * len(cols)
-
-    def in_view_near(self, at: Point, reach: float = PICKUP_REACH) -> bool:
-        """Whether every column whose centre is within ``reach`` of ``at`` has been in item_obs
-        range: landing there, the body cannot pick up an item it has not been shown."""
-        rows, cols = self._centres_within(at[0], at[1], reach, reach)
-        return all(self.view[r * self.nx + c] for r in rows for c in cols)
 
     def mark_blocked(self, x: float, z: float) -> None:
         """A column the agent found it could not walk into, whatever the grid said."""
@@ -250,23 +211,20 @@ class BlockMap:
             self.set_column(i, False)
 
     # -- geometry ------------------------------------------------------------------------------
-    def clear(self, a: Point, b: Point, avoid_exits: bool = True, half: float = HALF_WIDTH,
-              seen: bool = False) -> bool:
+    def clear(self, a: Point, b: Point, avoid_exits: bool = True, half: float = HALF_WIDTH) -> bool:
         """Whether a body of half-width ``half`` moving straight from a to b stays on passable
-        columns (those its body already overlaps at a aside: it is standing there), and with
-        ``seen`` on columns it has seen. A column is crossed when the segment meets the column's
-        square grown by ``half``."""
+        columns (those its body already overlaps at a aside: it is standing there). A column is
+        crossed when the segment meets the column's square grown by ``half``."""
         grid = self.safe if avoid_exits else self.open
-        known = self.seen if seen else None
         (ax, az), (bx, bz) = a, b
         nx, nz, x0, z0 = self.nx, self.nz, self.x0, self.z0
         cx0, cx1 = math.floor(min(ax, bx) - half), math.floor(max(ax, bx) + half)
         cz0, cz1 = math.floor(min(az, bz) - half), math.floor(max(az, bz) + half)
         if x0 <= cx0 and cx1 < x0 + nx and z0 <= cz0 and cz1 < z0 + nz:
-            # the usual case first: every column around the move open (and seen), row by row
+            # the usual case first: every column around the move open, row by row
             for r in range(cz0 - z0, cz1 - z0 + 1):
                 lo, hi = r * nx + cx0 - x0, r * nx + cx1 - x0 + 1
-                if grid.find(0, lo, hi) >= 0 or (known is not None and known.find(0, lo, hi) >= 0):
+                if grid.find(0, lo, hi) >= 0:
                     break
             else:
                 return True
@@ -277,7 +235,7 @@ class BlockMap:
             for cx in range(cx0, cx1 + 1):
                 c = cx - x0
                 i = r * nx + c if 0 <= r < nz and 0 <= c < nx else None
-                if i is not None and grid[i] and (known is None or known[i]):
+                if i is not None and grid[i]:
                     continue
                 if here is None:
                     here = self.overlapped(a)

@@ -10,17 +10,13 @@ blocked is stood in for by the nearest open column within 1.5 blocks; a target t
 reached at all on what the agent knows ends the leg at the nearest reachable column
 (``unreachable``) instead of spending the budget against a block.
 
-``continuous`` motion follows the route with position feedback, observing every step; when it
-stalls anyway, the column it was pushing into is marked blocked and it backs off and re-plans.
-``teleport`` motion follows the same route in ``tp`` hops of ``teleport_hop`` blocks (so the
-body lands on columns ``block_obs`` has shown), or longer, up to ``teleport_hop_seen``, as far as
-the body stays on columns seen already (the last grid reaches 2.7-3.7 blocks ahead), each
-checked clear for the body first and charged the game time and distance walking it takes
-(:meth:`~harness.agent.body.Body.teleport`), so budgets run out where walking's would. Like the
-walker, it turns for the next route point once within the pass tolerance, and stops within the
-waypoint tolerance of the target; in and around locations it lands only where every item within
-pickup reach has been in ``item_obs`` range, since walking there it would have seen them coming
-(landing on an unseen item picks it up before any observation shows it).
+Both motions follow the route with position feedback, a ``turn``/``move`` command per tick
+(:mod:`harness.agent.controller`), through :mod:`harness.agent.motion`: ``continuous`` sends the
+commands to the game; ``teleport`` gives them to a model of the walking body, shows the sightings
+log and the block map what the walker would see at each tick, and jumps the body after the model
+in ``tp`` hops, so it sees, stops, and spends game time and distance as walking would. When the
+walker stalls anyway (pushing into a column its map says is open), that column is marked blocked
+and it backs off and re-plans.
 
 Under the authors' A* (``astar: authors``, :mod:`harness.world.authors_astar`) the coarse route
 is theirs and every leg, inside a location as well, heads for each of its waypoints in turn (as
@@ -40,9 +36,10 @@ from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from harness.agent.body import WALK_BLOCKS_PER_TICK, Body, wait_ticks
-from harness.agent.controller import STOP, ControlGains, steer, stop_ticks
-from harness.agent.local_map import BODY_HALF_WIDTH, HALF_WIDTH, BlockMap, near_exits, open_columns
+from harness.agent.body import WALK_BLOCKS_PER_TICK, Body
+from harness.agent.controller import STOP, ControlGains, steer
+from harness.agent.local_map import HALF_WIDTH, BlockMap, near_exits, open_columns
+from harness.agent.motion import Teleporting, Walking
 from harness.world import PathFinder, World
 from harness.world.authors_astar import AuthorsPathFinder
 from harness.world.maze import Maze
@@ -62,8 +59,6 @@ class NavigationSettings:
     stall_ticks: int = 20               # window in which too little progress means stalled
     stall_distance: float = 0.35        # blocks of progress expected in that window
     max_recoveries: int = 6             # per leg, then the leg is abandoned
-    teleport_hop: float = 2.6           # blocks per tp: the body (0.6 wide) lands on columns block_obs showed
-    teleport_hop_seen: float = 3.6      # blocks per tp where every column it crosses has been seen
     ground_y: float = 4.0               # feet height for tp
     exit_margin: float = 0.5            # blocks kept between the agent and an exit's tolerance
     grid_name: str = "block_obs"        # the mission's ObservationFromGrid, read to find detours
@@ -92,8 +87,6 @@ def _exit_zone_maze(maze: Maze, exits: Sequence[tuple[float, float, float]], mar
 
 ASTARS = ("ours", "authors")
 
-#: Blocks around a location's rectangle in which a teleport lands only where it has seen the items.
-NEAR_LOCATION = 3.0
 
 
 class Navigator:
@@ -141,10 +134,6 @@ class Navigator:
             body.watchers.append(watch)
             body.block_map = bmap
         return body.block_map
-
-    def _in_location(self, a: Point) -> bool:
-        """Whether ``a`` lies in a location's rectangle (of any map) or within NEAR_LOCATION of it."""
-        return self.world.town.location_at(a[0], a[1], None, NEAR_LOCATION) is not None
 
     def _same_location(self, a: Point, b: Point, margin: float = 3.0) -> bool:
         return any(r.contains(*a, margin) and r.contains(*b, margin) for r in self._rects)
@@ -215,119 +204,51 @@ class Navigator:
         leg may take three times as long as walking its A* path would, and at least ``leg_ticks``.
         """
         body.wait_for_position()
+        walk = self.motion(body)
         if max_ticks is not None:
             budget = max_ticks
         else:
             finder = self.safe if avoid_exits else self.plain
-            walk_ticks = finder.distance(body.position, target) / WALK_BLOCKS_PER_TICK
+            walk_ticks = finder.distance(walk.position, target) / WALK_BLOCKS_PER_TICK
             budget = max(self.settings.leg_ticks, math.ceil(3 * walk_ticks) if math.isfinite(walk_ticks) else 0)
+        try:
+            return self._follow(walk, target, stop_when, budget, avoid_exits)
+        finally:
+            walk.finish()
+
+    def motion(self, body: Body) -> Walking | Teleporting:
+        """How the body goes: walking on the game, or teleporting after its walker's model."""
         if self.settings.motion == "teleport":
-            return self._hop_to(body, target, stop_when, budget, avoid_exits)
-        return self._drive_to(body, target, stop_when, budget, avoid_exits)
+            return Teleporting.of(body, self.block_map(body), self.exits, self.settings.ground_y,
+                                  self.settings.gains.turn_speed_degs)
+        return Walking(body)
 
-    def _hop_to(self, body: Body, target: Point, stop_when, budget: int, avoid_exits: bool) -> LegResult:
+    def _follow(self, walk: Walking | Teleporting, target: Point, stop_when, budget: int,
+                avoid_exits: bool) -> LegResult:
+        """The leg, a controller command per tick, in either motion."""
         s = self.settings
-        bmap = self.block_map(body)
-        start_ticks = body.ticks
-        route, ok = self.route(bmap, body.position, target, avoid_exits)
-        version, i, replans, hops = bmap.version, 0, 0, 0
-        while True:
-            if stop_when is not None and stop_when():
-                return LegResult("stopped", body.ticks - start_ticks, replans)
-            if body.ticks - start_ticks >= budget:
-                return LegResult("timeout", body.ticks - start_ticks, replans)
-            if i >= len(route):
-                if hops:
-                    body.charge_ticks(stop_ticks(s.waypoint_tolerance, s.gains))
-                return LegResult("reached" if ok else "unreachable", body.ticks - start_ticks, replans)
-            here = body.position
-            if i == len(route) - 1 and ok and math.dist(here, route[i]) < s.waypoint_tolerance:
-                i += 1      # the walker's leg ends as soon as it is within the tolerance: so does this
-                continue
-            hop, last, checked = self._next_hop(bmap, here, route[i], i == len(route) - 1 and ok, avoid_exits)
-            if hop is None:
-                i += 1
-                continue
-            if not checked and not bmap.clear(here, hop, avoid_exits, half=BODY_HALF_WIDTH):
-                replans += 1
-                if replans > s.max_recoveries:
-                    return LegResult("stuck", body.ticks - start_ticks, replans)
-                route, ok = self.route(bmap, here, target, avoid_exits)
-                version, i = bmap.version, 0
-                continue
-            body.teleport(hop[0], s.ground_y, hop[1], s.gains, from_rest=not hops)
-            hops += 1
-            if last:
-                i += 1
-            elif i < len(route) - 1 and math.dist(body.position, route[i]) < s.pass_tolerance \
-                    and bmap.clear(body.position, route[i + 1], avoid_exits):
-                i += 1          # on to the next point from here, as the walker turns this close
-            if bmap.version != version:
-                version = bmap.version
-                if not self._still_clear(bmap, body.position, route, i, avoid_exits):
-                    route, ok = self.route(bmap, body.position, target, avoid_exits)
-                    i = 0
-
-    def _next_hop(self, bmap: BlockMap, here: Point, q: Point, final: bool,
-                  avoid_exits: bool) -> tuple[Point | None, bool, bool]:
-        """(where the next hop towards ``q`` lands, whether that is as far as it goes, whether the
-        hop has been checked clear for the body): at most ``teleport_hop`` blocks, or up to
-        ``teleport_hop_seen`` as far as the body stays on columns seen already; a final target is
-        stopped short by 0.9 of the tolerance, as the walker stops on entering it. None when there
-        is nothing left to hop."""
-        s = self.settings
-        full = math.dist(here, q)
-        d = full - 0.9 * s.waypoint_tolerance if final else full    # how far to hop, in all
-        if d < 1e-3:
-            return None, True, False
-
-        def towards(length: float) -> Point:
-            f = length / full
-            return (here[0] + (q[0] - here[0]) * f, here[1] + (q[1] - here[1]) * f)
-
-        length, checked = min(d, s.teleport_hop), False
-        if d > s.teleport_hop:
-            far = min(d, s.teleport_hop_seen)
-            if bmap.clear(here, towards(far), avoid_exits, half=BODY_HALF_WIDTH, seen=True):
-                length, checked = far, True
-            else:       # as far as the body stays on the columns of the grid seen from here
-                near = min(far, bmap.grid_reach(here, q))
-                if length < near < far and bmap.clear(here, towards(near), avoid_exits, half=BODY_HALF_WIDTH,
-                                                      seen=True):
-                    length, checked = near, True
-        # where items lie, land only where every item within pickup reach has been in view: the
-        # walker sees each item coming before it walks over it (and picks it up)
-        land = towards(length)
-        while length > 0.5 and self._in_location(land) and not bmap.in_view_near(land):
-            length -= 0.25
-            land = towards(length)
-        # (a shorter hop the same way crosses part of what was checked: clear as well)
-        return land, length >= d - 1e-9, checked
-
-    def _drive_to(self, body: Body, target: Point, stop_when, budget: int, avoid_exits: bool) -> LegResult:
-        s = self.settings
-        bmap = self.block_map(body)
-        start_ticks = body.ticks
-        route, ok = self.route(bmap, body.position, target, avoid_exits)
+        bmap = self.block_map(walk.body)
+        start_ticks = walk.ticks
+        route, ok = self.route(bmap, walk.position, target, avoid_exits)
         version, i, recoveries = bmap.version, 0, 0
         history: deque[tuple[int, float, float, float]] = deque()  # (ticks, x, z, commanded move)
         while True:
-            elapsed = body.ticks - start_ticks
+            elapsed = walk.ticks - start_ticks
             if stop_when is not None and stop_when():
-                body.act(STOP.as_malmo())
+                walk.act(STOP)
                 return LegResult("stopped", elapsed, recoveries)
             if elapsed >= budget:
-                body.act(STOP.as_malmo())
+                walk.act(STOP)
                 return LegResult("timeout", elapsed, recoveries)
-            x, z = body.position
+            x, z = walk.position
             if bmap.version != version:
                 version = bmap.version
                 if not self._still_clear(bmap, (x, z), route, i, avoid_exits):
                     route, ok = self.route(bmap, (x, z), target, avoid_exits)
                     i = 0
             if i >= len(route):
-                body.act(STOP.as_malmo())
-                return LegResult("reached" if ok else "unreachable", body.ticks - start_ticks, recoveries)
+                walk.act(STOP)
+                return LegResult("reached" if ok else "unreachable", walk.ticks - start_ticks, recoveries)
             final = i == len(route) - 1
             tx, tz = route[i]
             d = math.hypot(tx - x, tz - z)
@@ -337,19 +258,19 @@ class Navigator:
             if not final and (d < 0.5 or (d < s.pass_tolerance and bmap.clear((x, z), route[i + 1], avoid_exits))):
                 i += 1
                 continue
-            if self._stalled(history, body.ticks):
+            if self._stalled(history, walk.ticks):
                 recoveries += 1
                 if recoveries > s.max_recoveries:
-                    body.act(STOP.as_malmo())
-                    return LegResult("stuck", body.ticks - start_ticks, recoveries)
-                self._recover(body, bmap, (tx, tz))
+                    walk.act(STOP)
+                    return LegResult("stuck", walk.ticks - start_ticks, recoveries)
+                self._recover(walk, bmap, (tx, tz))
                 history.clear()
-                route, ok = self.route(bmap, body.position, target, avoid_exits)
+                route, ok = self.route(bmap, walk.position, target, avoid_exits)
                 version, i = bmap.version, 0
                 continue
-            cmd = steer(x, z, body.yaw, tx, tz, final, s.gains, body.tick_gap)
-            history.append((body.ticks, x, z, cmd.move))
-            body.act(cmd.as_malmo())
+            cmd = steer(x, z, walk.yaw, tx, tz, final, s.gains, walk.tick_gap)
+            history.append((walk.ticks, x, z, cmd.move))
+            walk.act(cmd)
 
     def _stalled(self, history: deque, now: int) -> bool:
         s = self.settings
@@ -363,10 +284,10 @@ class Navigator:
         x1, z1 = history[-1][1], history[-1][2]
         return math.hypot(x1 - x0, z1 - z0) < s.stall_distance
 
-    def _recover(self, body: Body, bmap: BlockMap, goal: Point) -> None:
+    def _recover(self, walk: Walking | Teleporting, bmap: BlockMap, goal: Point) -> None:
         """The walker pushes against something its map says is open: the column its front
         meets is marked blocked, and it backs off a little before re-planning."""
-        x, z = body.position
+        x, z = walk.position
         d = math.hypot(goal[0] - x, goal[1] - z) or 1.0
         reach = HALF_WIDTH + 0.3
         ahead = (x + (goal[0] - x) / d * reach, z + (goal[1] - z) / d * reach)
@@ -374,11 +295,5 @@ class Navigator:
                   (math.floor(ahead[0]), math.floor(ahead[1])))
         if (math.floor(ahead[0]), math.floor(ahead[1])) != (math.floor(x), math.floor(z)):
             bmap.mark_blocked(*ahead)
-        self._hold(body, ["move -1", "turn 0", "strafe 0"], 6)
-        body.act(STOP.as_malmo())
-
-    @staticmethod
-    def _hold(body: Body, commands: list[str], ticks: int) -> None:
-        start = body.ticks
-        body.act(commands)
-        wait_ticks(body, ticks, since=start)
+        walk.hold(["move -1", "turn 0", "strafe 0"], 6)
+        walk.act(STOP)

@@ -42,9 +42,11 @@ def mission_factory(world: World, cfg: Config, *, map_name: str, seed: int,
     """``agent_at -> mission XML`` for one trial's world (same map, same seed: same items)."""
     import mission_xml
 
+    look_around = cfg.agent.motion == "teleport"      # the wider ranges it cuts its walker's views from
+
     def build(agent_at: Point) -> str:
         return mission_xml.build_mission(world, cfg.mission, map_name=map_name, seed=seed,
-                                         agent_at=agent_at, summary=summary)
+                                         agent_at=agent_at, summary=summary, look_around=look_around)
 
     return build
 

@@ -60,7 +60,8 @@ def run(args: argparse.Namespace) -> int:
         say_if_moved("--at", given, agent_at)
     try:
         xml = build_mission(world, cfg.mission, map_name=map_name, seed=seed, agent_at=agent_at,
-                            summary=mission_summary(task, map_name, seed, plan))
+                            summary=mission_summary(task, map_name, seed, plan),
+                            look_around=cfg.agent.motion == "teleport")
     except ConfigError as exc:  # a mission.* value of the config
         raise ConfigError(f"{cfg.source}: {exc}") from None
     if args.census:

@@ -29,6 +29,7 @@ class Entity:
     colour: str | None = None
     variation: str | None = None
     id: str = ""
+    moving: bool = False        # an item with any of motionX/Y/Z not 0 (falling or pushed)
 
 
 @dataclass(frozen=True)
@@ -93,10 +94,11 @@ def _entities(value: list) -> tuple[Entity, ...]:
     out = []
     for e in value:
         if isinstance(e, dict):
-            get = e.get     # (name, x, y, z, quantity, colour, variation, id): positional is faster
+            get = e.get     # (name, x, y, z, quantity, colour, variation, id, moving): positional is faster
             out.append(Entity(str(get("name", "")), float(get("x", 0.0)), float(get("y", 0.0)),
                               float(get("z", 0.0)), int(get("quantity", 1)), get("colour"), get("variation"),
-                              str(get("id", ""))))
+                              str(get("id", "")),
+                              "quantity" in e and bool(get("motionX") or get("motionY") or get("motionZ"))))
     return tuple(out)
 
 

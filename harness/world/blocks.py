@@ -31,13 +31,19 @@ def is_full_cube(malmo_type: str) -> bool:
 
 
 @lru_cache(maxsize=None)
+def collision_boxes(malmo_type: str) -> tuple[tuple[float, ...], ...]:
+    """A block's collision boxes in its default state, [minX, minY, minZ, maxX, maxY, maxZ]
+    within its cell (none for flowers, torches, rails...; a fence's or pane's post alone)."""
+    blocks, shapes = _shapes()
+    ids = blocks.get(malmo_type)
+    if ids is None:
+        return ()
+    return tuple(tuple(float(v) for v in b) for b in shapes[str(ids[0] if isinstance(ids, list) else ids)])
+
+
+@lru_cache(maxsize=None)
 def collision_top(malmo_type: str) -> float:
     """Height of a block's collision box in its default state (0 for flowers, torches, rails...).
     A dropped item comes to rest on it, so one on a block lower than 1 is still seen from the
     ground (``item_obs`` spans less than one block up and down)."""
-    blocks, shapes = _shapes()
-    ids = blocks.get(malmo_type)
-    if ids is None:
-        return 0.0
-    boxes = shapes[str(ids[0] if isinstance(ids, list) else ids)]
-    return float(max((b[4] for b in boxes), default=0.0))
+    return max((b[4] for b in collision_boxes(malmo_type)), default=0.0)

@@ -1,0 +1,71 @@
+"""What the walker would see standing at a point near the body: its ``item_obs`` and ``block_obs``,
+cut from the wider ``item_look`` and ``block_look`` ranges of a teleporting agent's mission.
+
+A teleporting agent walks each stretch in its walker's model before it jumps the body there
+(:mod:`harness.agent.navigation`); at every tick of the stretch it is shown this view of the model's
+position, so it sees what the walker would have seen at that tick: the items within Malmo's
+strict ``|d| < range`` of the model's feet, and the blocks of the grid around its floored
+position, x fastest, then z, then y, as Malmo lists them. Pure: observations in, observations out.
+"""
+
+from __future__ import annotations
+
+import math
+
+from harness.malmo.observation import Observation
+from mission_xml.geometry import BLOCK_LOOK, BLOCK_OBS_MAX, BLOCK_OBS_MIN, ITEM_LOOK, ITEM_OBS_RANGE, LOOK_AROUND
+
+RANGE_NAME, GRID_NAME = "item_obs", "block_obs"
+
+
+class MissingLookAround(ValueError):
+    """The mission a teleporting agent runs has no look-around ranges."""
+
+
+class LookAround:
+    """One observation's wider ranges, and the views of the walker they hold."""
+
+    def __init__(self, obs: Observation, half: int = LOOK_AROUND):
+        grid = obs.grids.get(BLOCK_LOOK)
+        size = 2 * half + 1
+        layers = BLOCK_OBS_MAX[1] - BLOCK_OBS_MIN[1] + 1
+        if grid is None or obs.x is None or obs.z is None or obs.y is None or len(grid) != size * size * layers:
+            raise MissingLookAround(f"teleport motion needs the mission's {ITEM_LOOK!r} range and {BLOCK_LOOK!r} "
+                                    f"grid of {size} x {layers} x {size} blocks (missions built for teleport "
+                                    "motion carry them)")
+        self.grid, self.size, self.half = grid, size, half
+        self.x, self.z = obs.x, obs.z
+        self.fx, self.fy, self.fz = math.floor(obs.x), math.floor(obs.y), math.floor(obs.z)
+        self.items = obs.entities.get(ITEM_LOOK, ())
+        #: nothing in the look-around moves: what it shows stays true while the walker walks on
+        self.settled = not any(e.moving for e in self.items)
+        #: how far (in x and in z) from the body a view can be cut: its grid and item ranges fit
+        self.reach = half - max(BLOCK_OBS_MAX[0], BLOCK_OBS_MAX[2], *ITEM_OBS_RANGE[::2]) - 1
+
+    def covers(self, x: float, z: float, slack: float = 0.0) -> bool:
+        """Whether the walker's view at (x, z), and at any point within ``slack`` of it, is in here."""
+        return abs(x - self.x) + slack <= self.reach and abs(z - self.z) + slack <= self.reach
+
+    def in_range(self, x: float, y: float, z: float) -> tuple[int, ...]:
+        """Which of the look-around's items the walker's ``item_obs`` holds at (x, y, z)."""
+        rx, ry, rz = ITEM_OBS_RANGE
+        return tuple(k for k, e in enumerate(self.items)
+                     if abs(e.x - x) < rx and abs(e.z - z) < rz and abs(e.y - y) < ry)
+
+    def view(self, x: float, y: float, z: float, yaw: float, total_time: int) -> Observation:
+        """The walker's observation standing at (x, y, z), facing ``yaw``, at ``total_time``."""
+        items = tuple(self.items[k] for k in self.in_range(x, y, z))
+        gx, gz = math.floor(x) + BLOCK_OBS_MIN[0] - (self.fx - self.half), math.floor(z) + BLOCK_OBS_MIN[2] - (self.fz - self.half)
+        width = BLOCK_OBS_MAX[0] - BLOCK_OBS_MIN[0] + 1
+        rows = BLOCK_OBS_MAX[2] - BLOCK_OBS_MIN[2] + 1
+        if math.floor(y) != self.fy:
+            raise ValueError(f"a view at y = {y} from a look-around at y = {self.fy}: the walker walks where the body stands")
+        grid: list[str] = []
+        size = self.size
+        for layer in range(BLOCK_OBS_MAX[1] - BLOCK_OBS_MIN[1] + 1):
+            base = layer * size * size
+            for row in range(gz, gz + rows):
+                start = base + row * size + gx
+                grid.extend(self.grid[start:start + width])
+        return Observation(x=x, y=y, z=z, yaw=yaw, total_time=total_time,
+                           entities={RANGE_NAME: items}, grids={GRID_NAME: tuple(grid)})
