@@ -153,8 +153,10 @@ class BlockMap:
         self.safe = bytearray((prior.ravel() & ~zone).astype(np.uint8).tobytes())
         self._zone = bytes(zone.astype(np.uint8).tobytes())
         self.learned: set[int] = set()   # columns found blocked by walking into them
-        #: per column seen from the ground, the blocks at the feet and at head height
+        #: per column seen from the ground, the blocks at the feet and at head height, and a count
+        #: of their changes
         self.blocks: dict[int, tuple[str, str]] = {}
+        self.blocks_version = 0
         self.version = 0         # bumped whenever a column changes from what was assumed
         self._last: tuple[int, int, tuple[str, ...]] | None = None
 
@@ -195,7 +197,10 @@ class BlockMap:
                 continue
             i0 = r * self.nx + c0
             for k in range(lo, hi):
-                blocks[i0 + k] = (grid[feet + dz * nx + k], grid[head + dz * nx + k])
+                pair = (grid[feet + dz * nx + k], grid[head + dz * nx + k])
+                if blocks.get(i0 + k) != pair:
+                    blocks[i0 + k] = pair
+                    self.blocks_version += 1
             new = free[dz * nx + lo:dz * nx + hi]
             if self.open[i0 + lo:i0 + hi] == new:
                 continue

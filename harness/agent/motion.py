@@ -98,6 +98,8 @@ class Teleporting:
         self.at_body = True            # the body stands where the model is
         self._shown: tuple | None = None
         self._exit_check_at = 0
+        self._obstacles: dict[tuple[int, int], tuple] = {}
+        self._obstacles_of = (-1, -1)            # the block map's versions they were read at
 
     @classmethod
     def of(cls, body: Body, bmap: BlockMap, exits: Sequence[tuple[float, float, float]], ground_y: float,
@@ -182,10 +184,17 @@ class Teleporting:
         """What stops the walker in column (x, z): the boxes of the blocks seen at its feet (those
         too high to step onto) and at head height; a column not seen yet, whole if blocked."""
         bmap = self.bmap
-        i = bmap.index(x + 0.5, z + 0.5)
-        if i is None:
-            return ((x, z, x + 1.0, z + 1.0),)
-        seen = bmap.blocks.get(i)
-        if seen is None:
-            return () if bmap.open[i] else ((x, z, x + 1.0, z + 1.0),)
-        return tuple((x + a, z + b, x + c, z + d) for a, b, c, d in obstacles(*seen))
+        versions = (bmap.version, bmap.blocks_version)
+        if versions != self._obstacles_of:
+            self._obstacles.clear()
+            self._obstacles_of = versions
+        found = self._obstacles.get((x, z))
+        if found is None:
+            i = bmap.index(x + 0.5, z + 0.5)
+            seen = None if i is None else bmap.blocks.get(i)
+            if seen is None:
+                found = () if i is not None and bmap.open[i] else ((x, z, x + 1.0, z + 1.0),)
+            else:
+                found = tuple((x + a, z + b, x + c, z + d) for a, b, c, d in obstacles(*seen))
+            self._obstacles[(x, z)] = found
+        return found

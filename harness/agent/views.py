@@ -39,6 +39,10 @@ class LookAround:
         self.items = obs.entities.get(ITEM_LOOK, ())
         #: nothing in the look-around moves: what it shows stays true while the walker walks on
         self.settled = not any(e.moving for e in self.items)
+        ry = ITEM_OBS_RANGE[1]
+        #: (index, x, z) of the items at the body's height, where item_obs can show them
+        self._level = tuple((k, e.x, e.z) for k, e in enumerate(self.items) if abs(e.y - obs.y) < ry)
+        self._since: tuple[float, float, float, tuple[int, ...]] | None = None   # (x, z, margin, in range)
         #: how far (in x and in z) from the body a view can be cut: its grid and item ranges fit
         self.reach = half - max(BLOCK_OBS_MAX[0], BLOCK_OBS_MAX[2], *ITEM_OBS_RANGE[::2]) - 1
 
@@ -47,10 +51,22 @@ class LookAround:
         return abs(x - self.x) + slack <= self.reach and abs(z - self.z) + slack <= self.reach
 
     def in_range(self, x: float, y: float, z: float) -> tuple[int, ...]:
-        """Which of the look-around's items the walker's ``item_obs`` holds at (x, y, z)."""
-        rx, ry, rz = ITEM_OBS_RANGE
-        return tuple(k for k, e in enumerate(self.items)
-                     if abs(e.x - x) < rx and abs(e.z - z) < rz and abs(e.y - y) < ry)
+        """Which of the look-around's items the walker's ``item_obs`` holds at (x, y, z), the
+        walker at the body's height. Worked out anew only once the walker has moved as far as the
+        nearest item's range edge was: short of it, none can have come or gone."""
+        since = self._since
+        if since is not None and abs(x - since[0]) < since[2] and abs(z - since[1]) < since[2]:
+            return since[3]
+        rx, _, rz = ITEM_OBS_RANGE
+        inside, margin = [], math.inf
+        for k, ex, ez in self._level:
+            dx, dz = abs(ex - x), abs(ez - z)
+            if dx < rx and dz < rz:
+                inside.append(k)
+            margin = min(margin, abs(dx - rx), abs(dz - rz))
+        found = tuple(inside)
+        self._since = (x, z, margin, found)
+        return found
 
     def view(self, x: float, y: float, z: float, yaw: float, total_time: int) -> Observation:
         """The walker's observation standing at (x, y, z), facing ``yaw``, at ``total_time``."""

@@ -24,6 +24,7 @@ import math
 import struct
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 
 _F32 = struct.Struct("<f")
 
@@ -55,6 +56,7 @@ def as_printed(value: float) -> float:
     return value
 
 
+@lru_cache(maxsize=65536)
 def command_value(value: float) -> float:
     """A ``turn``/``move`` value as the agent writes it (3 decimals) and Malmo reads it back,
     clamped to [-1, 1]."""
