@@ -188,3 +188,34 @@ def test_a_teleport_search_is_the_walk_fast_forwarded(world, mock):
     moved = [t for t in views if t > 0]
     assert len(moved) > 100 and all(views[t] == steps[t] for t in moved)     # to the last bit
     assert hopper.stats.steps * 5 < walker.stats.steps                      # and it is fast
+
+
+def test_items_at_the_edge_of_item_obs_are_seen_in_both_motions_or_in_neither(world, mock):
+    """A straight diagonal walk across the (emptied) landfill past items whose nearest approach
+    is 2.7 or 2.8 blocks, and 3.2 or 3.3 (item_obs: |dx| < 3 and |dz| < 3: on a diagonal an item
+    2.8 blocks off is in range for half a block of the way): what each motion's agent is shown of
+    them is the same, the near ones and not the far ones."""
+    import re
+
+    kinds = ("apple", "bone", "book", "coal", "egg", "flint", "paper", "stick")
+    start, end = (70.9, 597.5), (88.9, 615.5)            # z - x = 526.6 along the way
+    # an item at (x + 0.5, z + 0.5) comes within |z - x - 526.6| / 2 of the walker, which it is
+    # when the walker is near x + 0.5 + (z - x - 526.6) / 2, on its way here
+    offsets = (532, 533, 521, 520)                        # 2.7 and 3.2 to one side, 2.8 and 3.3 to the other
+    items = [(kinds[k], 75 + k, 75 + k + offsets[k % 4]) for k in range(len(kinds))]
+    near = {kind for k, (kind, _, _) in enumerate(items) if offsets[k % 4] in (532, 521)}
+    drawing = "".join(f'<DrawItem x="{x}" y="{GROUND_Y}" z="{z}" type="{kind}"/>' for kind, x, z in items)
+    seen = {}
+    for motion in MOTIONS:
+        cfg = config(motion, astar="ours")                 # straight across, not cell by cell
+        xml = mission_factory(world, cfg, map_name="low", seed=SEED)(start)
+        xml = re.sub(r"<Draw(Item|Block) [^>]*/>", "", xml)     # the landfill emptied
+        xml = xml.replace("</DrawingDecorator>", drawing + "</DrawingDecorator>", 1)
+        shown: set[str] = set()
+        with client_for(mock, cfg) as client:
+            body = Body(client, client.start_mission(xml),
+                        lambda o: shown.update(e.name for e in o.items_in("item_obs")))
+            leg = navigator(world, cfg).walk_to(body, end)
+        assert leg.outcome == "reached", (motion, leg)
+        seen[motion] = shown & set(kinds)
+    assert seen["continuous"] == seen["teleport"] == near
