@@ -146,15 +146,18 @@ def _exact(world: World, map_name: str, seed: int) -> tuple[Placed, ...]:
     out = []
     for d in their_draws(world, map_name, seed):
         if d.rejected:
-            log.warning("authors_exact: their %s of %s (%s, at %d, %d, %d in the %s) is left out: Malmo's schema "
-                        "refuses the type, and would refuse the whole mission", _ELEMENT[d.first.draw],
-                        d.first.malmo_type, d.first.name, d.x, d.y, d.z, d.location)
+            if d.first.malmo_type not in _SAID:      # once per type and process: every mission has it
+                _SAID.add(d.first.malmo_type)
+                log.warning("authors_exact: their %s of %s (%s) is left out of every mission: Malmo's schema "
+                            "refuses the type, and would refuse the whole mission (clt mission --census lists "
+                            "where they drew it)", _ELEMENT[d.first.draw], d.first.malmo_type, d.first.name)
             continue
         out.append(Placed(d.first.name, d.first.malmo_type, d.first.draw, d.x, d.y, d.z, d.location))
     return tuple(out)
 
 
 _ELEMENT = {"item": "DrawItem", "block": "DrawBlock"}
+_SAID: set[str] = set()
 
 
 def interior_columns(location: Location) -> list[Column]:
