@@ -25,7 +25,7 @@ from harness.config import config_hash, load_config, with_overrides
 from harness.experiment.store import ResultStore
 from harness.experiment.sweep import run_sweep
 
-MODES = ("continuous", "teleport")
+MODES = ("teleport", "continuous")      # the quick one first
 
 
 def main() -> int:
