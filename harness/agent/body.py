@@ -102,11 +102,16 @@ class Body:
 
     @property
     def position(self) -> tuple[float, float]:
+        """Where the body is; teleporting, where its walker is (the body stands in for it)."""
+        if self.walker is not None:
+            return self.walker.position
         assert self.obs.x is not None and self.obs.z is not None
         return (self.obs.x, self.obs.z)
 
     @property
     def yaw(self) -> float:
+        if self.walker is not None:
+            return self.walker.yaw
         assert self.obs.yaw is not None
         return self.obs.yaw
 
@@ -173,7 +178,7 @@ class Body:
             window = TickWindow(self, LANDING_TICKS)
             # a real client runs a Step's commands after the observation it returns: wait (a few
             # ticks at most) for one that shows the body where it went (a stepped mock's does)
-            while math.dist(self.position, (x, z)) > 0.01 and window.open():
+            while math.dist((self.obs.x, self.obs.z), (x, z)) > 0.01 and window.open():
                 self.act([], dispatch=False)
         finally:        # the jump that reaches an exit marker ends the mission: its time counts too
             s = self.stats

@@ -66,30 +66,3 @@ def steer(x: float, z: float, yaw: float, tx: float, tz: float, final: bool,
     dist = math.hypot(tx - x, tz - z)
     speed = 1.0 if not final else max(gains.min_move, min(1.0, dist / gains.slow_radius))
     return Command(turn, speed * math.cos(math.radians(error)))
-
-
-#: Ticks a walker loses getting back to speed after turning in place (Minecraft's ground
-#: friction lets walking speed build up over a few ticks: about half a block lost).
-RESTART_TICKS = 2
-
-
-def turn_ticks(error_deg: float, gains: ControlGains = ControlGains()) -> int:
-    """Game ticks the controller spends turning in place before it walks off on a heading
-    ``error_deg`` away (0 below ``turn_in_place_deg``), and getting back to speed after."""
-    per_tick = gains.turn_speed_degs / 20.0
-    error, ticks = abs(wrap180(error_deg)), 0
-    while error >= gains.turn_in_place_deg and ticks < 1000:
-        error -= min(per_tick, gains.turn_gain * error)
-        ticks += 1
-    return ticks + RESTART_TICKS if ticks else 0
-
-
-def stop_ticks(tolerance: float, gains: ControlGains = ControlGains(), speed: float = 0.2159) -> float:
-    """Game ticks the walker loses slowing down onto a final target it stops ``tolerance`` from:
-    within ``slow_radius`` its speed falls with the distance left (at ``speed`` blocks a tick
-    when the command is 1), against walking that stretch at full speed."""
-    near = max(tolerance, gains.min_move * gains.slow_radius)
-    if gains.slow_radius <= near:
-        return 0.0
-    slowed = gains.slow_radius / speed * math.log(gains.slow_radius / near)
-    return slowed - (gains.slow_radius - near) / speed
