@@ -3,7 +3,7 @@
 MalmoEnv says that a mission is done, not why. The env reads the reason off what it knows, in
 this order:
 
-1. the agent sent ``quit`` this step (MissionQuitCommands): terminated, ``quit``;
+1. the agent has sent ``quit`` (MissionQuitCommands): terminated, ``quit``;
 2. FullStats says the agent is dead (``IsAlive`` false, ``Life`` 0): terminated, ``death``;
 3. the agent stands at an AgentQuitFromReachingPosition marker (within its tolerance, plus
    ``POSITION_SLACK`` blocks for FullStats' lag): terminated, ``position``;

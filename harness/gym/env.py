@@ -81,6 +81,7 @@ class MissionEnv(gym.Env):
         self._clock: MissionClock | None = None
         self._obs: dict[str, np.ndarray] = {}
         self._ended_at_reset = False
+        self._quit_sent = False        # the agent has sent quit this episode (a real client ends a tick or more later)
 
     # -- the Gymnasium API -------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -97,6 +98,7 @@ class MissionEnv(gym.Env):
         self.observations.reset()
         self.last_observation = first
         self.last_ending = None
+        self._quit_sent = False
         self._clock = MissionClock(self.handlers, first, self.service.ticks_per_step)
         self._obs = self.observations.convert(first, self._tap.frame, fresh=True)
         self._ended_at_reset = client.done
@@ -116,6 +118,7 @@ class MissionEnv(gym.Env):
         if self.last_ending is not None:
             raise EpisodeOver(f"the episode has ended ({self.last_ending.reason}): call reset()")
         lines = self.actions.commands(action)
+        self._quit_sent = self._quit_sent or self.actions.quits(lines)
         result = self.service.client().step(lines)
         self.last_observation = result.observation
         self._clock.step(result.observation)
@@ -125,7 +128,7 @@ class MissionEnv(gym.Env):
         info: dict[str, Any] = {"fresh": result.fresh, "commands": lines}
         if result.done:
             self.last_ending = ending(self.handlers, self._clock, result.observation,
-                                      quit_sent=self.actions.quits(lines), margin=self.time_up_margin_ticks)
+                                      quit_sent=self._quit_sent, margin=self.time_up_margin_ticks)
             terminated, truncated = self.last_ending.terminated, self.last_ending.truncated
             info["ending"] = self.last_ending.reason
         return self._obs, float(result.reward), terminated, truncated, info
