@@ -45,7 +45,7 @@ class ContinuousVerb:
     def command(self, value: float) -> str:
         if self.toggle:
             return f"{self.verb} {1 if value > 0 else 0}"
-        return f"{self.verb} {float(np.clip(value, -1.0, 1.0)):.4g}"
+        return f"{self.verb} {min(max(float(value), -1.0), 1.0):.4g}"
 
 
 class ActionMapping:
@@ -140,7 +140,7 @@ class ActionMapping:
 
     def _continuous(self, values: Any) -> list[str]:
         out = []
-        for verb, value in zip(self.continuous, np.asarray(values, dtype=np.float64).reshape(-1)):
+        for verb, value in zip(self.continuous, np.asarray(values, dtype=np.float64).reshape(-1).tolist()):
             command = verb.command(value)
             if self._sent.get(verb.verb) != command:
                 self._sent[verb.verb] = command

@@ -57,6 +57,7 @@ class ObservationMapping:
         self._blocks = block_codes()
         self._items = item_codes()
         self._current: dict[str, np.ndarray] = {}
+        self._last_slots: list | None = None
         self._bad_frame = False
 
     def _check_names(self) -> None:
@@ -93,6 +94,7 @@ class ObservationMapping:
     def reset(self) -> None:
         """A new mission: nothing seen yet."""
         self._current = {key: self._empty(key, space) for key, space in self.space.spaces.items()}
+        self._last_slots: list | None = None
 
     @staticmethod
     def _empty(key: str, space: spaces.Space) -> np.ndarray:
@@ -133,11 +135,9 @@ class ObservationMapping:
         return np.frombuffer(frame, np.uint8).reshape(last.shape)[::-1].copy()
 
     def _stats(self, raw: dict, last: np.ndarray) -> np.ndarray:
-        out = last.copy()
-        for i, key in enumerate(self.stats_keys):
-            value = raw.get(key)
-            if isinstance(value, (bool, int, float)) and math.isfinite(value):
-                out[i] = float(value)
+        values = [raw.get(key) for key in self.stats_keys]
+        out = np.array([v if isinstance(v, (bool, int, float)) else np.nan for v in values], np.float64)
+        out = np.where(np.isfinite(out), out, last).astype(np.float32)
         return np.clip(out, self.stats_low, self.stats_high, out=out)
 
     def _grid(self, cells: tuple[str, ...], last: np.ndarray) -> np.ndarray:
@@ -169,7 +169,6 @@ class ObservationMapping:
         return "inventory" in raw or "InventorySlot_0_item" in raw
 
     def _inventory(self, observation: Observation) -> np.ndarray:
-        out = np.zeros((self.slots, 2), np.int32)
         raw, items = observation.raw, self._items
         listed = raw.get("inventory")
         if isinstance(listed, list):        # flat="false": the non-empty slots of every inventory
@@ -177,8 +176,12 @@ class ObservationMapping:
                      if isinstance(s, dict) and s.get("inventory", "inventory") == "inventory"]
         else:                               # flat: InventorySlot_<i>_item and _size for every slot
             slots = [(i, raw.get(item_key), raw.get(size_key)) for i, (item_key, size_key) in enumerate(self._slot_keys)]
+        if slots == self._last_slots:       # the inventory seldom changes: its array is kept
+            return self._current["inventory"]
+        self._last_slots = slots
+        rows = [[0, 0] for _ in range(self.slots)]       # air, nothing
         for index, item, size in slots:
             if isinstance(index, int) and 0 <= index < self.slots and item is not None:
                 count = int(size) if isinstance(size, (int, float)) else 0
-                out[index] = (items.get(str(item), UNKNOWN), min(max(count, 0), self.max_stack))
-        return out
+                rows[index] = [items.get(str(item), UNKNOWN), min(max(count, 0), self.max_stack)]
+        return np.array(rows, np.int32)
