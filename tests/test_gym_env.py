@@ -131,13 +131,14 @@ def test_the_vector_env_steps_two_mocks_at_once():
         envs.close()
 
 
-@pytest.mark.parametrize("limit_ms, ticks", [(1000, 20), (1010, 21)])
-def test_on_the_stepped_mock_a_mission_truncates_after_its_time_limits_ticks(limit_ms, ticks):
-    env = MissionEnv(mission(time_limit_ms=limit_ms), backend="mock", commands=["ContinuousMovementCommands"])
-    assert env.time_up_margin_ticks == 1      # the env started this mock: it knows the world is stepped
-    env.reset(seed=0)                     # its Step runs the first tick
-    ends = [env.step(np.zeros(8, np.float32))[2:4] for _ in range(ticks - 1)]
-    assert ends == [(False, False)] * (ticks - 2) + [(False, True)]
+@pytest.mark.parametrize("limit_ms, ticks, per_step", [(1000, 20, 1), (1010, 21, 1), (1000, 20, 5)])
+def test_on_the_stepped_mock_a_mission_truncates_after_its_time_limits_ticks(limit_ms, ticks, per_step):
+    env = MissionEnv(mission(time_limit_ms=limit_ms), backend={"kind": "mock", "ticks_per_step": per_step},
+                     commands=["ContinuousMovementCommands"])
+    env.reset(seed=0)                     # its Step runs the first Step's ticks
+    steps = -(-ticks // per_step) - 1
+    ends = [env.step(np.zeros(8, np.float32))[2:4] for _ in range(steps)]
+    assert ends == [(False, False)] * (steps - 1) + [(False, True)]
     assert env.last_observation.total_time == ticks and env.last_ending.reason == "time limit"
     env.close()
 

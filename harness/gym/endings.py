@@ -15,9 +15,9 @@ this order:
 Game ticks are counted from FullStats' ``TotalTime`` (the first observation's to the last's);
 without FullStats, from the Steps on a stepped mock (ticks per step each), else from the wall
 clock at the mission's MsPerTick. The margin covers the ticks between the quit producer's count
-and what the observations show (1 on a stepped mock, where the reset's Step ran the first tick;
-on a real client FullStats lags a tick or more), so an agent-side end within the margin's last
-ticks reads as truncated.
+and what the observations show (on a stepped mock the reset's Step ran one Step's ticks before
+the first observation, plus ``--lag``; on a real client FullStats lags a tick or more), so an
+agent-side end within the margin's last ticks reads as truncated.
 """
 
 from __future__ import annotations

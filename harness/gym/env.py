@@ -48,8 +48,8 @@ class MissionEnv(gym.Env):
     - ``actions``: a list of commands to use as a ``Discrete`` action space instead of the
       mission's mapping; ``commands``: the command handlers the mapped space covers (default all);
     - ``max_entities``: rows per NearbyEntities range;
-    - ``time_up_margin_ticks``: see :mod:`harness.gym.endings` (default: 1 + the mock's lag on a
-      stepped mock, 5 elsewhere).
+    - ``time_up_margin_ticks``: see :mod:`harness.gym.endings` (default: the ticks of a Step plus
+      the mock's lag on a stepped mock, 5 elsewhere).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
@@ -70,7 +70,8 @@ class MissionEnv(gym.Env):
         self.service = Service(backend)
         if time_up_margin_ticks is None:
             stepped = self.service.stepped
-            time_up_margin_ticks = 1 + self.service.config.lag_ticks if stepped else DEFAULT_MARGIN
+            cfg = self.service.config
+            time_up_margin_ticks = cfg.ticks_per_step + cfg.lag_ticks if stepped else DEFAULT_MARGIN
         self.time_up_margin_ticks = time_up_margin_ticks
         self.metadata = {**self.metadata, "render_fps": round(1000 / self.handlers.ms_per_tick)}
         #: The harness's parse of the newest observation JSON (every key the mission sent).
