@@ -7,7 +7,8 @@ FullInventory; and Malmo's defaultflatworld.xml, 320x240 frames, FullStats only)
 walking in a small circle, one episode each:
 
 - raw client: ``MalmoEnvClient.step`` sending exactly the command lines the env sends;
-- env: ``MissionEnv.step`` (the same Steps, plus actions -> commands and JSON -> arrays);
+- env: ``MissionEnv.step`` (the same Steps, plus actions -> commands and JSON -> arrays), and
+  the env's own time per step outside the client's Step (less sensitive to the machine's load);
 - vector env: ``AsyncVectorEnv`` over ``--envs`` mock servers (env steps per second, all envs
   counted), next to ``--envs`` raw clients in as many processes at once.
 
@@ -49,16 +50,28 @@ def walking(space: gym.Space, steps: int) -> list:
     return out
 
 
-def env_rate(env_id: str, steps: int, address: str) -> float:
+def env_rate(env_id: str, steps: int, address: str) -> tuple[float, float]:
+    """Steps per second, and the env's own microseconds per step (outside the client's Step)."""
     env = gym.make(env_id, backend=address, **MISSIONS[env_id]).unwrapped
     actions = walking(env.action_space, steps)
     env.reset(seed=0)
+    client = env.service.client()
+    client_step, in_client = client.step, [0.0]
+
+    def timed_step(commands):
+        t0 = time.perf_counter()
+        try:
+            return client_step(commands)
+        finally:
+            in_client[0] += time.perf_counter() - t0
+
+    client.step = timed_step
     started = time.perf_counter()
     for action in actions:
         env.step(action)
-    rate = steps / (time.perf_counter() - started)
+    seconds = time.perf_counter() - started
     env.close()
-    return rate
+    return steps / seconds, (seconds - in_client[0]) / steps * 1e6
 
 
 def raw_rate(env_id: str, steps: int, address: str, queue=None) -> float:
@@ -112,7 +125,7 @@ def summary(rates: list[float]) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=2000)
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--envs", type=int, default=2, help="envs in the vector env (default 2)")
     args = ap.parse_args()
     servers = [MockServer() for _ in range(args.envs)]
@@ -120,15 +133,19 @@ def main() -> None:
     try:
         for env_id in MISSIONS:
             steps = min(args.steps, 1900) if env_id == "Malmo-DefaultFlatWorld-v0" else args.steps   # 2000-tick limit
-            runs: dict[str, list[float]] = {"raw": [], "env": [], "raw_n": [], "vector": []}
+            runs: dict[str, list[float]] = {"raw": [], "env": [], "own": [], "raw_n": [], "vector": []}
             for _ in range(args.repeat):
                 runs["raw"].append(raw_rate(env_id, steps, addresses[0]))
-                runs["env"].append(env_rate(env_id, steps, addresses[0]))
+                rate, own = env_rate(env_id, steps, addresses[0])
+                runs["env"].append(rate)
+                runs["own"].append(own)
                 runs["raw_n"].append(parallel_raw_rate(env_id, steps, addresses))
                 runs["vector"].append(vector_rate(env_id, steps, args.envs))
             print(f"{env_id} ({steps} steps, median of {args.repeat}):")
             print(f"  raw client                      {summary(runs['raw'])}")
             print(f"  env                             {summary(runs['env'])}")
+            print(f"    of which the env's own work   {statistics.median(runs['own']):7.0f} us/step "
+                  f"({min(runs['own']):.0f}-{max(runs['own']):.0f}; the rest is the client's Step)")
             print(f"  raw clients, {args.envs} processes          {summary(runs['raw_n'])}")
             print(f"  vector env, {args.envs} mocks (async)       {summary(runs['vector'])}")
     finally:
