@@ -15,6 +15,7 @@ from gymnasium.utils.env_checker import check_env
 
 import harness.gym
 from harness import PROJECT_ROOT
+from harness.config import ConfigError
 from harness.gym import EpisodeOver, MissionEnv, TownTask, vector_env
 from harness.gym.registry import MALMO_EXAMPLES, TOWN_IDS, malmo_missions_dir
 from mock_missions import FLOOR_Y, MissionParts, representative_mission
@@ -113,6 +114,13 @@ def test_the_town_rewards_reaching_the_task_item_and_ends_there(mock):
     _, reward, terminated, truncated, info = env.step(1)
     assert (reward, terminated, truncated, info["ending"]) == (100 + 5 + 10 + 20, True, False, "position")
     env.close()
+
+
+def test_a_town_task_that_is_not_an_item_is_refused_with_the_spelling_meant():
+    with pytest.raises(ConfigError, match="did you mean 'cake'"):
+        TownTask("Cake ")
+    with pytest.raises(ConfigError, match="'huge'"):
+        TownTask("cake", "huge")
 
 
 def test_the_vector_env_steps_two_mocks_at_once():

@@ -7,11 +7,13 @@ import numpy as np
 import pytest
 from gymnasium import spaces
 
+from harness.config import ConfigError
 from harness.gym.actions import ActionError, ActionMapping
 from harness.gym.endings import MissionClock, ending
 from harness.gym.handlers import MissionUnsupported, read_handlers
 from harness.gym.observations import ObservationMapping
 from harness.gym.registry import malmo_missions_dir
+from harness.gym.service import backend_config
 from harness.gym.sources import pin_seeds
 from harness.gym.vocabulary import block_codes, entity_code, item_codes
 from harness.malmo.observation import parse_observation
@@ -128,6 +130,16 @@ def test_an_observation_json_becomes_arrays_of_ids():
     # a JSON without FullStats (Malmo's lag): the last stats stay
     later = mapping.convert(parse_observation('{"block_obs": ["air", "air"]}', ("block_obs",)), b"", fresh=True)
     assert later["stats"].tolist() == obs["stats"].tolist() and later["block_obs"].reshape(-1).tolist() == [0, 0]
+
+
+def test_a_backend_is_mock_host_port_or_a_backend_section():
+    assert backend_config("mock").kind == "mock"
+    assert backend_config("127.0.0.1:9000").malmo == ("127.0.0.1:9000",)
+    assert backend_config({"kind": "mock", "mock_clock": "free"}).mock_clock == "free"
+    with pytest.raises(ValueError, match="'localhost'"):
+        backend_config("localhost")
+    with pytest.raises(ConfigError, match="mock_clock"):
+        backend_config({"mock_clock": "fast"})
 
 
 def test_reset_seed_pins_only_what_the_mission_leaves_to_chance():
