@@ -18,6 +18,9 @@ from harness import PROJECT_ROOT
 from harness.config import ConfigError
 from harness.gym import EpisodeOver, MissionEnv, TownTask, vector_env
 from harness.gym.registry import MALMO_EXAMPLES, TOWN_IDS, malmo_missions_dir
+from harness.malmo.client import MalmoEnvClient
+from harness.malmo.record import Recorder, read_record
+from harness.malmo.replay import replay_record
 from mock_missions import FLOOR_Y, MissionParts, representative_mission
 
 IDS = [*MALMO_EXAMPLES, *TOWN_IDS]
@@ -208,6 +211,20 @@ def test_render_gives_the_frame_and_the_random_agent_example_runs(mock):
     assert run.returncode == 0, run.stderr
     lines = [line for line in run.stdout.splitlines() if line.startswith("episode")]
     assert len(lines) == 2 and all("return" in line for line in lines)
+
+
+def test_an_envs_record_replays_on_the_mock_without_divergence(mock, tmp_path):
+    path = tmp_path / "episodes.jsonl.gz"
+    with Recorder(path, trial="gym episodes") as recorder:
+        env = MissionEnv(CLIFF, backend=str(mock), recorder=recorder)
+        episodes = [rollout(env, seed, steps=30) for seed in (1, 2)]
+        env.close()
+    record = read_record(path)
+    assert [len(m.steps) for m in record.missions] == [len(e) - 1 for e in episodes]
+    host, port = str(mock).rsplit(":", 1)
+    with MalmoEnvClient(host, int(port)) as client:
+        replays = replay_record(record, client)
+    assert [r.divergence for r in replays] == [None, None]
 
 
 def test_registration_is_the_packages():

@@ -30,6 +30,7 @@ from harness.gym.observations import ObservationMapping
 from harness.gym.service import Backend, Service
 from harness.gym.sources import MissionSource, mission_source
 from harness.malmo.observation import Observation
+from harness.malmo.record import Recorder
 
 log = logging.getLogger(__name__)
 
@@ -49,7 +50,9 @@ class MissionEnv(gym.Env):
       mission's mapping; ``commands``: the command handlers the mapped space covers (default all);
     - ``max_entities``: rows per NearbyEntities range;
     - ``time_up_margin_ticks``: see :mod:`harness.gym.endings` (default: the ticks of a Step plus
-      the mock's lag on a stepped mock, 5 elsewhere).
+      the mock's lag on a stepped mock, 5 elsewhere);
+    - ``recorder``: a :class:`~harness.malmo.record.Recorder` that records every mission's traffic
+      (for ``clt show`` and ``clt replay``).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
@@ -57,7 +60,7 @@ class MissionEnv(gym.Env):
     def __init__(self, mission: MissionSource | str | os.PathLike[str], *, backend: Backend = "mock",
                  render_mode: str | None = None, actions: Sequence[str] | None = None,
                  commands: Sequence[str] | None = None, max_entities: int = 16,
-                 time_up_margin_ticks: int | None = None):
+                 time_up_margin_ticks: int | None = None, recorder: Recorder | None = None):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode: {render_mode!r} is not one of {self.metadata['render_modes']}")
         self.render_mode = render_mode
@@ -78,7 +81,7 @@ class MissionEnv(gym.Env):
         self.last_observation = Observation()
         #: How the last episode ended (None while it runs).
         self.last_ending: Ending | None = None
-        self._tap = FrameTap()
+        self._tap = FrameTap(recorder)
         self._clock: MissionClock | None = None
         self._obs: dict[str, np.ndarray] = {}
         self._ended_at_reset = False
@@ -88,10 +91,7 @@ class MissionEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
               ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         super().reset(seed=seed)
-        # A seed drawn from the env's generator when none is given, so resets after a seeded one
-        # repeat too (and, unseeded, every mission draws its world afresh, as Malmo would).
-        mission_seed = seed if seed is not None else int(self.np_random.integers(0, 2**31 - 1))
-        document = self.source.document(mission_seed)
+        document = self.source.document(seed, self.np_random)
         client = self.service.client()
         client.recorder = self._tap
         first = client.start_mission(document.xml)

@@ -4,7 +4,9 @@ writes one per seed (the town with a task, ``harness.gym.town``).
 ``reset(seed=s)`` hands ``s`` to the source. A fixed document pins the randomness Malmo takes from
 the mission (``data/gym_spaces.yaml``'s ``seeds``: world generators' blank seeds, decorators'
 ``random`` seeds) to ``s`` and says which it pinned; everything else Malmo does at random (mobs,
-vanilla's item physics, a real client's timing) no mission can seed.
+vanilla's item physics, a real client's timing) no mission can seed. ``reset()`` without a seed
+leaves a fixed document as it is (a real client keeps its world where the mission lets it); a
+source that writes a mission per seed draws one from the env's generator.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol, runtime_checkable
 
+import numpy as np
 from lxml import etree
 
 from harness.gym.handlers import spaces_data
@@ -32,7 +35,10 @@ class MissionSource(Protocol):
     env's spaces are read from the first)."""
     name: str
 
-    def document(self, seed: int | None) -> MissionDocument: ...
+    def document(self, seed: int | None, rng: np.random.Generator | None = None) -> MissionDocument:
+        """The mission for ``reset(seed=seed)``; ``rng`` is the env's generator (None: the first
+        document, which the env's spaces are read from)."""
+        ...
 
 
 def pin_seeds(xml: str, seed: int) -> MissionDocument:
@@ -63,7 +69,7 @@ class MissionText:
     xml: str
     name: str = "mission"
 
-    def document(self, seed: int | None) -> MissionDocument:
+    def document(self, seed: int | None, rng: np.random.Generator | None = None) -> MissionDocument:
         return MissionDocument(self.xml) if seed is None else pin_seeds(self.xml, seed)
 
 

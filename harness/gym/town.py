@@ -1,7 +1,8 @@
 """The CLT town with a task, as a mission source: each episode's mission is the one a trial's first
 plan run gets (``mission_xml.build_mission`` for the episode's map and seed: the same items in the
 same places, the agent at the trial's start), with Malmo reward and quit producers for reaching
-where the task item lies (``data/gym_town.yaml``). ``reset(seed=s)`` is the trial seed ``s``.
+where the task item lies (``data/gym_town.yaml``). ``reset(seed=s)`` is the trial seed ``s``; an
+unseeded reset draws one from the env's generator.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from collections.abc import Iterable
 from functools import cached_property, lru_cache
 from typing import Any
 
+import numpy as np
 from lxml import etree
 
 import mission_xml
@@ -59,8 +61,10 @@ class TownTask:
         placed = mission_xml.item_placements(self.world, self.map_name, seed, self.config.mission.placement)
         return [p for p in placed if p.name == self.task]
 
-    def document(self, seed: int | None) -> MissionDocument:
-        return self._document(0 if seed is None else seed)
+    def document(self, seed: int | None, rng: np.random.Generator | None = None) -> MissionDocument:
+        if seed is None:
+            seed = int(rng.integers(0, 2**31 - 1)) if rng is not None else 0
+        return self._document(seed)
 
     @lru_cache(maxsize=8)
     def _document(self, seed: int) -> MissionDocument:
