@@ -51,6 +51,7 @@ class Range:
     name: str
     extent: tuple[float, float, float]     # xrange, yrange, zrange: |entity - agent| below each
 
+
 @dataclass(frozen=True)
 class Marker:
     x: float

@@ -5,7 +5,8 @@ A ``Dict`` with one entry per producer the mission has:
 
 - ``pov``: the VideoProducer's frame, ``uint8`` height x width x 3 (x 4 with ``want_depth``),
   rows top-down (Malmo sends them bottom-up);
-- ``stats``: ObservationFromFullStats as a ``float32`` vector, in ``data/gym_spaces.yaml``'s order;
+- ``stats``: ObservationFromFullStats as a ``float32`` vector, in ``data/gym_spaces.yaml``'s order
+  and within its ranges;
 - one entry per ObservationFromGrid ``Grid``, under its name: block ids (``int16``), shaped
   (y, z, x) as Malmo lists the cells;
 - one entry per ObservationFromNearbyEntities ``Range``, under its name: ``max_entities`` rows of
@@ -22,7 +23,6 @@ not map included, stays readable on the env's ``last_observation``.
 from __future__ import annotations
 
 import logging
-import math
 
 import numpy as np
 from gymnasium import spaces

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Iterable
-from functools import cached_property, lru_cache
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -26,6 +26,7 @@ from mission_xml.placement import Placed
 from mission_xml.xmltree import decimal_text
 
 TOWN_FILE = "gym_town.yaml"
+KEPT_DOCUMENTS = 8
 
 
 class TownTask:
@@ -47,6 +48,7 @@ class TownTask:
         if problem:
             raise ConfigError(f"task: {problem}")
         self.rules, _path = load_data(TOWN_FILE, ("reward", "tolerance", "description", "approach"))
+        self._documents: dict[int, MissionDocument] = {}     # the last few seeds' (a reset builds one)
 
     @property
     def name(self) -> str:
@@ -64,9 +66,12 @@ class TownTask:
     def document(self, seed: int | None, rng: np.random.Generator | None = None) -> MissionDocument:
         if seed is None:
             seed = int(rng.integers(0, 2**31 - 1)) if rng is not None else 0
-        return self._document(seed)
+        if seed not in self._documents:
+            if len(self._documents) >= KEPT_DOCUMENTS:
+                del self._documents[next(iter(self._documents))]
+            self._documents[seed] = self._document(seed)
+        return self._documents[seed]
 
-    @lru_cache(maxsize=8)
     def _document(self, seed: int) -> MissionDocument:
         places = self.places(seed)
         if not places:
