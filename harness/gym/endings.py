@@ -12,7 +12,8 @@ this order:
 5. anything else (a block type touched, an item collected, another agent's end): terminated,
    ``agent quit``.
 
-Game ticks are counted from FullStats' ``TotalTime`` (the first observation's to the last's);
+Game ticks are counted from FullStats' ``TotalTime`` (from 0 in a world made for the mission,
+``forceReset``; otherwise from the first observation's to the last's);
 without FullStats, from the Steps on a stepped mock (ticks per step each), else from the wall
 clock at the mission's MsPerTick. The margin covers the ticks between the quit producer's count
 and what the observations show (on a stepped mock the reset's Step ran one Step's ticks before
@@ -46,6 +47,7 @@ class MissionClock:
     def __init__(self, handlers: MissionHandlers, first: Observation, ticks_per_step: int | None):
         self.ms_per_tick = handlers.ms_per_tick
         self.ticks_per_step = ticks_per_step      # None: the world runs on its own clock
+        self.new_world = handlers.new_world
         self.first_total = first.total_time
         self.last_total = first.total_time
         self.steps = 0
@@ -61,7 +63,7 @@ class MissionClock:
     @property
     def ticks(self) -> float:
         if self.first_total is not None and self.last_total is not None:
-            return float(self.last_total - self.first_total)
+            return float(self.last_total - (0 if self.new_world else self.first_total))
         if self.ticks_per_step is not None:
             return float(self.steps * self.ticks_per_step)
         return (time.monotonic() - self.started) * 1000.0 / self.ms_per_tick

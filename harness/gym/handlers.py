@@ -73,6 +73,9 @@ class MissionHandlers:
     time_limit_ticks: int | None                 # the earliest ServerQuitFromTimeUp / AgentQuitFromTimeUp
     quit_markers: tuple[Marker, ...]             # AgentQuitFromReachingPosition
     ms_per_tick: int
+    #: the world generator makes a new world for the mission (forceReset), whose TotalTime counts
+    #: from 0 at its start: the first observation's TotalTime is the ticks the game ran before it
+    new_world: bool = False
 
     def handler_for(self, verb: str) -> CommandHandler | None:
         """The handler that carries out a command with this verb, as Malmo picks it: the first in
@@ -166,4 +169,7 @@ def read_handlers(mission_xml: str) -> MissionHandlers:
         rewards=tuple(t for t in by_tag if t.startswith("RewardFor")),
         time_limit_ticks=math.ceil(min(limits) / MS_PER_GAME_TICK) if limits else None,
         quit_markers=markers,
-        ms_per_tick=int(ms_per_tick) if ms_per_tick and ms_per_tick.strip().isdigit() else 50)
+        ms_per_tick=int(ms_per_tick) if ms_per_tick and ms_per_tick.strip().isdigit() else 50,
+        new_world=any(g.get("forceReset", "false").strip().lower() in ("true", "1")
+                      for name in ("FlatWorldGenerator", "DefaultWorldGenerator", "FileWorldGenerator",
+                                   "BiomeGenerator") for g in mission.iter(_tag(name))))

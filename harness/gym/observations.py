@@ -103,8 +103,8 @@ class ObservationMapping:
         return np.full(space.shape, fill, space.dtype)
 
     def convert(self, observation: Observation, frame: bytes, fresh: bool) -> dict[str, np.ndarray]:
-        """The arrays for this step: new arrays where something arrived, the last step's (the same
-        objects: read them, do not write into them) where nothing did."""
+        """The arrays for this step: new arrays where something arrived, copies of the last step's
+        where nothing did (Gymnasium wants every step's observation to be the caller's own)."""
         current = dict(self._current)
         if frame:
             current["pov"] = self._frame(frame, current["pov"])
@@ -122,7 +122,7 @@ class ObservationMapping:
             if "inventory" in current and self._has_inventory(raw):
                 current["inventory"] = self._inventory(observation)
         self._current = current
-        return current
+        return {key: value.copy() for key, value in current.items()}
 
     # -- producers -----------------------------------------------------------------------------
     def _frame(self, frame: bytes, last: np.ndarray) -> np.ndarray:
