@@ -20,9 +20,10 @@ import logging
 import random
 import subprocess
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
+from types import MappingProxyType
 from typing import Protocol
 
 import mission_xml
@@ -113,7 +114,7 @@ def run_trial(ctx: MapContext, spec: TrialSpec, client: MalmoEnvClient, *,
     settings = planner_settings(cfg, method, len(knowledge.locations), params)
     values = level_values(method, params)
     beliefs = initial_beliefs(knowledge)
-    memory = TrialMemory(cfg.agent.negative_facts, _kinds(world, cfg.agent.identification),
+    memory = TrialMemory(cfg.agent.negative_facts, same_kind(world, cfg.agent.identification),
                          keeps_possession=cfg.trial.expansion == "paper")
     no_plan_draws = random.Random(spec.seed)
     position: Point = mission_xml.agent_start(world, spec.seed)
@@ -197,11 +198,30 @@ def _entry(index: int, plan: Plan, no_plan: bool, r: PlanRunResult) -> RunEntry:
         start=_rounded(r.start), end=_rounded(r.end))
 
 
-def _kinds(world: World, identification: str):
-    """item -> the names a search for it cannot tell apart (itself, or every row of its type)."""
-    if identification != "type":
-        return lambda item: (item,)
+def _itself(world: World) -> Callable[[str], Sequence[str]]:
+    return lambda item: (item,)
+
+
+def _every_row_of_its_type(world: World) -> Callable[[str], Sequence[str]]:
     return lambda item: world.items.names_of_type(world.items[item].malmo_type)
+
+
+#: ``agent.identification`` -> what a failed search strikes off: the item itself (narrowed), or every
+#: row of its Malmo type (type). A mode missing here is an error, never a quiet fall-back to another.
+KINDS_BY_IDENTIFICATION: Mapping[str, Callable[[World], Callable[[str], Sequence[str]]]] = MappingProxyType({
+    "narrowed": _itself,
+    "type": _every_row_of_its_type,
+})
+
+
+def same_kind(world: World, identification: str) -> Callable[[str], Sequence[str]]:
+    """item -> the names a search for it cannot tell apart under ``identification``."""
+    try:
+        kinds = KINDS_BY_IDENTIFICATION[identification]
+    except KeyError:
+        raise ValueError(f"identification {identification!r} is not one of "
+                         f"{', '.join(KINDS_BY_IDENTIFICATION)}") from None
+    return kinds(world)
 
 
 def _rounded(p: Point) -> tuple[float, float]:

@@ -1,0 +1,176 @@
+"""The trial loop's own decisions, with every part but the game real: construal, planning, learning
+and the row run as in a sweep, while each plan run is answered by a scripted game that says which
+(item, location) pairs are there. What is checked: when a trial succeeds, what is in possession
+under each expansion, and how the identification mode reaches what a failed search strikes off."""
+
+from __future__ import annotations
+
+import dataclasses
+import typing
+
+import numpy as np
+import pytest
+
+from harness.agent.plan_run import PlanRunResult
+from harness.agent.search import SearchResult
+from harness.agent.sightings import IDENTIFICATIONS
+from harness.config import AgentConfig, config_from_mapping, config_hash
+from harness.construal import Beliefs, ConstrualParams, Knowledge
+from harness.experiment import trial as trial_module
+from harness.experiment.trial import KINDS_BY_IDENTIFICATION, MapContext, TrialSpec, run_trial, same_kind
+from harness.planning import Recipes
+
+LOCATIONS = ("house", "farm", "lake")
+
+
+class ScriptedGame:
+    """Stands in for the plan runs: a search finds what ``there`` holds at its location, and a
+    run stops at its first location where something was not found (as :func:`run_plan` does)."""
+
+    def __init__(self, there: set[tuple[str, str]]):
+        self.there = there
+        self.plans: list[tuple[tuple[str, tuple[str, ...]], ...]] = []
+
+    def __call__(self, ctx, spec, client, plan, position, number, keep_path) -> PlanRunResult:
+        self.plans.append(plan.visits)
+        searches = []
+        for location, items in plan.visits:
+            found = tuple(i for i in items if (i, location) in self.there)
+            missing = tuple(i for i in items if i not in found)
+            searches.append(SearchResult(location, found, missing, ("entrance",), 10,
+                                         "all_found" if not missing else "pattern_done", missed_on_arrival=missing))
+            if missing:
+                break
+        seen = tuple(sorted((i, s.location) for s in searches for i in s.found))
+        return PlanRunResult(
+            success=all(s.success for s in searches) and len(searches) == len(plan.visits),
+            route=tuple(s.location for s in searches), searches=tuple(searches), sightings=seen,
+            failed_searches=tuple((i, s.location) for s in searches for i in s.not_found),
+            start=position, end=(float(number), 0.0), end_reason="exited", ticks=100, distance_cm=10,
+            path_blocks=1.0, steps=100, wall_s=0.0, server_s=0.0, motion="teleport", route_mode="listed")
+
+
+def context(world, items: tuple[str, ...], believed: dict[str, list[str]], recipes: dict[str, list[str]],
+            **sections) -> MapContext:
+    """A map context over hand-made knowledge of real items (their Malmo types are the world's)."""
+    cfg = config_from_mapping(sections)
+    b = Beliefs.from_dict(items, LOCATIONS, believed)
+    vectors = np.eye(len(items))
+    knowledge = Knowledge(items, LOCATIONS, {0: b, 1: b, 2: b}, 1.0 - vectors, vectors, "hand-made", ())
+    return MapContext(cfg, world, "low", knowledge, Recipes.from_mapping(recipes, items), None,
+                      ConstrualParams.from_config(cfg.construal), config_hash(cfg))
+
+
+def play(monkeypatch, ctx: MapContext, game: ScriptedGame, task: str, construal: str = "none"):
+    monkeypatch.setattr(trial_module, "_run", game)
+    return run_trial(ctx, TrialSpec(task, construal, "low", 0), client=None).row
+
+
+def test_a_run_that_finds_only_some_of_its_items_is_not_a_success(world, monkeypatch):
+    # the boat is believed nowhere: the one plan sends its ingredients, planks to the house and a
+    # wooden shovel to the farm; only the planks are there
+    items = ("dark oak boat", "dark oak wood planks", "wooden shovel")
+    ctx = context(world, items, {"dark oak wood planks": ["house"], "wooden shovel": ["farm"]},
+                  {"dark oak boat": ["dark oak wood planks", "wooden shovel"]}, trial={"max_plans": 3})
+    game = ScriptedGame({("dark oak wood planks", "house")})
+    row = play(monkeypatch, ctx, game, "dark oak boat")
+    first = row.runs[0]
+    assert first.found == ("dark oak wood planks",) and first.not_found == ("wooden shovel",)
+    assert first.outcome == "failure"
+    assert row.result == "failure" and row.plan_runs == 3       # the trial went on re-planning
+
+
+def test_a_run_that_finds_every_item_ends_the_trial_as_a_success(world, monkeypatch):
+    items = ("dark oak boat", "dark oak wood planks", "wooden shovel")
+    ctx = context(world, items, {"dark oak wood planks": ["house"], "wooden shovel": ["farm"]},
+                  {"dark oak boat": ["dark oak wood planks", "wooden shovel"]}, trial={"max_plans": 3})
+    game = ScriptedGame({("dark oak wood planks", "house"), ("wooden shovel", "farm")})
+    row = play(monkeypatch, ctx, game, "dark oak boat")
+    assert row.result == "success" and row.plan_runs == 1 and row.runs[0].outcome == "success"
+
+
+@pytest.fixture()
+def memories(monkeypatch) -> list:
+    """Every TrialMemory the trial loop makes, as it made it."""
+    made = []
+    real = trial_module.TrialMemory
+
+    def recording(*args, **kwargs):
+        made.append(real(*args, **kwargs))
+        return made[-1]
+
+    monkeypatch.setattr(trial_module, "TrialMemory", recording)
+    return made
+
+
+BOAT = ("dark oak boat", "dark oak wood planks", "wooden shovel")
+BOAT_RECIPE = {"dark oak boat": ["dark oak wood planks", "wooden shovel"]}
+
+
+def test_items_found_by_a_failed_run_are_in_possession_under_the_papers_expansion(world, monkeypatch, memories):
+    # run 1 finds the planks at the house but no shovel at the farm; the shovel is also believed at
+    # the lake, where it is. With the planks in possession the next plan seeks the shovel alone.
+    ctx = context(world, BOAT, {"dark oak wood planks": ["house"], "wooden shovel": ["farm", "lake"]}, BOAT_RECIPE,
+                  trial={"max_plans": 4, "expansion": "paper"})
+    game = ScriptedGame({("dark oak wood planks", "house"), ("wooden shovel", "lake")})
+    row = play(monkeypatch, ctx, game, "dark oak boat")
+    assert [r.sought for r in row.runs] == [(("house", ("dark oak wood planks",)), ("farm", ("wooden shovel",))),
+                                            (("lake", ("wooden shovel",)),)]
+    assert row.result == "success"
+    assert memories[0].possession == {"dark oak wood planks", "wooden shovel"}
+
+
+def test_the_authors_expansion_keeps_nothing_in_possession(world, monkeypatch, memories):
+    ctx = context(world, BOAT, {"dark oak boat": ["lake"], "dark oak wood planks": ["house"]}, BOAT_RECIPE,
+                  trial={"max_plans": 2, "expansion": "authors"})
+    row = play(monkeypatch, ctx, ScriptedGame({("dark oak wood planks", "house"), ("dark oak boat", "farm")}),
+               "dark oak boat")
+    assert row.expansion == "authors" and row.runs[-1].found == ("dark oak boat",)
+    assert not memories[0].keeps_possession and memories[0].possession == set()
+
+
+@pytest.mark.parametrize("identification", ["narrowed", "type"])
+def test_the_identification_mode_decides_what_a_failed_search_strikes_off(world, monkeypatch, identification):
+    # Orange wool (the task) is made of white wool and orange dye here, and both wools are believed at
+    # the house. Run 1 seeks the orange wool at the house and fails. Identified by type, that failed
+    # search counts for every wool there, so the white wool is struck off too and no plan is left
+    # (the next run is a no-plan run); narrowed, the next plan seeks the white wool at the house.
+    items = (*world.items.names_of_type("wool"), "orange dye")      # a failed search may name any wool
+    ctx = context(world, items, {"orange wool": ["house"], "white wool": ["house"], "orange dye": ["farm"]},
+                  {"orange wool": ["white wool", "orange dye"]},
+                  trial={"max_plans": 2}, agent={"identification": identification})
+    game = ScriptedGame(set())
+    row = play(monkeypatch, ctx, game, "orange wool")
+    assert row.identification == identification
+    first, second = row.runs
+    assert first.sought == (("house", ("orange wool",)),) and not first.no_plan
+    if identification == "type":
+        assert second.no_plan and second.sought[0][1] == ("orange wool",)
+    else:
+        assert not second.no_plan
+        assert ("house", ("white wool",)) in second.sought
+
+
+def test_every_identification_mode_has_its_kinds_and_an_unknown_one_is_refused(world):
+    modes = set(typing.get_args(typing.get_type_hints(AgentConfig)["identification"]))
+    assert set(KINDS_BY_IDENTIFICATION) == modes == set(IDENTIFICATIONS)
+    assert tuple(same_kind(world, "narrowed")("orange wool")) == ("orange wool",)
+    by_type = same_kind(world, "type")("orange wool")
+    assert "white wool" in by_type and "orange wool" in by_type
+    assert set(by_type) == set(world.items.names_of_type("wool"))
+    with pytest.raises(ValueError, match=r"identification 'tpye' is not one of narrowed, type"):
+        same_kind(world, "tpye")
+
+
+def test_the_papers_config_identifies_by_type_in_the_trial_loop(world, monkeypatch, memories):
+    from harness import PROJECT_ROOT
+    from harness.config import load_config
+
+    paper = load_config(PROJECT_ROOT / "configs" / "paper.yaml")
+    assert paper.agent.identification == "type"
+    items = (*world.items.names_of_type("wool"), "orange dye")
+    ctx = context(world, items, {"orange wool": ["house"]}, {}, **{
+        k: dataclasses.asdict(getattr(paper, k)) for k in ("trial", "agent")})
+    play(monkeypatch, ctx, ScriptedGame(set()), "orange wool")
+    (memory,) = memories
+    assert set(memory.same_kind("orange wool")) == set(world.items.names_of_type("wool"))
