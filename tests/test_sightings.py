@@ -70,3 +70,14 @@ def test_missed_on_arrival_counts_observations_inside_before_the_first_sighting(
     assert log.missed_on_arrival("apple", "church", since)
     assert not log.missed_on_arrival("bone", "church", since)     # seen there before the search began
     assert log.missed_on_arrival("cake", "church", since)         # never seen there
+
+
+def test_an_item_seen_on_the_first_observation_inside_was_not_missed(world):
+    log = SightingLog(world.items, world.town, "low")
+    church = world.town.location("church")
+    since = log.observations
+    log(obs(*church.entrance, items=[Entity("apple", church.entrance[0], 4.0, church.entrance[1])]))   # 1: seen
+    log(obs(*church.middle))                             # 2: inside, nothing new
+    assert log.first_inside("church", since) == log.first_seen[("apple", "church")] == 1
+    assert not log.missed_on_arrival("apple", "church", since)
+    assert log.missed_on_arrival("bone", "church", since)

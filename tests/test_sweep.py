@@ -85,16 +85,20 @@ def test_kill_9_mid_sweep_then_resume_runs_every_trial_exactly_once(tmp_path, cl
     assert f"{total - len(before)} trial(s) run" in done.stdout and f"{len(before)} already stored" in done.stdout
 
 
-def test_a_trial_that_raises_is_stored_with_its_error_after_its_retries(tmp_path):
+@pytest.mark.parametrize("executor", ["local", "ray"])
+def test_a_trial_that_raises_is_stored_with_its_error_after_its_retries_and_run_again_by_the_next_sweep(
+        tmp_path, executor):
     # the mock refuses a saved-world mission, so every trial fails to start its first mission
     cfg = load_config(small(tmp_path, "grid: {maps: [low], tasks: [oak sign], construals: [none], seeds: [0]}",
                             "mission: {world: file, world_file: /nowhere/town}",
-                            "backend: {start_timeout_s: 0.5}", "experiment: {retries: 1}"))
-    summary = run_sweep(cfg, tmp_path / "out", workers=1)
+                            "backend: {start_timeout_s: 0.5}", "experiment: {retries: 2}"))
+    summary = run_sweep(cfg, tmp_path / "out", workers=1, executor=executor)
     assert summary.errors == 1 and summary.done == 0
     ((status, attempts, error, row),) = stored(tmp_path / "out").values()
-    assert status == "error" and attempts == 2 and row is None
+    assert status == "error" and attempts == 3 and row is None      # the first try and two retries
     assert "refused to start the mission" in error
+    again = run_sweep(cfg, tmp_path / "out", workers=1, executor=executor)
+    assert again.skipped == 0 and again.errors == 1                 # an error is not done: it is tried again
 
 
 def mock_pids_under(pid: int) -> list[int]:
