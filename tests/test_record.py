@@ -385,3 +385,33 @@ def test_replaying_a_free_clock_record_on_a_stepped_mock_warns(tmp_path, clt_dir
     replay = subprocess.run([sys.executable, "-m", "harness", "replay", str(record)], env=env, capture_output=True,
                             text=True, timeout=300)
     assert "recorded on a mock with its free clock" in replay.stderr, replay.stderr
+
+
+class _Clock:
+    """A stand-in for the record module's clock, moved by hand."""
+
+    def __init__(self) -> None:
+        self.now = 1000.0
+
+    def monotonic(self) -> float:
+        return self.now
+
+
+def test_steps_reach_the_file_once_a_second_before_the_record_is_closed(tmp_path, monkeypatch):
+    from harness.malmo import record as record_module
+
+    clock = _Clock()
+    monkeypatch.setattr(record_module, "time", clock)
+    path = tmp_path / "open.jsonl.gz"
+    rec = Recorder(path, trial="t")
+    rec.mission("<Mission/>", "token", "127.0.0.1:1", '{"XPos": 0.5}')
+    rec.step(["move 1"], '{"XPos": 1.5}', 0.0, False, True)
+    rec.step(["move 1"], '{"XPos": 2.5}', 0.0, False, True)
+    held = read_record(path, partial=True)
+    assert len(held.missions) == 1 and held.missions[0].steps == []     # steps wait for the next flush
+    clock.now += record_module.FLUSH_SECONDS
+    rec.step(["move 0"], '{"XPos": 3.5}', 0.0, False, True)          # a second on: this step flushes them all
+    (mission,) = read_record(path, partial=True).missions              # the record is still open
+    assert [s.obs["XPos"] for s in mission.steps] == [1.5, 2.5, 3.5]
+    assert [s.commands for s in mission.steps] == [("move 1",), ("move 1",), ("move 0",)]
+    rec.close()
