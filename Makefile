@@ -11,7 +11,7 @@ SHARED ?= $(abspath ../shared)
 export CLT_DATA       ?= $(SHARED)/clt-planning
 export MALMO_XSD_PATH ?= $(SHARED)/malmo/Schemas
 
-.PHONY: setup test demo sweep sweep-mock report bench clean
+.PHONY: setup test demo sweep sweep-mock report bench mutate clean
 
 setup: $(VENV)
 
@@ -59,5 +59,17 @@ bench: $(VENV)
 	$(PY) benchmarks/paper_distances.py
 	$(PY) benchmarks/report.py
 
+# Mutation testing (mutmut, the dev extra) of the pure and decisive modules, group by group
+# (tests/mutation/groups.toml; GROUPS="planning config" runs some), niced: the machine is shared.
+# Scores go to .mutation/scores.md, the mutants no test killed to .mutation/survivors.txt.
+GROUPS ?=
+MUTATE_JOBS ?= 2
+$(VENV)/.dev: pyproject.toml | $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[dev]'
+	touch $@
+
+mutate: $(VENV)/.dev
+	nice -n 15 $(PY) tests/mutation/run.py --jobs $(MUTATE_JOBS) $(GROUPS)
+
 clean:
-	rm -rf $(VENV) .pytest_cache .hypothesis build *.egg-info
+	rm -rf $(VENV) .pytest_cache .hypothesis .mutation build *.egg-info

@@ -1,0 +1,51 @@
+"""The sweep's bookkeeping without processes: the grid's order, which backend each worker gets,
+and what is stored for a finished or a failed trial."""
+
+from __future__ import annotations
+
+import pytest
+
+from harness.config import ConfigError, config_from_mapping, config_hash
+from harness.experiment.store import ResultStore, trial_key
+from harness.experiment.sweep import SweepSummary, _store, addresses_for, grid
+from harness.experiment.trial import TrialSpec
+from harness.experiment.worker import TrialResult
+from results_store import trial_row
+
+
+def test_the_grid_is_map_by_map_then_seed_then_task_then_construal():
+    cfg = config_from_mapping({"grid": {"tasks": ["cake", "oak sign"], "maps": ["medium", "low"],
+                                        "construals": ["none", "direct"], "seeds": [1, 0]}})
+    specs = grid(cfg)
+    assert len(specs) == 16 and len(set(specs)) == 16
+    assert specs[:5] == [TrialSpec("cake", "none", "medium", 1), TrialSpec("cake", "direct", "medium", 1),
+                         TrialSpec("oak sign", "none", "medium", 1), TrialSpec("oak sign", "direct", "medium", 1),
+                         TrialSpec("cake", "none", "medium", 0)]
+    assert [s.map for s in specs[8:9]] == ["low"]
+
+
+def test_mock_workers_start_their_own_servers_and_malmo_workers_take_listed_clients():
+    assert addresses_for(config_from_mapping({}), 3) == [None, None, None]
+    malmo = config_from_mapping({"backend": {"kind": "malmo", "malmo": ["127.0.0.1:9000", "127.0.0.1:9001"]}},
+                                source="m.yaml")
+    assert addresses_for(malmo, 1) == ["127.0.0.1:9000"]
+    assert addresses_for(malmo, 2) == ["127.0.0.1:9000", "127.0.0.1:9001"]
+    with pytest.raises(ConfigError, match=r"3 workers need 3 Malmo clients, but backend.malmo lists 2 in m\.yaml"):
+        addresses_for(malmo, 3)
+
+
+def test_a_finished_trial_is_stored_as_done_and_a_failed_one_as_an_error(tmp_path):
+    cfg = config_from_mapping({}, source="c.yaml")
+    digest = config_hash(cfg)
+    summary = SweepSummary(total=3, skipped=0)
+    with ResultStore(tmp_path) as store:
+        for seed, success in ((0, True), (1, False)):
+            row = trial_row("cake", "none", "low", seed, success, config_hash=digest, condition=cfg.name)
+            _store(store, cfg, digest, TrialSpec("cake", "none", "low", seed), 1, TrialResult("done", row=row),
+                   summary)
+        _store(store, cfg, digest, TrialSpec("cake", "none", "low", 2), 3, TrialResult("error", error="boom"),
+               summary)
+        assert store.done_keys(digest) == {trial_key(digest, "cake", "none", "low", s) for s in (0, 1)}
+        stored = {r["seed"]: r["result"] for r in store.rows(digest)}
+    assert stored == {0: "success", 1: "failure"}
+    assert (summary.done, summary.succeeded, summary.errors) == (2, 1, 1)
