@@ -35,3 +35,36 @@ def test_with_every_ingredient_in_possession_the_plan_is_to_visit_nothing():
     top = s.ranked[0]
     assert top.visits == () and top.score == 1.0 and top.level == 0
     assert s.depths[0] == DepthReport(0, 0, ("cake",), (), 1, False)
+
+
+def test_an_ingredient_in_possession_is_not_expanded_further():
+    s = session(KNOWN, "paper", possession={"sugar"})
+    assert [d.depth for d in s.depths] == [0, 1]                   # no depth re-expands the sugar
+    assert all("sugar cane" not in p.needed and "sugar" not in p.needed for p in s.ranked)
+    assert s.ranked[0].visits == (("kitchen", ("milk",)), ("farm", ("egg", "wheat")))
+
+
+def test_plans_made_by_hand_and_told_in_words():
+    from harness.planning import Plan
+
+    plan = Plan.of((("farm", ("egg", "wheat")), ("kitchen", ("milk",))), ("kitchen", "farm", "store"))
+    assert plan.needed == ("egg", "wheat", "milk") and plan.where == (1, 1, 0)
+    assert (plan.n_locations, plan.depth, plan.level, plan.score) == (2, 0, 0, 0.0)
+    assert plan.visits == (("kitchen", ("milk",)), ("farm", ("egg", "wheat")))       # in map order
+    assert plan.describe() == "kitchen: milk; farm: egg, wheat"
+    assert Plan.of((), ("kitchen",)).describe() == "(nothing to visit)"
+    deep = Plan.of((("store", ("sugar cane",)),), ("kitchen", "store"), depth=2, level=1, score=0.5)
+    assert (deep.depth, deep.level, deep.score, deep.n_locations) == (2, 1, 0.5, 1)
+
+
+def test_hand_made_recipes_are_checked_against_their_items():
+    import pytest
+
+    from harness.planning import Recipes
+
+    r = Recipes.from_mapping({"cake": ["milk", "egg", "milk"], "egg": []}, ("cake", "milk", "egg"))
+    assert dict(r.ingredients) == {"cake": ("milk", "egg")}        # repeats once, empty recipes none
+    assert dict(r.order) == {"cake": 0, "milk": 1, "egg": 2}
+    assert r.sorted(["egg", "cake", "egg"]) == ("cake", "egg")
+    with pytest.raises(KeyError, match="recipes name items that are not listed: flour, pie"):
+        Recipes.from_mapping({"pie": ["flour", "milk"]}, ("milk",))
