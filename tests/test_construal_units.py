@@ -111,3 +111,24 @@ def test_construal_refuses_beliefs_over_other_locations(method):
     with pytest.raises(ValueError, match=r"^the beliefs are over other items or locations than the knowledge "
                                          r"\(3 x 2 vs 3 x 2\)$"):
         construe(method, beliefs({}, locations=("farm", "house")), Facts(), 0, k, params)
+
+
+def orthogonal_groups():
+    from harness.construal.knowledge import VectorGroups
+
+    vectors = np.array([[1.0, 0.0], [0.0, 1.0]])
+    gram = vectors @ vectors.T
+    return VectorGroups(np.array([0, 1]), vectors, gram, np.sqrt(np.diag(gram)))
+
+
+def test_a_vector_at_the_threshold_joins_the_centroid_unless_the_join_is_strict():
+    from harness.construal.clustering import cluster
+
+    groups = orthogonal_groups()                  # cosine distance 1 between the two
+    members = np.array([0, 1])
+    assert list(cluster(groups, members, 1.0).assignment) == [0, 0]
+    assert list(cluster(groups, members, 1.0, strict_join=True).assignment) == [0, 1]
+    # within the floating-point slack below the threshold it still joins (and only unless strict)
+    assert list(cluster(groups, members, 1.0 - 1e-12).assignment) == [0, 0]
+    assert list(cluster(groups, members, 1.0 - 1e-12, strict_join=True).assignment) == [0, 1]
+    assert list(cluster(groups, members, 0.99).assignment) == [0, 1]
