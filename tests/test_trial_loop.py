@@ -174,3 +174,42 @@ def test_the_papers_config_identifies_by_type_in_the_trial_loop(world, monkeypat
     play(monkeypatch, ctx, ScriptedGame(set()), "orange wool")
     (memory,) = memories
     assert set(memory.same_kind("orange wool")) == set(world.items.names_of_type("wool"))
+
+
+def test_the_row_adds_up_its_runs_and_names_its_condition(world, monkeypatch):
+    from harness.experiment.row import WALL_CLOCK_FIELDS, comparable
+
+    ctx = context(world, BOAT, {"dark oak wood planks": ["house"], "wooden shovel": ["farm", "lake"]}, BOAT_RECIPE,
+                  name="loop", trial={"max_plans": 4, "plans_per_replan": 2},
+                  agent={"motion": "teleport", "route": "shortest", "negative_facts": "observation"})
+    game = ScriptedGame({("dark oak wood planks", "house"), ("wooden shovel", "lake")})
+    row = play(monkeypatch, ctx, game, "dark oak boat", construal="similarity")
+    assert row.trial_id == f"{ctx.config_hash[:12]}/dark oak boat/similarity/low/0"
+    assert (row.task, row.construal, row.map, row.seed, row.condition) == ("dark oak boat", "similarity", "low", 0,
+                                                                           "loop")
+    assert (row.plans_per_replan, row.motion, row.route, row.negative_facts, row.backend) == (
+        2, "teleport", "shortest", "observation", "mock")
+    assert row.config_hash == ctx.config_hash and row.vector_source == "hand-made"
+    assert row.result == "success" and row.plan_runs == len(row.runs) == 2 and row.planning_sessions == 1
+    assert row.ticks == 200 and row.distance_cm == 20 and row.no_plan_runs == 0 and row.capped_depths == 0
+    assert row.observations == 2                       # the planks at the house, the shovel at the lake
+    assert row.last_plan == row.runs[-1].sought == (("house", ("dark oak wood planks",)), ("lake", ("wooden shovel",)))
+    first, second = row.runs
+    assert (first.index, second.index) == (1, 2) and not first.no_plan
+    assert first.level == 0 and first.depth == 1 and first.score == game_score(ctx, first)
+    assert first.locations == ("house", "farm") and first.end_reason == "exited" and first.path_blocks == 1.0
+    assert first.start == (float(first.start[0]), float(first.start[1])) and first.end == (1.0, 0.0)
+    assert second.start == first.end and second.end == (2.0, 0.0)
+    assert second.outcome == "success" and second.not_found == ()
+    plain = row.to_dict()
+    assert plain["last_plan"] == [["house", ["dark oak wood planks"]], ["lake", ["wooden shovel"]]]
+    assert set(plain) - set(comparable(plain)) == set(WALL_CLOCK_FIELDS)
+
+
+def game_score(ctx, entry) -> float:
+    """The score the planner gave the plan the entry ran (from the session, recomputed)."""
+    from harness.experiment.trial import planner_settings
+
+    settings = planner_settings(ctx.cfg, "similarity", len(ctx.knowledge.locations), ctx.params)
+    n_locations = len(entry.sought)
+    return settings.score(n_locations, entry.depth, entry.level, ctx.params.similarity_thresholds[entry.level])
