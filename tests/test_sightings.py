@@ -81,3 +81,55 @@ def test_an_item_seen_on_the_first_observation_inside_was_not_missed(world):
     assert log.first_inside("church", since) == log.first_seen[("apple", "church")] == 1
     assert not log.missed_on_arrival("apple", "church", since)
     assert log.missed_on_arrival("bone", "church", since)
+
+
+def test_a_dropped_items_variation_narrows_the_names_unless_identified_by_type(world):
+    house = world.town.location("house").middle
+    planks = Entity("planks", house[0], 4.0, house[1], variation="birch")
+    narrowed = SightingLog(world.items, world.town, "low")
+    narrowed(obs(*house, items=[planks]))
+    assert narrowed.has_seen("birch planks", "house") and not narrowed.has_seen("oak planks")
+    by_type = SightingLog(world.items, world.town, "low", identification="type")
+    by_type(obs(*house, items=[planks]))
+    assert by_type.has_seen("birch planks", "house") and by_type.has_seen("oak planks", "house")
+
+
+def test_has_seen_anywhere_or_at_one_location(world):
+    log = SightingLog(world.items, world.town, "low")
+    house = world.town.location("house").middle
+    log(obs(*house, items=[Entity("apple", house[0], 4.0, house[1])]))
+    assert log.has_seen("apple") and log.has_seen("apple", "house")
+    assert not log.has_seen("apple", "church")
+    assert not log.has_seen("bone") and not log.has_seen("bone", "house")
+    assert log.pairs() == (("apple", "house"),)
+
+
+def test_observations_without_a_position_or_a_grid_are_counted_and_nothing_else(world):
+    log = SightingLog(world.items, world.town, "low")
+    house = world.town.location("house").middle
+    log(Observation(name="Agent", entities={"item_obs": (Entity("apple", house[0], 4.0, house[1]),)}))
+    assert log.observations == 1 and log.pairs() == ()
+    log(Observation(x=house[0], y=4.0, z=house[1], yaw=0.0, name="Agent",
+                    entities={"item_obs": (Entity("apple", house[0], 4.0, house[1]),)}))   # no block grid
+    assert log.observations == 2 and log.pairs() == (("apple", "house"),)
+    assert log.first_inside("house", 0) == 2 and log.first_inside("church", 0) is None
+    assert log.first_inside("house", 2) is None
+
+
+def test_the_margin_around_a_location_is_the_logs_own(world):
+    r = world.town.location("church").rect
+    beside = (r.xmin - 2.0, (r.zmin + r.zmax) / 2)
+    apple = [Entity("apple", beside[0], 4.0, beside[1])]
+    tight = SightingLog(world.items, world.town, "low", margin=1.0)
+    tight(obs(*beside, items=apple))
+    assert tight.pairs() == ()
+    wide = SightingLog(world.items, world.town, "low", margin=3.0)
+    wide(obs(*beside, items=apple))
+    assert wide.pairs() == (("apple", "church"),)
+
+
+def test_an_unknown_identification_is_refused_by_name(world):
+    import pytest
+
+    with pytest.raises(ValueError, match=r"^identification 'colour' is not one of narrowed, type$"):
+        SightingLog(world.items, world.town, "low", identification="colour")
