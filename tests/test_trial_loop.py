@@ -78,6 +78,8 @@ def test_a_run_that_finds_only_some_of_its_items_is_not_a_success(world, monkeyp
     assert first.found == ("dark oak wood planks",) and first.not_found == ("wooden shovel",)
     assert first.outcome == "failure"
     assert row.result == "failure" and row.plan_runs == 3       # the trial went on re-planning
+    assert row.planning_sessions == 3 and row.no_plan_runs == 2     # the shovel is believed nowhere else
+    assert [r.no_plan for r in row.runs] == [False, True, True]
 
 
 def test_a_run_that_finds_every_item_ends_the_trial_as_a_success(world, monkeypatch):
@@ -146,6 +148,8 @@ def test_the_identification_mode_decides_what_a_failed_search_strikes_off(world,
     assert first.sought == (("house", ("orange wool",)),) and not first.no_plan
     if identification == "type":
         assert second.no_plan and second.sought[0][1] == ("orange wool",)
+        assert (second.score, second.level, second.depth) == (None, None, None)
+        assert row.no_plan_runs == 1 and row.planning_sessions == 2
     else:
         assert not second.no_plan
         assert ("house", ("white wool",)) in second.sought
@@ -206,10 +210,23 @@ def test_the_row_adds_up_its_runs_and_names_its_condition(world, monkeypatch):
     assert set(plain) - set(comparable(plain)) == set(WALL_CLOCK_FIELDS)
 
 
-def game_score(ctx, entry) -> float:
-    """The score the planner gave the plan the entry ran (from the session, recomputed)."""
-    from harness.experiment.trial import planner_settings
+def game_score(ctx, entry, method: str = "similarity") -> float:
+    """The score the planner gave the plan the entry ran, recomputed from the method's level values."""
+    from harness.experiment.trial import level_values, planner_settings
 
-    settings = planner_settings(ctx.cfg, "similarity", len(ctx.knowledge.locations), ctx.params)
-    n_locations = len(entry.sought)
-    return settings.score(n_locations, entry.depth, entry.level, ctx.params.similarity_thresholds[entry.level])
+    settings = planner_settings(ctx.cfg, method, len(ctx.knowledge.locations), ctx.params)
+    return settings.score.__call__(len(entry.sought), entry.depth, entry.level,
+                                   level_values(method, ctx.params)[entry.level])
+
+
+def test_direct_retrieval_scores_by_its_hops_and_capped_depths_are_counted(world, monkeypatch):
+    ctx = context(world, BOAT, {"dark oak wood planks": ["house"], "wooden shovel": ["farm", "lake"]}, BOAT_RECIPE,
+                  trial={"max_plans": 2, "scoring": "authors", "plan_cap": 1},
+                  construal={"direct_hops": [0, 1], "similarity_thresholds": [0.0, 0.5, 0.8, 1.0]})
+    game = ScriptedGame({("dark oak wood planks", "house"), ("wooden shovel", "lake")})
+    row = play(monkeypatch, ctx, game, "dark oak boat", construal="direct")
+    first = row.runs[0]
+    assert first.score == game_score(ctx, first, "direct")
+    assert {first.level for first in row.runs} <= {0, 1}
+    # each level's depth 1 has two plans (the shovel at the farm or the lake) and the cap keeps one
+    assert row.capped_depths >= 2
