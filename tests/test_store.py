@@ -25,9 +25,24 @@ def test_an_errored_trial_is_not_done_so_the_next_sweep_runs_it_again(tmp_path):
         store.put_row(trial_row("cake", "none", "low", 1, False, config_hash=A), attempts=1)
         assert store.done_keys(A) == {trial_key(A, "cake", "none", "low", s) for s in (0, 1)}
     db = sqlite3.connect(tmp_path / FILE_NAME)
-    (status, attempts, error), = db.execute("SELECT status, attempts, error FROM trials WHERE seed = 1")
+    (status, attempts, error, finished), = db.execute("SELECT status, attempts, error, finished_at FROM trials "
+                                                      "WHERE seed = 1")
     db.close()
     assert (status, attempts, error) == ("done", 1, None)         # the success replaced the error
+    assert finished.endswith("+00:00")                             # UTC, whatever the machine's zone
+
+
+def test_the_store_makes_its_directory_and_keeps_an_errors_words(tmp_path):
+    where = tmp_path / "results" / "paper"
+    with ResultStore(where) as store:
+        store.put_error(A, "hand", "cake", "none", "low", 0, attempts=2, error="RuntimeError: the game went away")
+    assert (where / FILE_NAME).is_file()
+    db = sqlite3.connect(where / FILE_NAME)
+    assert list(db.execute("SELECT error, attempts, row FROM trials")) == [("RuntimeError: the game went away", 2,
+                                                                            None)]
+    (mode,), = db.execute("PRAGMA journal_mode")
+    db.close()
+    assert mode == "wal"                   # readers (the report) read while the sweep writes
 
 
 def test_each_condition_has_its_own_done_trials_and_rows(tmp_path):

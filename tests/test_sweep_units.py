@@ -35,17 +35,24 @@ def test_mock_workers_start_their_own_servers_and_malmo_workers_take_listed_clie
 
 
 def test_a_finished_trial_is_stored_as_done_and_a_failed_one_as_an_error(tmp_path):
+    import sqlite3
+
     cfg = config_from_mapping({}, source="c.yaml")
     digest = config_hash(cfg)
-    summary = SweepSummary(total=3, skipped=0)
+    summary = SweepSummary(total=5, skipped=0)
     with ResultStore(tmp_path) as store:
-        for seed, success in ((0, True), (1, False)):
+        for seed, success in ((0, True), (1, False), (2, True)):
             row = trial_row("cake", "none", "low", seed, success, config_hash=digest, condition=cfg.name)
             _store(store, cfg, digest, TrialSpec("cake", "none", "low", seed), 1, TrialResult("done", row=row),
                    summary)
-        _store(store, cfg, digest, TrialSpec("cake", "none", "low", 2), 3, TrialResult("error", error="boom"),
-               summary)
-        assert store.done_keys(digest) == {trial_key(digest, "cake", "none", "low", s) for s in (0, 1)}
+        for seed in (3, 4):
+            _store(store, cfg, digest, TrialSpec("cake", "none", "low", seed), 3,
+                   TrialResult("error", error=f"RuntimeError: boom {seed}"), summary)
+        assert store.done_keys(digest) == {trial_key(digest, "cake", "none", "low", s) for s in (0, 1, 2)}
         stored = {r["seed"]: r["result"] for r in store.rows(digest)}
-    assert stored == {0: "success", 1: "failure"}
-    assert (summary.done, summary.succeeded, summary.errors) == (2, 1, 1)
+    assert stored == {0: "success", 1: "failure", 2: "success"}
+    assert (summary.done, summary.succeeded, summary.errors) == (3, 2, 2)
+    db = sqlite3.connect(tmp_path / "results.sqlite")
+    errors = sorted(db.execute("SELECT seed, condition, status, attempts, error FROM trials WHERE status = 'error'"))
+    db.close()
+    assert errors == [(3, cfg.name, "error", 3, "RuntimeError: boom 3"), (4, cfg.name, "error", 3, "RuntimeError: boom 4")]
