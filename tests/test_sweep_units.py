@@ -55,4 +55,4 @@ def test_a_finished_trial_is_stored_as_done_and_a_failed_one_as_an_error(tmp_pat
     db = sqlite3.connect(tmp_path / "results.sqlite")
     errors = sorted(db.execute("SELECT seed, condition, status, attempts, error FROM trials WHERE status = 'error'"))
     db.close()
-    assert errors == [(3, cfg.name, "error", 3, "RuntimeError: boom 3"), (4, cfg.name, "error", 3, "RuntimeError: boom 4")]
+    assert errors == [(seed, cfg.name, "error", 3, f"RuntimeError: boom {seed}") for seed in (3, 4)]
