@@ -57,3 +57,24 @@ def test_sheet_names_are_excel_safe_and_distinct():
     assert names["conditions"] == "conditions~2" and names["Conditions"] == "Conditions~3"
     assert all(len(n) <= 31 for n in names.values())
     assert sheet_names([""]) == {"": "trials"}
+
+
+def test_the_workbook_has_a_sheet_per_condition_and_says_which_is_which(tmp_path):
+    import openpyxl
+
+    from harness.report.authors_xlsx import write_authors_xlsx
+    from harness.report.conditions import Condition
+
+    rows = {"paper": pd.DataFrame([trial_row("cake", "direct", "low", 0, True)]),
+            "paper/text": pd.DataFrame([trial_row("cake", "none", "high", 1, False)] * 2)}
+    conditions = [Condition("paper", "paper", "a" * 64, "results/paper", 1, ("mock",), ("glove",), ("0.1",)),
+                  Condition("paper/text", "paper_text", "b" * 64, "results/text", 2, ("mock",), ("glove",), ("0.1",))]
+    out = write_authors_xlsx(rows, conditions, TASKS, tmp_path / "trials.xlsx")
+    book = openpyxl.load_workbook(out)
+    assert book.sheetnames == ["paper", "paper_text", "conditions"]
+    about = list(book["conditions"].iter_rows(values_only=True))
+    assert about == [("sheet", "condition", "config_hash", "results", "trials"),
+                     ("paper", "paper", "a" * 64, "results/paper", 1),
+                     ("paper_text", "paper_text", "b" * 64, "results/text", 2)]
+    text = list(book["paper_text"].iter_rows(values_only=True))
+    assert len(text) == 3 and text[1][:6] == (0, "cake", None, 2, 1, 1)
