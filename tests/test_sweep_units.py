@@ -56,3 +56,37 @@ def test_a_finished_trial_is_stored_as_done_and_a_failed_one_as_an_error(tmp_pat
     errors = sorted(db.execute("SELECT seed, condition, status, attempts, error FROM trials WHERE status = 'error'"))
     db.close()
     assert errors == [(seed, cfg.name, "error", 3, f"RuntimeError: boom {seed}") for seed in (3, 4)]
+
+
+def test_a_sweep_runs_only_what_is_not_stored_and_reports_as_it_goes(tmp_path, monkeypatch):
+    from harness.experiment import sweep as sweep_module
+
+    cfg = config_from_mapping({"grid": {"tasks": ["cake"], "maps": ["low"], "construals": ["none", "direct"],
+                                        "seeds": [0, 1]}, "experiment": {"workers": 2}}, source="s.yaml")
+    digest = config_hash(cfg)
+    given = []
+
+    def fake_local(cfg_, out, todo, addresses):
+        given.append((list(todo), addresses))
+        for spec in todo:
+            if spec.seed == 1 and spec.construal == "direct":
+                yield spec, 3, TrialResult("error", error="RuntimeError: boom")
+            else:
+                row = trial_row(spec.task, spec.construal, spec.map, spec.seed, spec.construal == "none",
+                                config_hash=digest, condition=cfg.name)
+                yield spec, 1, TrialResult("done", row=row)
+
+    monkeypatch.setattr(sweep_module, "_run_local", fake_local)
+    started, progress = [], []
+    first = sweep_module.run_sweep(cfg, tmp_path, on_start=lambda s: started.append((s.total, s.skipped)),
+                                   progress=lambda s: progress.append((s.done, s.errors)))
+    assert started == [(4, 0)] and progress == [(1, 0), (2, 0), (3, 0), (3, 1)]
+    assert (first.total, first.skipped, first.done, first.succeeded, first.errors) == (4, 0, 3, 2, 1)
+    assert first.wall_s > 0
+    assert given[0][1] == [None, None]                       # two workers, each starting its own mock
+    again = sweep_module.run_sweep(cfg, tmp_path, workers=1)
+    assert (again.total, again.skipped, again.done, again.errors) == (4, 3, 0, 1)
+    assert [s for s in given[1][0]] == [TrialSpec("cake", "direct", "low", 1)] and given[1][1] == [None]
+    given.clear()
+    monkeypatch.setattr(sweep_module, "grid", lambda c: [])
+    assert sweep_module.run_sweep(cfg, tmp_path).total == 0 and given == []      # nothing to run: no workers
