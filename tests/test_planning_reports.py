@@ -33,7 +33,7 @@ def test_the_papers_expansion_stops_at_the_depth_limit_and_names_what_is_still_u
 def test_with_every_ingredient_in_possession_the_plan_is_to_visit_nothing():
     s = session(KNOWN, "paper", possession={"milk", "egg", "wheat", "sugar cane"})
     top = s.ranked[0]
-    assert top.visits == () and top.score == 1.0 and top.level == 0
+    assert top.visits == () and top.score == 1.0 and top.level == 0 and top.depth == 0
     assert s.depths[0] == DepthReport(0, 0, ("cake",), (), 1, False)
 
 
@@ -68,3 +68,23 @@ def test_hand_made_recipes_are_checked_against_their_items():
     assert r.sorted(["egg", "cake", "egg"]) == ("cake", "egg")
     with pytest.raises(KeyError, match="recipes name items that are not listed: flour, pie"):
         Recipes.from_mapping({"pie": ["flour", "milk"]}, ("milk",))
+
+
+def test_the_authors_expansion_drops_only_the_last_plan_of_the_deepest_depth():
+    s = session({**KNOWN, "cake": ["store"], "sugar": ["kitchen", "store"]}, "authors", max_expansions=1)
+    assert [d.plans for d in s.depths] == [1, 2]           # depth 1: the sugar at the kitchen or at the store
+    assert len(s.ranked) == 2                              # the cake's plan and one of depth 1's two
+    assert sorted(p.depth for p in s.ranked) == [0, 1]
+
+
+def test_a_depth_cut_short_by_the_bar_says_so():
+    from harness.construal import Beliefs
+    from harness.planning import Level, PlannerSettings, ScoreRule, plan_session
+    from test_planning import ITEMS, LOCATIONS, RECIPES
+
+    believed = Beliefs.from_dict(ITEMS, LOCATIONS, {**KNOWN, "cake": ["store"]})
+    settings = PlannerSettings("paper", 2, 1000, ScoreRule("paper", len(LOCATIONS), 3), keep_top=1)
+    s = plan_session([Level(0, 0.0, believed)], "cake", RECIPES, frozenset(), settings, 0)
+    assert [p.visits for p in s.ranked] == [(("store", ("cake",)),)]
+    assert s.depths[0].below_bar is False and s.depths[0].plans == 1
+    assert all(d.below_bar and d.plans == 0 for d in s.depths[1:])     # three locations cannot beat one
