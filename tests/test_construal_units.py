@@ -132,3 +132,27 @@ def test_a_vector_at_the_threshold_joins_the_centroid_unless_the_join_is_strict(
     assert list(cluster(groups, members, 1.0 - 1e-12).assignment) == [0, 0]
     assert list(cluster(groups, members, 1.0 - 1e-12, strict_join=True).assignment) == [0, 1]
     assert list(cluster(groups, members, 0.99).assignment) == [0, 1]
+
+
+def test_facts_are_frozen_sets_and_a_pair_is_never_both_seen_and_not_found():
+    facts = Facts([("gate", "house")], {("door", "farm")})
+    assert facts.sightings == frozenset({("gate", "house")}) and isinstance(facts.sightings, frozenset)
+    assert facts.failed_searches == frozenset({("door", "farm")}) and isinstance(facts.failed_searches, frozenset)
+    with pytest.raises(ValueError, match=r"^a pair cannot be both seen and not found: \[\('gate', 'house'\)\]$"):
+        Facts({("gate", "house")}, {("gate", "house")})
+    k = knowledge(vectors=np.array([[1.0, 0.0], [np.nan, np.nan], [0.0, 1.0]]), missing_vectors=["door"])
+    assert k.missing_vectors == ("door",)
+
+
+def test_clustering_joins_strictly_only_when_configured():
+    # gate and stairs are orthogonal, both believed at the house; door points away from gate. Joined
+    # (distance 1 <= 1) they make one centroid between them, which door is farther than 1 from; kept
+    # apart (strict: 1 < 1 fails), stairs' own centroid is within 1 of door.
+    vectors = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0]])
+    k = knowledge(vectors=vectors)
+    believed = beliefs({"gate": ["house"], "stairs": ["house"]})
+    joined = construe("clustering", believed, Facts(), 0, k, ConstrualParams(clustering_thresholds=(1.0,)))
+    strict = construe("clustering", believed, Facts(), 0, k,
+                      ConstrualParams(clustering_thresholds=(1.0,), clustering_strict_join=True))
+    assert "house" not in joined.locations_of("door")
+    assert "house" in strict.locations_of("door")
