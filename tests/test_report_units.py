@@ -72,3 +72,69 @@ def test_welch_tests_by_hand_and_where_they_are_undefined():
 ])
 def test_the_papers_notation(t, df, p, text):
     assert paper_style(t, df, p) == text
+
+
+# ----------------------------------------------------------------------------- Figure 5, drawn
+
+def figure5_rates() -> pd.DataFrame:
+    return pd.DataFrame({"low": [50.0, 75.0], "medium": [25.0, np.nan], "high": [0.0, 100.0]},
+                        index=["none", "clustering"])
+
+
+def test_bars_are_the_values_in_the_papers_places_labels_and_colours():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from harness.report.figure5 import COLOURS, draw_bars
+
+    fig, ax = plt.subplots()
+    draw_bars(ax, figure5_rates(), {"none": "none", "clustering": "clustering"}, {"none": 25.0})
+    none, clustering = ax.containers
+    assert [b.get_height() for b in none] == [50.0, 25.0, 0.0]
+    assert [b.get_height() for b in clustering] == [75.0, 0.0, 100.0]      # a map not run: no bar height
+    width = 0.8 / 4
+    assert [round(b.get_x() + b.get_width() / 2, 6) for b in none] == [round(x - 1.5 * width, 6) for x in range(3)]
+    assert [round(b.get_x() + b.get_width() / 2, 6) for b in clustering] == [round(x + 1.5 * width, 6)
+                                                                            for x in range(3)]
+    assert none[0].get_width() == pytest.approx(width)
+    assert matplotlib.colors.to_hex(none[0].get_facecolor()) == matplotlib.colors.to_hex(COLOURS["none"])
+    assert matplotlib.colors.to_hex(clustering[0].get_facecolor()) == COLOURS["clustering"]
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["None (25.00)", "Clustering"]
+    labels = sorted((round(t.get_position()[1], 3), t.get_text()) for t in ax.texts)
+    assert labels == [(1.0, "0.0"), (26.0, "25.0"), (51.0, "50.0"), (76.0, "75.0"), (101.0, "100.0")]
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["Low", "Medium", "High"]
+    assert ax.get_xlabel() == "Map Complexity"
+    plt.close(fig)
+
+
+def test_a_negative_difference_is_labelled_below_its_bar():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from harness.report.figure5 import draw_bars
+
+    fig, ax = plt.subplots()
+    draw_bars(ax, pd.DataFrame({"low": [-10.0], "medium": [5.0], "high": [0.0]}, index=["direct"]), {}, {})
+    texts = {t.get_text(): (t.get_position()[1], t.get_verticalalignment()) for t in ax.texts}
+    assert texts["-10.0"] == (-11.0, "top") and texts["5.0"] == (6.0, "bottom")
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["Direct"]
+    plt.close(fig)
+
+
+def test_the_figure_has_a_panel_per_condition_and_a_row_of_differences_when_compared(tmp_path):
+    from harness.report.figure5 import plot_figure5
+
+    def size(path):
+        data = path.read_bytes()
+        return int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
+
+    names = {"none": "none", "clustering": "clustering"}
+    one = plot_figure5({"ours": figure5_rates()}, {"ours": {"none": 25.0}}, names, tmp_path / "a" / "one.png")
+    assert one.read_bytes()[:4] == b"\x89PNG" and size(one) == (round(6.4 * 120), round(4.6 * 120))
+    two = plot_figure5({"ours": figure5_rates(), "paper": figure5_rates()}, {}, names, tmp_path / "two.png",
+                       differences={"ours": figure5_rates() - 10.0})
+    assert size(two) == (2 * size(one)[0], 2 * size(one)[1])
