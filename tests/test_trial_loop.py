@@ -230,3 +230,60 @@ def test_direct_retrieval_scores_by_its_hops_and_capped_depths_are_counted(world
     assert {first.level for first in row.runs} <= {0, 1}
     # each level's depth 1 has two plans (the shovel at the farm or the lake) and the cap keeps one
     assert row.capped_depths >= 2
+
+
+def test_each_method_reads_its_own_level_values_and_settings():
+    from harness.experiment.trial import level_values, planner_settings
+    from harness.planning import ScoreRule
+
+    params = ConstrualParams(direct_hops=(0, 2), similarity_thresholds=(0.1, 0.5, 0.9),
+                             clustering_thresholds=(0.2, 0.4, 0.6, 0.8))
+    assert level_values("direct", params) == (0.0, 2.0)
+    assert level_values("similarity", params) == (0.1, 0.5, 0.9)
+    assert level_values("clustering", params) == (0.2, 0.4, 0.6, 0.8)
+    assert level_values("none", params) == (0.1, 0.5, 0.9)
+    cfg = config_from_mapping({"trial": {"scoring": "authors", "location_weight": 0.5, "abstraction_weight": 2.0,
+                                         "make_penalty": False, "plans_per_replan": 3, "expansion": "authors",
+                                         "max_expansions": 2, "plan_cap": 50}})
+    s = planner_settings(cfg, "clustering", 7, params)
+    assert s.score == ScoreRule("authors", 7, 4, 0.5, 2.0, False)
+    assert (s.expansion, s.max_expansions, s.plan_cap, s.keep_top) == ("authors", 2, 50, 3)
+
+
+def test_no_more_runs_than_max_plans_even_in_the_middle_of_a_session(world, monkeypatch):
+    ctx = context(world, BOAT, {"dark oak boat": ["house", "farm", "lake"]}, {},
+                  trial={"max_plans": 3, "plans_per_replan": 2})
+    row = play(monkeypatch, ctx, ScriptedGame(set()), "dark oak boat")
+    assert row.plan_runs == 3 and row.planning_sessions == 2 and row.result == "failure"
+
+
+class Narrator:
+    """What a TrialObserver hears."""
+
+    def __init__(self):
+        self.heard = []
+
+    def planned(self, number, session, chosen):
+        self.heard.append(("planned", number, session is None, [p.visits for p in chosen]))
+
+    def ran(self, entry, result):
+        self.heard.append(("ran", entry.index, result.end))
+
+
+def test_the_observer_hears_each_session_and_each_run_in_order(world, monkeypatch):
+    ctx = context(world, BOAT, {"dark oak boat": ["house"]}, {}, trial={"max_plans": 2})
+    monkeypatch.setattr(trial_module, "_run", ScriptedGame(set()))
+    narrator = Narrator()
+    outcome = run_trial(ctx, TrialSpec("dark oak boat", "none", "low", 0), client=None, observer=narrator)
+    (_, _, _, no_plan_visits) = narrator.heard[2]
+    assert narrator.heard[:2] == [("planned", 1, False, [(("house", ("dark oak boat",)),)]), ("ran", 1, (1.0, 0.0))]
+    assert narrator.heard[2][:3] == ("planned", 2, True) and no_plan_visits[0][0][1] == ("dark oak boat",)
+    assert narrator.heard[3] == ("ran", 2, (2.0, 0.0))
+    assert [r.end for r in outcome.results] == [(1.0, 0.0), (2.0, 0.0)]
+    row = outcome.row
+    assert row.start_time <= row.end_time and row.start_time.endswith("+00:00")
+    assert 0.0 <= row.plan_time_s and 0.0 <= row.run_time_s
+    assert row.plan_time_s + row.run_time_s <= row.total_time_s + 1e-3
+    from harness import __version__
+
+    assert row.scoring == "paper" and row.code_version.startswith(__version__)
