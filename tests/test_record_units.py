@@ -163,3 +163,44 @@ def test_notes_hold_dataclasses_sets_and_paths_and_refuse_the_rest(tmp_path):
             rec.note("bad", thing=object())
     (note,) = [n for n in read_record(path, partial=True).notes if n.kind == "k"]
     assert note.data == {"visit": {"location": "house"}, "seen": ["a", "b"], "where": "/x/y"}
+
+
+def test_every_event_but_a_step_reaches_the_file_at_once(tmp_path, monkeypatch):
+    from harness import __version__
+    from harness.malmo import record as record_module
+
+    class Clock:                 # never moves: steps alone would wait for the next flush
+        @staticmethod
+        def monotonic() -> float:
+            return 5.0
+
+    monkeypatch.setattr(record_module, "time", Clock)
+    path = tmp_path / "r.jsonl.gz"
+    rec = Recorder(path, trial="t")
+    assert read_record(path, partial=True).header["harness"] == __version__
+    rec.note("first", n=1)
+    assert [n.kind for n in read_record(path, partial=True).notes] == ["first"]
+    rec.mission("<Mission/>", "tok", "a:1", "{}")
+    assert len(read_record(path, partial=True).missions) == 1
+    rec.step(["move 1"], "{}", 0.0, False, True)
+    rec.mission_end("quit")
+    (m,) = read_record(path, partial=True).missions
+    assert m.end is not None and len(m.steps) == 1        # the end pushed the step out with it
+    rec.close()
+
+
+def test_lines_are_compact_utf8_json_numbered_per_mission(tmp_path):
+    path = tmp_path / "r.jsonl.gz"
+    with Recorder(path, trial="t") as rec:
+        rec.note("café", where="Zürich")
+        for _ in range(2):
+            rec.mission("<Mission/>", "tok", "a:1", "{}")
+            rec.step([], "{}", 0.0, False, True)
+            rec.mission_end("done")
+    raw = gzip.decompress(path.read_bytes()).decode("utf-8").splitlines()
+    assert '"kind":"café"' in raw[1] and '"where":"Zürich"' in raw[1] and ", " not in raw[1]
+    events = [json.loads(line) for line in raw]
+    assert json.loads(raw[0])["created"].endswith("+00:00")
+    assert [(e["event"], e.get("n"), e.get("steps")) for e in events if e["event"] in ("mission", "mission_end")] == [
+        ("mission", 1, None), ("mission_end", 1, 1), ("mission", 2, None), ("mission_end", 2, 1)]
+    assert events[-1] == {"event": "end", "lines": len(raw)}

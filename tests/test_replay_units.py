@@ -157,3 +157,26 @@ def test_a_refused_or_different_start_diverges_at_step_0():
     assert refused.divergence.replayed == "it did not: the game said no"
     moved = replay_mission(ScriptedClient(obs(x=5.0), []), mission(obs(x=0.0), [(obs(), False)]), 0.01)
     assert (moved.divergence.step, moved.divergence.line, moved.divergence.what) == (0, 2, "position")
+
+
+def test_where_a_replay_diverges_is_told_by_line_and_the_error_counts_from_the_first_observation():
+    from harness.malmo.replay import replay_mission
+
+    refused = replay_mission(ScriptedClient(obs(), [], refuse=True), mission(obs(), [(obs(), False)]), 0.01)
+    assert refused.divergence.line == 2 and refused.max_position_error == 0.0
+    assert refused.divergence.recorded == "the mission started"
+    moved = replay_mission(ScriptedClient(obs(x=5.0), []), mission(obs(x=0.0), [(obs(), False)]), 0.01)
+    assert moved.steps_replayed == 0 and moved.max_position_error == 0.0
+    early = replay_mission(ScriptedClient(obs(), [(obs(), True)]), mission(obs(), [(obs(), False), (obs(), False)]),
+                           0.01)
+    assert early.divergence.line == 3
+    off_at_start = replay_mission(ScriptedClient(obs(x=1.006), [(obs(x=1.001), False)]),
+                                  mission(obs(x=1.0), [(obs(x=1.0), False)]), 0.01)
+    assert off_at_start.divergence is None and off_at_start.max_position_error == pytest.approx(0.006)
+
+
+def test_a_fresh_replayed_observation_is_compared_even_where_none_was_recorded():
+    from harness.malmo.replay import replay_mission
+
+    r = replay_mission(ScriptedClient(obs(), [(obs(items=["apple"]), False)]), mission(obs(), [(None, False)]), 0.01)
+    assert r.divergence is not None and r.divergence.what == "sightings" and r.divergence.step == 1
