@@ -17,7 +17,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import re
 import subprocess
 import sys
 import time
@@ -30,7 +29,6 @@ WORK = ROOT / ".mutation"
 GROUPS = Path(__file__).with_name("groups.toml")
 LINKED = ("harness", "mission_xml", "mock_minecraft", "tests", "configs", "data")
 KILLED = {"killed", "timeout", "caught by type check", "segfault"}
-RESULT = re.compile(r"^\s*(?P<name>\S+): (?P<status>.+)$")
 
 
 def group_config(group: dict) -> str:
@@ -70,17 +68,33 @@ def module_of(mutant: str) -> str:
     parts = mutant.split(".")
     while parts and not (parts[-1].startswith("x_") or parts[-1].startswith("xǁ")):
         parts.pop()
-    return "/".join(parts[:-1]) + ".py"
+    module = "/".join(parts[:-1])
+    return f"{module}/__init__.py" if (ROOT / module).is_dir() else f"{module}.py"
 
 
-def results(where: Path) -> dict[str, str]:
-    out = mutmut(where, "results", "--all", "true", capture_output=True, check=True).stdout
-    found = {}
-    for line in out.splitlines():
-        m = RESULT.match(line)
-        if m:
-            found[m["name"]] = m["status"].strip()
-    return found
+#: Run inside a group's directory: every mutant's status, and the diff of each one not killed, as JSON
+#: (one process per group: ``mutmut show`` per mutant would start mutmut hundreds of times).
+_RESULTS = """
+import json, sys
+from mutmut.__main__ import SourceFileMutationData, status_by_exit_code, walk_mutatable_files
+from mutmut.mutation.diff_apply import get_diff_for_mutant
+killed = set(json.loads(sys.argv[1]))
+out = {}
+for path in walk_mutatable_files():
+    data = SourceFileMutationData(path=path)
+    data.load()
+    for name, code in data.exit_code_by_key.items():
+        status = status_by_exit_code[code]
+        out[name] = (status, "" if status in killed else get_diff_for_mutant(name, path=path))
+print(json.dumps(out))
+"""
+
+
+def results(where: Path) -> dict[str, tuple[str, str]]:
+    """mutant -> (status, diff; empty for a killed one)."""
+    run = subprocess.run([sys.executable, "-c", _RESULTS, json.dumps(sorted(KILLED))], cwd=where, text=True,
+                         capture_output=True, check=True)
+    return {name: (status, diff) for name, (status, diff) in json.loads(run.stdout).items()}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -115,13 +129,11 @@ def report() -> None:
         where = WORK / name
         if not (where / "mutants").is_dir():
             continue
-        statuses = results(where)
         per_module: dict[str, Counter] = {}
-        for mutant, status in statuses.items():
+        for mutant, (status, diff) in results(where).items():
             per_module.setdefault(module_of(mutant), Counter())[status] += 1
             if status not in KILLED:
-                shown = mutmut(where, "show", mutant, capture_output=True).stdout
-                survivors.append(f"[{name}] {status}\n{shown.rstrip()}\n")
+                survivors.append(f"# [{name}] {mutant}: {status}\n{diff.rstrip()}\n")
         for module, counts in sorted(per_module.items()):
             total = sum(counts.values())
             killed = sum(n for s, n in counts.items() if s in KILLED)
