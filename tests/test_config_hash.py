@@ -111,3 +111,20 @@ def test_every_key_changes_the_hash_unless_it_is_neutral(key, f, tp):
     else:
         assert config_hash(other) != config_hash(base), f"{key} decides outcomes but is left out of the hash"
 
+
+
+def test_the_hash_is_of_the_canonical_json_so_stored_results_are_found_again():
+    # the serialisation is part of every stored trial's key: compact, keys sorted, UTF-8
+    import hashlib
+    import json
+
+    from harness.config import resolved_settings
+
+    cfg = config_from_mapping({"name": "ö", "agent": {"search_seconds": 30.0}})
+    settings = resolved_settings(cfg)
+    for key in RESULT_NEUTRAL_KEYS:
+        section, _, name = key.partition(".")
+        settings[section].pop(name) if name else settings.pop(section)
+    text = json.dumps(settings, sort_keys=True, separators=(",", ":"))
+    assert config_hash(cfg) == hashlib.sha256(text.encode("utf-8")).hexdigest()
+    assert "agent" in settings and "grid" not in settings and "clt_dir" not in settings["data"]
