@@ -98,8 +98,8 @@ class Teleporting:
         self.at_body = True            # the body stands where the model is
         self._shown: tuple | None = None
         self._exit_check_at = 0
-        self._obstacles: dict[tuple[int, int], tuple] = {}
-        self._obstacles_of = (-1, -1)            # the block map's versions they were read at
+        self._footprints: dict[tuple[int, int], tuple] = {}      # column -> what is in the way there
+        self._footprints_of = (-1, -1)            # the block map's versions they were read at
 
     @classmethod
     def of(cls, body: Body, bmap: BlockMap, exits: Sequence[tuple[float, float, float]], ground_y: float,
@@ -135,7 +135,7 @@ class Teleporting:
         if not self.look.covers(m.x, m.z, TICK_REACH):
             self.finish()
         m.command(turn, move)
-        m.tick(self._blocked)
+        m.tick(self._in_the_way)
         self.at_body = False
         limit = self.body.time_limit_ticks
         if self.reaches_exit() or (limit is not None and self.ticks >= limit):
@@ -180,15 +180,15 @@ class Teleporting:
         self.at_body = True
         self._shown = None
 
-    def _blocked(self, x: int, z: int) -> tuple[tuple[float, float, float, float], ...]:
+    def _in_the_way(self, x: int, z: int) -> tuple[tuple[float, float, float, float], ...]:
         """What stops the walker in column (x, z): the boxes of the blocks seen at its feet (those
         too high to step onto) and at head height; a column not seen yet, whole if blocked."""
         bmap = self.bmap
         versions = (bmap.version, bmap.blocks_version)
-        if versions != self._obstacles_of:
-            self._obstacles.clear()
-            self._obstacles_of = versions
-        found = self._obstacles.get((x, z))
+        if versions != self._footprints_of:
+            self._footprints.clear()
+            self._footprints_of = versions
+        found = self._footprints.get((x, z))
         if found is None:
             i = bmap.index(x + 0.5, z + 0.5)
             seen = None if i is None else bmap.blocks.get(i)
@@ -196,5 +196,5 @@ class Teleporting:
                 found = () if i is not None and bmap.open[i] else ((x, z, x + 1.0, z + 1.0),)
             else:
                 found = tuple((x + a, z + b, x + c, z + d) for a, b, c, d in obstacles(*seen))
-            self._obstacles[(x, z)] = found
+            self._footprints[(x, z)] = found
         return found
