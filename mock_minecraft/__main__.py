@@ -8,10 +8,14 @@ cannot be listened on, 1 an internal error (``--log-level DEBUG`` shows its trac
 from __future__ import annotations
 
 import argparse
+import ipaddress
 import logging
 import math
+import os
 import signal
 import sys
+import threading
+import time
 import traceback
 from collections.abc import Callable, Sequence
 from typing import NoReturn
@@ -108,6 +112,9 @@ def add_arguments(parser: argparse.ArgumentParser, log_level_default: str | None
     parser.add_argument("--log-level", default=log_level_default if log_level_default else argparse.SUPPRESS,
                         type=str.upper, choices=("DEBUG", "INFO", "WARNING", "ERROR"),
                         help="logging threshold (default INFO); DEBUG also shows tracebacks")
+    parser.add_argument("--parent-pid", type=_whole(1), metavar="PID",
+                        help="stop serving once process PID (the program that started this server) has ended; "
+                             "the harness passes its own pid, so no mock outlives it")
     parser.add_argument("--error-prefix", default="mock_minecraft", help=argparse.SUPPRESS)
 
 
@@ -160,6 +167,11 @@ def _serve(args: argparse.Namespace) -> int:
         return EXIT_NO_GAME
     if received:
         server.request_stop()
+    if not _is_loopback(args.host):
+        log.warning("--host %s: listening beyond this machine's loopback interface; the MalmoEnv protocol has no "
+                    "authentication, so anyone who can reach port %d can run missions here", args.host, server.port)
+    if args.parent_pid is not None:
+        _stop_with_parent(args.parent_pid, server.request_stop)
     try:
         server.serve_forever()
     finally:
@@ -167,6 +179,24 @@ def _serve(args: argparse.Namespace) -> int:
             log.info("%s received: shutting down", received[0])
         server.stop()
     return 0
+
+
+def _is_loopback(host: str) -> bool:
+    try:
+        return ipaddress.ip_address(host.strip("[]")).is_loopback
+    except ValueError:
+        return host == "localhost"
+
+
+def _stop_with_parent(pid: int, stop: Callable[[], object], every_s: float = 0.5) -> None:
+    """Call ``stop`` (from a daemon thread) once process ``pid`` is no longer this one's parent."""
+    def watch() -> None:
+        while os.getppid() == pid:
+            time.sleep(every_s)
+        log.info("process %d, which started this server, is gone: shutting down", pid)
+        stop()
+
+    threading.Thread(target=watch, name="parent-watch", daemon=True).start()
 
 
 if __name__ == "__main__":

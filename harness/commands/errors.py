@@ -23,10 +23,15 @@ import argparse
 import importlib
 import logging
 import os
+import re
 import sys
+import threading
 import traceback
 from collections.abc import Callable, Sequence
+from contextlib import nullcontext
 from typing import NoReturn
+
+from harness.processes import interrupted, stop_signals
 
 EXIT_OK = 0
 EXIT_INTERNAL = 1
@@ -34,7 +39,7 @@ EXIT_USAGE = 2
 EXIT_NO_GAME = 3
 EXIT_DATA = 4
 EXIT_NOT_REACHED = 5
-EXIT_INTERRUPTED = 130
+EXIT_INTERRUPTED = 130     # SIGINT; SIGTERM and SIGHUP exit 128 + their number likewise
 
 EXIT_CODES_HELP = """\
 exit codes (the same for every command):
@@ -47,7 +52,9 @@ exit codes (the same for every command):
        a mission file, word vectors, caches)
   5    the command ran but did not reach its goal (clt walk: the location; clt replay: the game
        diverged from the record); its output says why
-  130  interrupted (Ctrl-C)
+  130  interrupted by SIGINT (Ctrl-C); 143 by SIGTERM, 129 by SIGHUP (the terminal closed): the
+       command cleaned up first (mock servers and workers stopped, finished trials stored) and
+       says so in one line
 errors are one line on stderr: PROG: error: ...; --log-level may come before or after the command"""
 
 LOG_LEVELS = ("DEBUG", "INFO", "WARNING", "ERROR")
@@ -76,6 +83,7 @@ class UsageError(CommandError):
 _KNOWN: dict[str, int] = {
     "harness.config:ConfigError": EXIT_USAGE,
     "harness.world.files:DataError": EXIT_DATA,
+    "harness.experiment.store:StoreInUse": EXIT_USAGE,
     "harness.world.malmo_types:SchemaPathError": EXIT_USAGE,
     "harness.world.astar:Unreachable": EXIT_DATA,
     "mission_xml.validate:MissionInvalid": EXIT_DATA,
@@ -139,8 +147,14 @@ def report(prog: str, exc: BaseException, debug: bool) -> int:
         code = EXIT_INTERNAL
     else:
         message = str(exc)
-    print(f"{prog}: error: {' '.join(message.split())}", file=sys.stderr)
+    print(f"{prog}: error: {one_line(message)}", file=sys.stderr)
     return code
+
+
+def one_line(message: str) -> str:
+    """``message`` on one line: its line breaks (and the indentation after them) become one space;
+    every other character, spaces inside a quoted value included, is shown as it is."""
+    return re.sub(r"\s*[\r\n]+\s*", " ", message.strip())
 
 
 def run_main(prog: str, parser: argparse.ArgumentParser, argv: Sequence[str] | None,
@@ -153,11 +167,14 @@ def run_main(prog: str, parser: argparse.ArgumentParser, argv: Sequence[str] | N
         return report(prog, exc, debug=False)
     level = getattr(args, "log_level", "INFO")
     logging.basicConfig(level=level, stream=sys.stderr, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+    signals = stop_signals() if threading.current_thread() is threading.main_thread() else nullcontext()
     try:
-        return int((run or args.func)(args) or 0)
-    except KeyboardInterrupt:
-        print(f"{prog}: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        with signals:
+            return int((run or args.func)(args) or 0)
+    except KeyboardInterrupt as exc:
+        stop = interrupted(exc)
+        print(f"{prog}: interrupted by {stop.name}{'; ' + stop.hint if stop.hint else ''}", file=sys.stderr)
+        return stop.exit_code
     except BrokenPipeError:
         # the reader of stdout went away (``clt show ... | head``): nothing more to say to anyone
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

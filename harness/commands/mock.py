@@ -27,6 +27,8 @@ def command_line(args: argparse.Namespace) -> list[str]:
             "--spin-us", str(args.spin_us), "--hello-timeout", str(args.hello_timeout),
             "--log-level", args.log_level, "--error-prefix", "clt"]
     argv += [flag for flag, on in (("--realtime", args.realtime), ("--strict", args.strict)) if on]
+    if args.parent_pid is not None:
+        argv += ["--parent-pid", str(args.parent_pid)]
     return argv
 
 

@@ -2,9 +2,11 @@
 
 Both backends give a list of ``host:port`` addresses inside a ``with`` block. The mock backend
 starts ``python -m mock_minecraft --port 0`` as a subprocess per address, reads the port it
-announces (``listening on HOST:PORT``), waits until it answers, and stops it when the block ends —
-or, if the harness dies first, when the interpreter exits (an ``atexit`` hook), so no mock outlives
-the harness.
+announces (``listening on HOST:PORT``), waits until it answers, and stops it when the block ends.
+No mock outlives the harness: each runs in a session of its own (a Ctrl-C at the terminal reaches
+only the harness, which then stops it in order), is stopped when the interpreter exits (an
+``atexit`` hook), and watches the process that started it (``--parent-pid``), so that even after a
+``kill -9`` of the harness it stops by itself within a second.
 """
 
 from __future__ import annotations
@@ -78,9 +80,10 @@ class MockServer:
     def __init__(self, ticks_per_step: int = 1, lag_ticks: int = 0, startup_timeout: float = 30.0,
                  extra_args: Sequence[str] = ()):
         cmd = [sys.executable, "-m", "mock_minecraft", "--host", "127.0.0.1", "--port", "0",
-               "--ticks-per-step", str(ticks_per_step), "--lag", str(lag_ticks), *extra_args]
+               "--ticks-per-step", str(ticks_per_step), "--lag", str(lag_ticks), "--parent-pid", str(os.getpid()),
+               *extra_args]
         self.process = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                        stderr=subprocess.PIPE, text=True, bufsize=1,
+                                        stderr=subprocess.PIPE, text=True, bufsize=1, start_new_session=True,
                                         env=dict(os.environ, PYTHONUNBUFFERED="1"))
         _LIVE.add(self.process)
         self.address = self._wait_for_address(startup_timeout)
@@ -130,6 +133,14 @@ class MockServer:
                 proc.kill()
                 proc.wait(timeout)
         _LIVE.discard(proc)
+
+
+def terminate_all() -> None:
+    """SIGTERM to every mock server this process started, without waiting (each stops by itself):
+    for a process that is about to end at once."""
+    for proc in list(_LIVE):
+        if proc.poll() is None:
+            proc.terminate()
 
 
 @atexit.register

@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import socket
 import struct
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 MALMO_VERSION = "0.37.0"
@@ -27,6 +29,10 @@ MAX_MESSAGE = 256 * 1024 * 1024  # a frame of a large VideoProducer fits; anythi
 
 class ProtocolError(ConnectionError):
     """The peer broke the protocol, closed the connection or did not answer in time."""
+
+
+class ConnectionRefused(ProtocolError):
+    """Nothing listens at the address: the host said so at once (no point waiting for an answer)."""
 
 
 @dataclass(frozen=True)
@@ -49,7 +55,8 @@ class Connection:
         try:
             self._sock = socket.create_connection((host, port), timeout=connect_timeout)
         except OSError as exc:
-            raise ProtocolError(f"cannot connect to {self.address}: {exc.strerror or exc}") from exc
+            error = ConnectionRefused if isinstance(exc, ConnectionRefusedError) else ProtocolError
+            raise error(f"cannot connect to {self.address}: {exc.strerror or exc}") from exc
         self._sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self._sock.settimeout(read_timeout)
         self._buffer = bytearray()
@@ -114,49 +121,65 @@ class Connection:
                              "check the host and port (Malmo serves MalmoEnv after launchClient.sh -port P -env)")
 
     # -- requests ------------------------------------------------------------------------
+    @contextmanager
+    def _request(self) -> Iterator[None]:
+        """One request and its whole reply. Whatever stops it half way (an error, a signal) leaves
+        the connection broken: what would come next on it is unknowable."""
+        try:
+            yield
+        except BaseException:
+            self.broken = True
+            raise
+
     def mission_init(self, mission_init_xml: bytes, token: str) -> tuple[bool, str]:
-        self._send(mission_init_xml, token.encode())
-        started = self._recv_int()
-        return started == 1, self._recv().decode("utf-8", "replace")
+        with self._request():
+            self._send(mission_init_xml, token.encode())
+            started = self._recv_int()
+            return started == 1, self._recv().decode("utf-8", "replace")
 
     def peek(self) -> tuple[bytes, bool]:
-        self._send(b"<Peek/>")
-        frame = self._recv()
-        done = self._recv()
-        if len(done) != 1:
-            raise ProtocolError(f"{self.address}: Peek done flag has {len(done)} bytes, expected 1")
-        return frame, done != b"\x00"
+        with self._request():
+            self._send(b"<Peek/>")
+            frame = self._recv()
+            done = self._recv()
+            if len(done) != 1:
+                raise ProtocolError(f"{self.address}: Peek done flag has {len(done)} bytes, expected 1")
+            return frame, done != b"\x00"
 
     def step(self, commands: str, option: int = 0, turn_key: str = "") -> StepReply:
         if option not in (0, 1, 2, 3):
             raise ValueError(f"step option {option} is not 0..3")
         message = f"<Step{option}>{commands}</Step{option} >".encode()
         with_turn_key, with_info = option < 2, option in (0, 2)
-        if with_turn_key:
-            self._send(message, turn_key.encode())
-        else:
-            self._send(message)
-        frame = self._recv()
-        status = self._recv()
-        if len(status) != 10:
-            raise ProtocolError(f"{self.address}: Step status has {len(status)} bytes, expected 10")
-        reward, done, sent = struct.unpack("!dbb", status)
-        info = self._recv().decode("utf-8", "replace") if with_info else ""
-        key = self._recv().decode("utf-8", "replace") if with_turn_key else ""
-        return StepReply(frame, reward, done == 1, sent == 1, info, key)
+        with self._request():
+            if with_turn_key:
+                self._send(message, turn_key.encode())
+            else:
+                self._send(message)
+            frame = self._recv()
+            status = self._recv()
+            if len(status) != 10:
+                raise ProtocolError(f"{self.address}: Step status has {len(status)} bytes, expected 10")
+            reward, done, sent = struct.unpack("!dbb", status)
+            info = self._recv().decode("utf-8", "replace") if with_info else ""
+            key = self._recv().decode("utf-8", "replace") if with_turn_key else ""
+            return StepReply(frame, reward, done == 1, sent == 1, info, key)
 
     def quit(self) -> bool:
         """Ask the mission to end; True when it already has (done)."""
-        self._send(b"<Quit/>")
-        return self._recv_int() == 1
+        with self._request():
+            self._send(b"<Quit/>")
+            return self._recv_int() == 1
 
     def close_token(self, token: str) -> bool:
-        self._send(f"<Close>{token}</Close>".encode())
-        return self._recv_int() == 1
+        with self._request():
+            self._send(f"<Close>{token}</Close>".encode())
+            return self._recv_int() == 1
 
     def status(self) -> str:
-        self._send(b"<Status/>")
-        return self._recv().decode("utf-8", "replace")
+        with self._request():
+            self._send(b"<Status/>")
+            return self._recv().decode("utf-8", "replace")
 
     def close(self) -> None:
         try:
