@@ -30,62 +30,59 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from harness.commands.arguments import configured, writable
     from harness.config import with_overrides
-    from harness.experiment.sweep import run_sweep
     from harness.experiment.store import FILE_NAME
+    from harness.experiment.sweep import run_sweep
+    from harness.processes import interrupted
 
     cfg = configured(args)
     if args.record:
         cfg = with_overrides(cfg, experiment={"record": args.record})
     out = args.out or cfg.experiment.out
     writable(out / FILE_NAME, "--out")
-    workers = args.workers or cfg.experiment.workers
+    bar = None if args.no_progress else _Progress()
 
     def starting(summary) -> None:
         print(f"sweep {cfg.name}: {cfg.source} -> {out}: {summary.total} trials, {summary.skipped} already "
-              f"stored; {workers} {args.executor or cfg.experiment.executor} worker(s), {cfg.backend.kind} "
-              f"backend, {cfg.agent.motion} motion", flush=True)
+              f"stored; {cfg.backend.kind} backend, {cfg.agent.motion} motion", flush=True)
+        if summary.workers:
+            print(f"starting {summary.workers} {args.executor or cfg.experiment.executor} worker(s) (each loads the "
+                  f"town and its knowledge before its first trial)", flush=True)
+            if bar is not None:
+                bar.start(summary)
 
-    bar = None if args.no_progress else _Progress()
-    summary = run_sweep(cfg, out, workers=workers, executor=args.executor, progress=bar, on_start=starting)
-    if bar is not None:
-        bar.close()
-    remember_last(out)
+    try:
+        summary = run_sweep(cfg, out, workers=args.workers, executor=args.executor, progress=bar, on_start=starting)
+    except KeyboardInterrupt as exc:
+        raise interrupted(exc).with_hint(f"the finished trials are stored in {out / FILE_NAME}: run the same "
+                                         "command again to resume") from None
+    finally:
+        if bar is not None:
+            bar.close()
     rate = summary.done / summary.wall_s if summary.wall_s > 0 else 0.0
     print(f"{summary.done} trial(s) run ({summary.succeeded} succeeded), {summary.skipped} already stored, "
-          f"{summary.errors} error(s); {summary.wall_s:.1f} s wall, {rate:.2f} trials/s; store {out}/results.sqlite")
+          f"{summary.errors} error(s); {summary.wall_s:.1f} s wall, {rate:.2f} trials/s; store {out / FILE_NAME}")
     return 1 if summary.errors else 0
 
 
 class _Progress:
-    """tqdm on stderr: trials done of total, successes so far, rate and ETA."""
+    """tqdm on stderr: trials done of total, successes so far, rate and ETA; shown from the start."""
 
     def __init__(self):
         self.bar = None
 
-    def __call__(self, summary) -> None:
+    def start(self, summary) -> None:
         from tqdm import tqdm
 
+        self.bar = tqdm(total=summary.total, initial=summary.skipped, unit="trial", file=sys.stderr,
+                        dynamic_ncols=True, smoothing=0.05, mininterval=1.0)
+
+    def __call__(self, summary) -> None:
         if self.bar is None:
-            self.bar = tqdm(total=summary.total, initial=summary.skipped, unit="trial", file=sys.stderr,
-                            dynamic_ncols=True, smoothing=0.05, mininterval=1.0)
+            self.start(summary)
         self.bar.update(1)
         self.bar.set_postfix(success=f"{summary.succeeded}/{summary.done}", errors=summary.errors, refresh=False)
 
     def close(self) -> None:
         if self.bar is not None:
             self.bar.close()
-
-
-LAST_SWEEP = "results/.last_sweep"
-
-
-def remember_last(out: Path) -> None:
-    """Note the results directory for ``make report`` (the report of the last sweep)."""
-    from harness import PROJECT_ROOT
-
-    marker = PROJECT_ROOT / LAST_SWEEP
-    try:
-        marker.parent.mkdir(parents=True, exist_ok=True)
-        marker.write_text(str(Path(out).resolve()) + "\n", encoding="utf-8")
-    except OSError:
-        pass   # a read-only checkout: make report then needs RESULTS=DIR
+            self.bar = None

@@ -13,16 +13,23 @@ Executors:
 
 A trial that raises is retried ``experiment.retries`` times, then stored as an error (and run
 again by the next sweep).
+
+Stopping: when the sweep is interrupted (a stop signal in the driver, see :mod:`harness.processes`)
+its workers are stopped at once (each stops its mock server first), the store is closed with every
+finished trial in it, and the interruption goes on to the caller. Each worker process also watches
+the driver and stops by itself when the driver is gone.
 """
 
 from __future__ import annotations
 
 import logging
 import multiprocessing as mp
+import os
 import queue
 import time
 from collections import deque
 from collections.abc import Callable, Iterator
+from contextlib import closing
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -30,6 +37,7 @@ from harness.config import Config, ConfigError, check_tasks, config_hash, resolv
 from harness.experiment.store import ResultStore, trial_key
 from harness.experiment.trial import TrialSpec
 from harness.malmo.client import MalmoUnavailable
+from harness.processes import CLEANUP_GRACE_S, exit_on_signals, watch_parent
 from harness.world import load_world
 
 log = logging.getLogger(__name__)
@@ -52,6 +60,7 @@ class SweepSummary:
     succeeded: int = 0
     errors: int = 0
     wall_s: float = 0.0
+    workers: int = 0             # started: at most one per trial to run
     workers_out: list[str] = field(default_factory=list)
 
 
@@ -76,7 +85,7 @@ def run_sweep(cfg: Config, out: Path, *, workers: int | None = None, executor: s
               progress: Callable[[SweepSummary], None] | None = None,
               on_start: Callable[[SweepSummary], None] | None = None) -> SweepSummary:
     """Run every trial of ``cfg``'s grid not yet in ``out``'s store; ``on_start`` hears how many
-    once everything is checked, ``progress`` after every trial."""
+    (and how many workers start) once everything is checked, ``progress`` after every trial."""
     world = load_world(cfg.clt_dir, cfg.data.verify_checksums)
     check_tasks(cfg, list(world.items))
     workers = workers or cfg.experiment.workers
@@ -89,19 +98,30 @@ def run_sweep(cfg: Config, out: Path, *, workers: int | None = None, executor: s
         done = store.done_keys(digest)
         trials = grid(cfg)
         todo = [s for s in trials if trial_key(digest, s.task, s.construal, s.map, s.seed) not in done]
-        summary = SweepSummary(total=len(trials), skipped=len(trials) - len(todo))
+        addresses = addresses[:len(todo)]          # a worker without a trial would only cost its start-up
+        summary = SweepSummary(total=len(trials), skipped=len(trials) - len(todo), workers=len(addresses))
         log.debug("sweep %s: %d trials, %d already stored, %d to run on %d %s worker(s)", cfg.name,
-                  summary.total, summary.skipped, len(todo), workers, executor)
+                  summary.total, summary.skipped, len(todo), summary.workers, executor)
+        _warn_if_crowded(cfg, executor, summary.workers)
         if on_start is not None:
             on_start(summary)
         if todo:
             run = _run_local if executor == "local" else _run_ray
-            for spec, attempts, result in run(cfg, Path(out), todo, addresses):
-                _store(store, cfg, digest, spec, attempts, result, summary)
-                if progress is not None:
-                    progress(summary)
+            with closing(run(cfg, Path(out), todo, addresses)) as results:
+                for spec, attempts, result in results:
+                    _store(store, cfg, digest, spec, attempts, result, summary)
+                    if progress is not None:
+                        progress(summary)
     summary.wall_s = time.perf_counter() - t0
     return summary
+
+
+def _warn_if_crowded(cfg: Config, executor: str, workers: int) -> None:
+    """More local workers than CPUs, each with its mock server, share the CPUs: no faster in all."""
+    cpus = os.cpu_count() or 1
+    if executor == "local" and cfg.backend.kind == "mock" and workers > cpus:
+        log.warning("%d workers on %d CPUs: each worker and its mock server share them, so the sweep is no "
+                    "faster than with %d (and needs more memory); give --workers %d", workers, cpus, cpus, cpus)
 
 
 def _store(store: ResultStore, cfg: Config, digest: str, spec: TrialSpec, attempts: int, result,
@@ -118,8 +138,14 @@ def _store(store: ResultStore, cfg: Config, digest: str, spec: TrialSpec, attemp
 # --------------------------------------------------------------------------- local processes
 
 def _worker_process(cfg: Config, out: Path, address: str | None, tasks: mp.Queue, results: mp.Queue, wid: int,
-                    log_level: int) -> None:
-    """A worker process: trials from ``tasks`` until None; results (and a first 'ready') to ``results``."""
+                    log_level: int, driver: int) -> None:
+    """A worker process: trials from ``tasks`` until None; results to ``results``. SIGTERM (from the
+    driver, or from the watch once the driver is gone) ends it at once, its mock server with it;
+    SIGINT is left to the driver (a Ctrl-C at the terminal reaches the whole process group)."""
+    from harness.malmo.backends import terminate_all
+
+    exit_on_signals(terminate_all)
+    watch_parent(driver)
     logging.basicConfig(level=log_level, format=f"%(asctime)s %(levelname)s worker {wid} %(name)s: %(message)s")
     from harness.experiment.worker import TrialWorker, WorkerOut
 
@@ -143,7 +169,8 @@ class _LocalWorker:
         self.address, self.wid = address, wid
         self.tasks: mp.Queue = ctx.Queue()
         self.process = ctx.Process(target=_worker_process, name=f"clt-worker-{wid}",
-                                   args=(cfg, out, address, self.tasks, results, wid, logging.getLogger().level),
+                                   args=(cfg, out, address, self.tasks, results, wid, logging.getLogger().level,
+                                         os.getpid()),
                                    daemon=True)
         self.process.start()
         self.current: _Pending | None = None
@@ -154,12 +181,28 @@ class _LocalWorker:
         self.tasks.put(item.spec)
 
     def stop(self) -> None:
+        """After its trial: the worker is told to end, and killed if it has not within 10 s."""
         if self.process.is_alive():
             self.tasks.put(None)
             self.process.join(10)
+        self.kill()
+
+    def kill(self) -> None:
         if self.process.is_alive():
             self.process.kill()
             self.process.join(5)
+
+
+def _stop_now(workers: list[_LocalWorker]) -> None:
+    """Interrupted: every worker stops at once (SIGTERM: its trial is dropped, its mock stopped),
+    all in parallel, and is killed if it has not within the grace."""
+    for w in workers:
+        if w.process.is_alive():
+            w.process.terminate()
+    deadline = time.monotonic() + CLEANUP_GRACE_S
+    for w in workers:
+        w.process.join(max(0.0, deadline - time.monotonic()))
+        w.kill()
 
 
 def _run_local(cfg: Config, out: Path, todo: list[TrialSpec], addresses: list[str | None]) -> Iterator:
@@ -225,6 +268,9 @@ def _run_local(cfg: Config, out: Path, todo: list[TrialSpec], addresses: list[st
                     given_up = retry_or_give_up(item, TrialResult("error", error=why, backend_failed=True))
                     if given_up:
                         yield given_up
+    except BaseException:            # interrupted (or closed early): nothing more is wanted from them
+        _stop_now(list(workers.values()))
+        raise
     finally:
         for w in workers.values():
             w.stop()
@@ -232,11 +278,29 @@ def _run_local(cfg: Config, out: Path, todo: list[TrialSpec], addresses: list[st
 
 # --------------------------------------------------------------------------- ray
 
-def _run_ray(cfg: Config, out: Path, todo: list[TrialSpec], addresses: list[str | None]) -> Iterator:
+#: Ray's switch between a node reachable from other machines (Linux's default: every server binds
+#: all interfaces) and a single-machine node (loopback only); read when ray is imported.
+_RAY_CLUSTER_ENV = "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"
+
+
+def _import_ray(local: bool):
+    """``ray``; for a local instance (no ``experiment.ray_address``), one whose servers listen on
+    127.0.0.1 only, as they would be unauthenticated to the whole network otherwise."""
+    if local:
+        os.environ[_RAY_CLUSTER_ENV] = "0"
     try:
         import ray
+        from ray._private import ray_constants
     except ImportError:
         raise ConfigError("experiment.executor: ray needs the ray extra: pip install 'clt-harness[ray]'") from None
+    if local:
+        ray_constants.ENABLE_RAY_CLUSTER = False     # ray imported before: the same switch, already read
+    return ray
+
+
+def _run_ray(cfg: Config, out: Path, todo: list[TrialSpec], addresses: list[str | None]) -> Iterator:
+    local = cfg.experiment.ray_address is None
+    ray = _import_ray(local)
     from harness.experiment.worker import TrialResult, TrialWorker, WorkerOut
 
     started_here = not ray.is_initialized()
@@ -278,6 +342,11 @@ def _run_ray(cfg: Config, out: Path, todo: list[TrialSpec], addresses: list[str 
                 yield (item.spec, item.attempt, result)
             else:
                 pending.appendleft(_Pending(item.spec, item.attempt + 1))
+    except BaseException:            # interrupted: the actors go at once (their mock servers follow them)
+        for actor in actors.values():
+            ray.kill(actor)
+        actors.clear()
+        raise
     finally:
         for actor in actors.values():
             try:

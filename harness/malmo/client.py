@@ -1,8 +1,9 @@
 """The harness's MalmoEnv client: missions on one MalmoEnv service (a real Malmo 0.37 client or
 ``mock_minecraft``), with the same lifecycle as Malmo's own ``malmoenv`` package.
 
-- ``connect`` retries with exponential backoff (tenacity) and ends in one clear error when
-  nothing answers.
+- ``connect`` retries with exponential backoff (tenacity) while the address does not answer (a
+  client starting up), and ends in one clear error when nothing answers in time; a refused
+  connection (nothing listens there) is that error at once.
 - ``start_mission`` wraps the mission in a ``MissionInit``, sends it with a fresh token
   (``expUid:0:reset:1``, ``reset`` counting missions, as the server refuses a token twice), waits
   until the first frame arrives and returns the first observation.
@@ -24,10 +25,10 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from lxml import etree
-from tenacity import RetryError, Retrying, retry_if_exception_type, stop_after_delay, wait_exponential
+from tenacity import RetryError, Retrying, retry_if_exception, stop_after_delay, wait_exponential
 
 from harness.malmo.observation import Observation, parse_observation
-from harness.malmo.protocol import MALMO_VERSION, Connection, ProtocolError, StepReply
+from harness.malmo.protocol import MALMO_VERSION, Connection, ConnectionRefused, ProtocolError, StepReply
 
 if TYPE_CHECKING:
     from harness.malmo.record import Recorder
@@ -92,6 +93,11 @@ def _time_limit_ticks(mission: etree._Element) -> int | None:
     return math.ceil(min(limits) / 50.0) if limits else None
 
 
+def _worth_waiting_for(exc: BaseException) -> bool:
+    """A connection that timed out or broke may yet be answered; a refused one will not be."""
+    return isinstance(exc, ProtocolError) and not isinstance(exc, ConnectionRefused)
+
+
 class MalmoEnvClient:
     """Missions, one after another, on one MalmoEnv service."""
 
@@ -122,11 +128,11 @@ class MalmoEnvClient:
         try:
             for attempt in Retrying(stop=stop_after_delay(self.connect_timeout),
                                     wait=wait_exponential(multiplier=0.1, max=3.0),
-                                    retry=retry_if_exception_type(ProtocolError), reraise=False):
+                                    retry=retry_if_exception(_worth_waiting_for), reraise=False):
                 with attempt:
                     self._conn = Connection(self.host, self.port, min(self.connect_timeout, 10.0), self.read_timeout)
-        except RetryError as exc:
-            last = exc.last_attempt.exception()
+        except (RetryError, ConnectionRefused) as exc:
+            last = exc.last_attempt.exception() if isinstance(exc, RetryError) else exc
             raise MalmoUnavailable(
                 f"no Malmo at {self.address} — start Minecraft with launchClient.sh -port {self.port} -env, "
                 f"or use --backend mock ({last})") from None
@@ -207,8 +213,9 @@ class MalmoEnvClient:
         return StepResult(self._last, fresh, reply.done, reply.reward), reply
 
     def quit_mission(self, timeout: float = 30.0) -> None:
-        """End the running mission (Malmo's ``<Quit/>`` until it reports done)."""
-        if self.done or self._conn is None:
+        """End the running mission (Malmo's ``<Quit/>`` until it reports done); on a broken
+        connection there is nothing to say (the server ends the mission when it closes)."""
+        if self.done or self._conn is None or self._conn.broken:
             self.done = True
             return
         deadline = time.monotonic() + timeout
