@@ -1,4 +1,4 @@
-"""The results store: one SQLite file (WAL) per results directory, one row per trial.
+"""The results store: one SQLite file per results directory, one row per trial.
 
 A trial is keyed by (config hash, task, construal, map, seed), so the same condition run again
 finds its finished trials, and another condition in the same directory keeps its own. Every row
@@ -6,13 +6,24 @@ is committed as its trial ends, so a crash (even ``kill -9``) loses at most the 
 running. A trial that raised is stored as an error with its message and the number of attempts;
 it is run again by the next sweep, and replaced once it succeeds.
 
-Only the sweep's driver process writes; readers (the report) may read while it does.
+The file uses SQLite's rollback journal, not WAL: every commit lands in ``results.sqlite`` itself,
+so the file alone (copied, archived, on a read-only disk) holds every finished trial, and reading
+it needs no ``-shm`` file beside it. Stores written in WAL mode by earlier versions are switched
+over (and their WAL folded in) when a sweep next opens them.
+
+One writer per store: a sweep holds an exclusive lock on ``results.sqlite.lock`` beside the store
+while it has it open, and a second one is refused with the first one's pid. Readers (the report)
+may read while it writes. A file that is empty, not SQLite, not a store of this harness, or
+damaged is refused with one :class:`~harness.world.files.DataError` naming it; it is never
+re-created or written over.
 """
 
 from __future__ import annotations
 
 import datetime as _dt
+import fcntl
 import json
+import os
 import sqlite3
 from collections.abc import Iterator
 from pathlib import Path
@@ -21,6 +32,7 @@ from typing import Any
 from harness.world.files import DataError
 
 FILE_NAME = "results.sqlite"
+LOCK_SUFFIX = ".lock"
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS trials (
@@ -49,6 +61,8 @@ CREATE TABLE IF NOT EXISTS conditions (
     settings TEXT NOT NULL
 )
 """
+class StoreInUse(RuntimeError):
+    """Another process is writing this results store."""
 
 
 def trial_key(config_hash: str, task: str, construal: str, map_name: str, seed: int) -> str:
@@ -56,36 +70,57 @@ def trial_key(config_hash: str, task: str, construal: str, map_name: str, seed: 
 
 
 class ResultStore:
-    """``with ResultStore(dir) as store: ...``; the directory is created when missing."""
+    """``with ResultStore(dir) as store: ...``; the directory is created when missing. A writer
+    (``readonly=False``) holds the store's lock until :meth:`close`."""
 
     def __init__(self, directory: Path, *, readonly: bool = False):
         self.directory = Path(directory)
         self.path = self.directory / FILE_NAME
+        self._lock: int | None = None
         if readonly:
             if not self.path.is_file():
                 raise DataError(f"{self.path}: no results store here (run clt sweep with --out {self.directory})")
-            self._db = sqlite3.connect(f"file:{self.path}?mode=ro", uri=True)
+            self._db = self._checked(lambda: open_readonly(self.path))
         else:
             self.directory.mkdir(parents=True, exist_ok=True)
-            self._db = sqlite3.connect(self.path, timeout=30.0)
+            self._lock = _take_lock(self.path)
+            try:
+                if not self.path.exists():
+                    _create(self.path)
+                self._db = self._checked(lambda: _open_for_writing(self.path))
+            except BaseException:
+                self._release()
+                raise
         try:
+            found = self._checked(lambda: [r[1] for r in self._db.execute("PRAGMA table_info(trials)")])
+            if tuple(found) != COLUMNS:
+                raise DataError(f"{self.path}: not a results store of this harness (table trials has columns "
+                                f"{', '.join(found) or 'none'})")
             if not readonly:
-                self._db.execute("PRAGMA journal_mode=WAL")
-                self._db.execute("PRAGMA synchronous=NORMAL")
-                self._db.execute(_SCHEMA)
-                self._db.execute(_CONDITIONS_SCHEMA)
-                self._db.commit()
-            found = [r[1] for r in self._db.execute("PRAGMA table_info(trials)")]
+                self._checked(lambda: self._db.execute(_CONDITIONS_SCHEMA))
+        except BaseException:
+            self.close()
+            raise
+
+    def _checked(self, action):
+        """``action()``, with any SQLite error as one DataError naming the file."""
+        try:
+            return action()
         except sqlite3.DatabaseError as exc:
-            self._db.close()
-            raise DataError(f"{self.path}: not a results store ({exc})") from None
-        if tuple(found) != COLUMNS:
-            self._db.close()
-            raise DataError(f"{self.path}: not a results store of this harness (table trials has columns "
-                            f"{', '.join(found) or 'none'})")
+            raise DataError(f"{self.path}: not a results store, or a damaged one ({exc}); it is left as it is: "
+                            "move it aside, or give another results directory") from None
 
     def close(self) -> None:
-        self._db.close()
+        db = getattr(self, "_db", None)
+        if db is not None:
+            db.close()
+            self._db = None
+        self._release()
+
+    def _release(self) -> None:
+        if self._lock is not None:
+            os.close(self._lock)          # closing the descriptor releases the lock
+            self._lock = None
 
     def __enter__(self) -> ResultStore:
         return self
@@ -108,15 +143,19 @@ class ResultStore:
 
     def _put(self, *values: Any) -> None:
         now = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
-        with self._db:
-            self._db.execute(f"INSERT OR REPLACE INTO trials ({', '.join(COLUMNS)}) VALUES "
-                             f"({', '.join('?' * len(COLUMNS))})", (*values, now))
+        self._write(f"INSERT OR REPLACE INTO trials ({', '.join(COLUMNS)}) VALUES ({', '.join('?' * len(COLUMNS))})",
+                    (*values, now))
 
     def put_condition(self, config_hash: str, condition: str, settings: dict[str, Any]) -> None:
         """Record a condition's resolved config (``harness.config.resolved_settings``)."""
-        with self._db:
-            self._db.execute("INSERT OR REPLACE INTO conditions (config_hash, condition, settings) VALUES (?, ?, ?)",
-                             (config_hash, condition, json.dumps(settings, sort_keys=True)))
+        self._write("INSERT OR REPLACE INTO conditions (config_hash, condition, settings) VALUES (?, ?, ?)",
+                    (config_hash, condition, json.dumps(settings, sort_keys=True)))
+
+    def _write(self, statement: str, values: tuple) -> None:
+        def commit() -> None:
+            with self._db:
+                self._db.execute(statement, values)
+        self._checked(commit)
 
     # -- reading ---------------------------------------------------------------------------
     def done_keys(self, config_hash: str | None = None) -> set[str]:
@@ -125,7 +164,7 @@ class ResultStore:
         if config_hash is not None:
             query += " AND config_hash = ?"
             args = (config_hash,)
-        return {k for (k,) in self._db.execute(query, args)}
+        return self._checked(lambda: {k for (k,) in self._db.execute(query, args)})
 
     def rows(self, config_hash: str | None = None) -> Iterator[dict[str, Any]]:
         """The finished trials' rows (of one condition when ``config_hash`` is given)."""
@@ -134,8 +173,82 @@ class ResultStore:
         if config_hash is not None:
             query += " AND config_hash = ?"
             args = (config_hash,)
-        for key, text in self._db.execute(query + " ORDER BY key", args):
+        for key, text in self._checked(lambda: self._db.execute(query + " ORDER BY key", args).fetchall()):
             try:
                 yield json.loads(text)
             except (TypeError, ValueError):
                 raise DataError(f"{self.path}: trial {key!r}: its row is not valid JSON") from None
+
+
+# --------------------------------------------------------------------------- opening
+
+def open_readonly(path: Path) -> sqlite3.Connection:
+    """A read-only connection that writes nothing beside the file, so it works on a read-only disk
+    too; a WAL-mode store there (from an earlier version) is read as it is (``immutable``), and
+    whatever its ``-wal`` file still holds is then not seen."""
+    uri = path.resolve().as_uri()
+    con = sqlite3.connect(f"{uri}?mode=ro", uri=True)
+    try:
+        con.execute("SELECT count(*) FROM sqlite_master").fetchone()
+        return con
+    except sqlite3.OperationalError:        # e.g. a WAL store whose -shm cannot be created
+        con.close()
+    return sqlite3.connect(f"{uri}?mode=ro&immutable=1", uri=True)
+
+
+def _take_lock(path: Path) -> int:
+    """The writer's lock beside the store (released when the process ends, however it ends)."""
+    lock_path = path.with_name(path.name + LOCK_SUFFIX)
+    try:
+        fd = os.open(lock_path, os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError as exc:
+        raise DataError(f"{lock_path}: cannot open the store's lock: {exc.strerror or exc}") from None
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        holder = os.pread(fd, 32, 0).decode("ascii", "replace").strip() or "unknown"
+        os.close(fd)
+        raise StoreInUse(f"{path}: another sweep (pid {holder}) is writing this results store; wait for it to end "
+                         "or stop it, or give another --out") from None
+    os.ftruncate(fd, 0)
+    os.pwrite(fd, f"{os.getpid()}\n".encode("ascii"), 0)
+    return fd
+
+
+def _create(path: Path) -> None:
+    """A new, empty store, made beside ``path`` and moved into place whole: a file named
+    ``results.sqlite`` is always a complete store (so an empty one is never ours)."""
+    part = path.with_name(path.name + ".new")
+    part.unlink(missing_ok=True)
+    db = sqlite3.connect(part)
+    try:
+        db.execute("PRAGMA journal_mode=DELETE")
+        db.execute(_SCHEMA)
+        db.execute(_CONDITIONS_SCHEMA)
+        db.commit()
+    finally:
+        db.close()
+    os.replace(part, path)
+
+
+def _open_for_writing(path: Path) -> sqlite3.Connection:
+    """The existing store, checked before anything is written to it."""
+    if path.stat().st_size == 0:
+        raise DataError(f"{path}: the file is empty (0 bytes), not a results store (a store is never empty); it "
+                        "is left as it is: remove it, or give another results directory")
+    db = sqlite3.connect(path, timeout=30.0)
+    try:
+        tables = [name for (name,) in db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")]
+        if "trials" not in tables:
+            raise DataError(f"{path}: not a results store of this harness (it holds "
+                            f"{'tables ' + ', '.join(tables) if tables else 'no tables'}); it is left as it is: "
+                            "give another results directory")
+        problems = [p for (p,) in db.execute("PRAGMA quick_check")]
+        if problems != ["ok"]:
+            raise sqlite3.DatabaseError(f"damaged: {problems[0]}")
+        db.execute("PRAGMA journal_mode=DELETE")      # a WAL store of an earlier version: folded in
+        db.execute("PRAGMA synchronous=FULL")
+    except BaseException:
+        db.close()
+        raise
+    return db

@@ -1,4 +1,5 @@
-"""Reading finished trials from one or more results stores (``<dir>/results.sqlite``), read-only.
+"""Reading finished trials from one or more results stores (``<dir>/results.sqlite``), read-only
+(nothing is written beside a store, so archived stores on read-only disks are read as they are).
 
 A directory without a store is a :class:`NoResultsStore` (a wrong path given); every problem
 with a store (not SQLite, not a results store, a row that is not a trial row, no finished
@@ -18,6 +19,7 @@ from pathlib import Path
 import pandas as pd
 
 from harness.config import ConfigError
+from harness.experiment.store import open_readonly
 from harness.world import DataError
 
 log = logging.getLogger(__name__)
@@ -74,7 +76,9 @@ def read_store(directory: Path) -> tuple[pd.DataFrame, Source]:
     if not path.is_file():
         raise NoResultsStore(f"{path}: no results store here (expected {STORE_NAME} from clt sweep)")
     try:
-        con = sqlite3.connect(f"{path.resolve().as_uri()}?mode=ro", uri=True)
+        con = open_readonly(path)
+    except sqlite3.DatabaseError as exc:
+        raise ResultsError(f"{path}: not a readable SQLite results store: {exc}") from None
     except sqlite3.Error as exc:
         raise ResultsError(f"{path}: cannot open results store: {exc}") from None
     try:
