@@ -49,9 +49,10 @@ class ConfigError(ValueError):
 
 
 def _spec(default: Any = dataclasses.MISSING, *, ge: float | None = None, le: float | None = None,
-          gt: float | None = None, nonempty: bool = False, doc: str = "") -> Any:
-    """A dataclass field with range checks the loader enforces (``ge``/``le``/``gt``)."""
-    meta = {"ge": ge, "le": le, "gt": gt, "nonempty": nonempty, "doc": doc}
+          gt: float | None = None, nonempty: bool = False, unique: bool = False, doc: str = "") -> Any:
+    """A dataclass field with checks the loader enforces (``ge``/``le``/``gt``; ``unique``: a list
+    that names nothing twice)."""
+    meta = {"ge": ge, "le": le, "gt": gt, "nonempty": nonempty, "unique": unique, "doc": doc}
     if isinstance(default, (list, dict, set)):
         raise TypeError("use a tuple for sequence defaults")
     return field(default=default, metadata=meta)
@@ -73,13 +74,19 @@ class DataConfig:
     verify_checksums: bool = _spec(True, doc="refuse files whose SHA-256 differs from SHA256SUMS")
 
 
+#: The seeds a results store can hold (SQLite's 64-bit INTEGER keys every trial's seed).
+SEED_MIN, SEED_MAX = -(2 ** 63), 2 ** 63 - 1
+
+
 @dataclass(frozen=True)
 class GridConfig:
-    """The experiment grid: every combination is one trial."""
-    tasks: tuple[str, ...] = _spec(PAPER_TASKS, nonempty=True, doc="task items (truth.xlsx id_item)")
-    maps: tuple[MapName, ...] = _spec(("low", "medium", "high"), nonempty=True)
-    construals: tuple[ConstrualName, ...] = _spec(("none", "direct", "similarity", "clustering"), nonempty=True)
-    seeds: tuple[int, ...] = _spec(tuple(range(10)), nonempty=True)
+    """The experiment grid: every combination is one trial (so no list names a value twice)."""
+    tasks: tuple[str, ...] = _spec(PAPER_TASKS, nonempty=True, unique=True, doc="task items (truth.xlsx id_item)")
+    maps: tuple[MapName, ...] = _spec(("low", "medium", "high"), nonempty=True, unique=True)
+    construals: tuple[ConstrualName, ...] = _spec(("none", "direct", "similarity", "clustering"), nonempty=True,
+                                                  unique=True)
+    seeds: tuple[int, ...] = _spec(tuple(range(10)), nonempty=True, unique=True, ge=SEED_MIN, le=SEED_MAX,
+                                   doc="trial seeds: integers the results store can hold (64-bit)")
 
 
 @dataclass(frozen=True)
@@ -570,6 +577,12 @@ class _Loader:
         meta = f.metadata
         if meta.get("nonempty") and isinstance(value, tuple) and not value:
             self.fail(path, "must not be empty")
+        if meta.get("unique") and isinstance(value, tuple):
+            for i, v in enumerate(value):
+                first = value.index(v)
+                if first < i:
+                    self.fail(f"{path}[{i}]", f"{v!r} is listed twice (first as {path}[{first}]); each combination "
+                                              "is one trial, so list it once")
         items = value if isinstance(value, tuple) else (value,)
         for i, v in enumerate(items):
             if not isinstance(v, (int, float)) or isinstance(v, bool):

@@ -56,7 +56,11 @@ def say_if_moved(flag: str, given: tuple[float, float], used: tuple[float, float
 
 
 def writable(path: Path, flag: str) -> None:
-    """Refuse an output path whose folder cannot be made or written, before any work is done."""
+    """Refuse an output path whose folder cannot be made or written, before any work is done (the
+    folder is made)."""
+    blocking = next((p for p in path.parents if p.exists() and not p.is_dir()), None)
+    if blocking is not None:
+        raise ConfigError(f"{flag}: cannot write {str(path)!r}: {str(blocking)!r} is a file, not a directory")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

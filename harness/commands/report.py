@@ -20,9 +20,12 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from harness.report.build import build_report
+    from harness.commands.arguments import writable
+    from harness.report.build import FILES, build_report
 
     out = args.out or (args.dirs[0] if args.dirs[0].is_dir() else args.dirs[0].parent) / "report"
+    if args.out or out.parent.is_dir():      # before the work (a missing DIR is reported as such)
+        writable(out / FILES["report"], "--out" if args.out else f"--out (default {out})")
     report = build_report(args.dirs, out, compare_paper=args.compare_paper, census=args.census)
     print(f"Table 4: by construal method ({sum(c.trials for c in report.conditions)} trials, "
           f"{len(report.conditions)} condition(s))\n")
