@@ -77,17 +77,17 @@ def test_tables_are_the_hand_computed_ones(store, tmp_path):
     assert number(t4["none"]["success_pct"]) == pytest.approx(100 * 2 / 6)
     assert number(t4["none"]["distance_mean"]) == pytest.approx(20.0)
     assert number(t4["none"]["distance_sd"]) == pytest.approx(math.sqrt(200))
-    assert number(t4["none"]["plan_time_mean"]) == 0.0
-    # direct: 3 of 4; distances 20, 20, 50: mean 30, sd sqrt(300); plan 1, 2, 3 min (the failure's 4 left out)
+    assert number(t4["none"]["plan_time_s_mean"]) == 0.0
+    # direct: 3 of 4; distances 20, 20, 50: mean 30, sd sqrt(300); plan 60, 120, 180 s (the failure's 240 left out)
     assert number(t4["direct"]["success_pct"]) == pytest.approx(75.0)
     assert number(t4["direct"]["distance_mean"]) == pytest.approx(30.0)
     assert number(t4["direct"]["distance_sd"]) == pytest.approx(math.sqrt(300))
-    assert number(t4["direct"]["plan_time_mean"]) == pytest.approx(2.0)
-    assert number(t4["direct"]["plan_time_sd"]) == pytest.approx(1.0)
-    # similarity: 2 of 3; distances 40, 60; plan 0.5, 1.5 min
+    assert number(t4["direct"]["plan_time_s_mean"]) == pytest.approx(120.0)
+    assert number(t4["direct"]["plan_time_s_sd"]) == pytest.approx(60.0)
+    # similarity: 2 of 3; distances 40, 60; plan 30, 90 s
     assert number(t4["similarity"]["success_pct"]) == pytest.approx(100 * 2 / 3)
     assert number(t4["similarity"]["distance_mean"]) == pytest.approx(50.0)
-    assert number(t4["similarity"]["plan_time_sd"]) == pytest.approx(math.sqrt(0.5))
+    assert number(t4["similarity"]["plan_time_s_sd"]) == pytest.approx(math.sqrt(1800))
 
     t3 = read_csv(tmp_path / "out" / "table3_by_map.csv")
     assert list(t3) == ["low", "high"]
@@ -111,7 +111,7 @@ def test_tables_are_the_hand_computed_ones(store, tmp_path):
     assert math.isnan(number(f5["direct"]["drop"]))  # direct ran on the low map only
 
     md = (tmp_path / "out" / "report.md").read_text()
-    assert "| direct retrieval | 2.00 ± 1.00 | 30.0 ± 17.3 | 75.00 | 4 |" in md
+    assert "| direct retrieval | 120.000 ± 60.000 | 30.0 ± 17.3 | 75.00 [30.1, 95.4] | 4 |" in md
     assert "| sign (oak sign) |" in md
     assert f"| {store / 'results.sqlite'} | 13 | 1 |" in md  # the error row is counted, not reported
     assert "![Figure 5" in md and (tmp_path / "out" / "figure5.png").stat().st_size > 0
@@ -144,7 +144,7 @@ def test_welch_t_tests_are_the_hand_computed_ones(store, tmp_path):
     t, df = welch_by_hand(none, direct)
     assert t == pytest.approx((3 / 4 - 1 / 3) / math.sqrt(4 / 90 + 1 / 16))
     md = (tmp_path / "out" / "report.md").read_text()
-    assert f"| none vs direct retrieval | 33.33 / 75.00 | t(7)={t:.4f}, p={2 * stats.t.sf(t, df):.2f} |" in md
+    assert f"| none vs direct retrieval | 33.33 / 75.00 | 6 / 4 | t(7)={t:.4f}, p={2 * stats.t.sf(t, df):.2f} |" in md
 
 
 def test_conditions_side_by_side(tmp_path):
@@ -164,7 +164,10 @@ def test_conditions_side_by_side(tmp_path):
     assert number(t4["none"]["success_pct [shortest]"]) == 100.0
     assert math.isnan(number(t4["none"]["success_pct [paper-like cccccccc]"]))
     assert number(t4["direct"]["success_pct [paper-like cccccccc]"]) == 75.0
-    assert "Success Rate (%) [shortest]" in report.headline
+    assert "Success Rate (%) [shortest]" in (tmp_path / "out" / "report.md").read_text()
+    # the headline: a row per condition and method, each rate with its interval, within 100 columns
+    assert "| shortest | none | 100.0 [61.0, 100.0] | 6 |" in report.headline
+    assert max(map(len, report.headline.splitlines())) <= 100
     book = openpyxl.load_workbook(tmp_path / "out" / "trials.xlsx", read_only=True)
     assert book.sheetnames == ["paper-like aaaaaaaa", "shortest", "paper-like cccccccc", "conditions"]
     assert book["shortest"].max_row == 1 + 6
@@ -185,9 +188,12 @@ def test_cli_compare_paper_sets_the_papers_numbers_and_differences_beside_ours(t
     out = clt("report", store, "--compare-paper")
     assert out.returncode == 0, out.stderr
     assert f"report written to {store / 'report' / 'report.md'}" in out.stdout  # default: DIR/report
-    # the headline (Table 4): ours, the paper's 56.03 and the difference 33.33 - 56.03
-    assert "| none | 0.00 ± 0.00 | 0.00 ± 0.00 | +0.00 | 20.0 ± 14.1 | 21.3 ± 17.1 | -1.3 | 33.33 | 56.03 | -22.70 | 6 |" \
-        in out.stdout
+    # Table 4: ours (plan time in seconds, the paper's minutes as seconds), the paper's 56.03 and the
+    # difference 33.33 - 56.03; the headline printed: ours with its interval, the paper's, the trials
+    assert ("| none | 0.000 ± 0.000 | 0.000 ± 0.000 | +0.000 | 20.0 ± 14.1 | 21.3 ± 17.1 | -1.3 | 33.33 [9.7, 70.0] "
+            "| 56.03 | -22.70 | 6 |") in (store / "report" / "report.md").read_text()
+    assert "| none | 33.3 [9.7, 70.0] | 56.03 | 6 | 0.000 ± 0.000 | 20.0 ± 14.1 |" in out.stdout
+    assert "direct retrieval: 75.0 % vs none 33.3 % (n 4 / 6), t(7)=1.2741, p=0.24" in out.stdout
     t4 = read_csv(store / "report" / "table4_by_construal.csv")
     assert number(t4["clustering"]["success_pct [published]"]) == 70.77
     assert math.isnan(number(t4["clustering"]["success_pct [paper]"]))

@@ -21,7 +21,7 @@ from harness.report import tables
 from harness.report.authors_xlsx import write_authors_xlsx
 from harness.report.conditions import Condition, label_conditions
 from harness.report.figure5 import plot_figure5
-from harness.report.layout import PAPER, Measure, delta_cell, side_by_side
+from harness.report.layout import PAPER, Measure, cell, delta_cell, side_by_side
 from harness.report.markdown import markdown_table
 from harness.report.paper import PaperResults, paper_results
 from harness.report.results import CONSTRUALS, MAPS, Source, read_results
@@ -30,15 +30,22 @@ from harness.report.ttests import paper_style, welch_success_tests
 log = logging.getLogger(__name__)
 
 DISTANCE = Measure("Distance* (10^5)", "distance_mean", "distance_sd", 1)
-SUCCESS = Measure("Success Rate (%)", "success_pct", decimals=2)
+SUCCESS = Measure("Success Rate (%)", "success_pct", decimals=2, interval=("success_lo", "success_hi"))
 TRIALS = Measure("Trials", "trials", decimals=0, compare=False)
+PLAN_TIME = Measure("Plan Time* (s)", "plan_time_s_mean", "plan_time_s_sd", 3)
 TABLE2 = (DISTANCE, Measure("Survey Agreement (%)", "survey_agreement", compare=False, shared=True), SUCCESS, TRIALS)
 TABLE3 = (DISTANCE, SUCCESS, TRIALS)
-TABLE4 = (Measure("Plan Time* (min.)", "plan_time_mean", "plan_time_sd", 2), DISTANCE, SUCCESS, TRIALS)
-FIGURE5 = (*(Measure(m.title(), m, decimals=1) for m in ("low", "medium", "high")),
+TABLE4 = (PLAN_TIME, DISTANCE, SUCCESS, TRIALS)
+FIGURE5 = (*(Measure(m.title(), m, decimals=1, interval=(f"{m}_lo", f"{m}_hi")) for m in MAPS),
            Measure("Low → High", "drop", decimals=1))
+#: What every table's success rates carry, said once under each.
+INTERVAL_NOTE = ("Success rates carry their 95 % Wilson score interval, [low, high]: the rates these trials are "
+                 "consistent with; where two intervals overlap much, these trials do not tell the two apart (the "
+                 "t-tests say how sure a difference is).")
 PAPER_PANEL = "the paper (published)"
 TTEST_NUMBERS = ("n_a", "n_b", "success_a", "success_b", "t", "df", "p")
+#: The terminal's width: the headline printed by ``clt report`` fits it (the files hold the wide tables).
+TERMINAL_COLUMNS = 100
 
 FILES = {
     "report": "report.md", "table2": "table2_by_task.csv", "table3": "table3_by_map.csv",
@@ -87,22 +94,24 @@ def build_report(directories: Sequence[Path], out: Path, *, compare_paper: bool 
         return {label: table(r) for label, r in per_condition.items()}
 
     by_construal, by_map_and_construal = each(tables.by_construal), each(tables.success_by_map_and_construal)
+    tests = each(welch_success_tests)
     sections = [
         table_section("table2", "Table 2: by task item", "Distance* and its standard deviation over successful "
                       "trials only, in the paper's unit (mean distance_cm / 1e4). Survey agreement is the paper's "
-                      "(data/paper_results.yaml).", "Task Item",
+                      f"(data/paper_results.yaml). {INTERVAL_NOTE}", "Task Item",
                       each(lambda r: tables.by_task(r, paper.task_order, paper.survey_agreement)), TABLE2,
                       compared.tasks if compared else None, paper.task_order, task_display(paper)),
-        table_section("table3", "Table 3: by map complexity", "Distance* over successful trials only.",
+        table_section("table3", "Table 3: by map complexity", f"Distance* over successful trials only. {INTERVAL_NOTE}",
                       "Map Complexity", each(tables.by_map), TABLE3, compared.maps if compared else None, MAPS),
-        table_section("table4", "Table 4: by construal method", "Plan time* (minutes) and distance* over "
-                      "successful trials only.", "Construal Method", by_construal, TABLE4,
+        table_section("table4", "Table 4: by construal method", "Plan time* (seconds: the paper printed minutes, "
+                      "shown here in seconds) and distance* over successful trials only. " + INTERVAL_NOTE,
+                      "Construal Method", by_construal, TABLE4,
                       compared.construals if compared else None, CONSTRUALS, paper.construal_names),
         *(census_sections(rows, sources, paper) if census else ()),
-        ttest_section(each(welch_success_tests), compared, paper),
+        ttest_section(tests, compared, paper),
         table_section("figure5_csv", "Figure 5: success rate (%) by map complexity",
                       "Per construal method and map; the last column is the change from the low to the high map "
-                      "in percentage points.", "Construal Method", by_map_and_construal, FIGURE5,
+                      f"in percentage points. {INTERVAL_NOTE}", "Construal Method", by_map_and_construal, FIGURE5,
                       compared.figure5 if compared else None, CONSTRUALS, paper.construal_names),
     ]
     out.mkdir(parents=True, exist_ok=True)
@@ -114,9 +123,44 @@ def build_report(directories: Sequence[Path], out: Path, *, compare_paper: bool 
     text = report_markdown(sections, conditions, sources, compare_paper) + failed_section(failed)
     (out / FILES["report"]).write_text(text, encoding="utf-8")
     log.info("report of %d trials in %d condition(s) written to %s", len(rows), len(conditions), out)
-    headline = next(s for s in sections if s.key == "table4")
-    return Report(out=out, headline=markdown_table(headline.cells, headline.index_title), conditions=conditions,
+    return Report(out=out, headline=headline(by_construal, tests, paper, compared), conditions=conditions,
                   sources=sources)
+
+
+def headline(by_construal: Mapping[str, pd.DataFrame], tests: Mapping[str, pd.DataFrame], names: PaperResults,
+             paper: PaperResults | None, width: int = TERMINAL_COLUMNS) -> str:
+    """Table 4 for the terminal, one row per condition and method so that it fits ``width``
+    columns however many conditions there are (the wide side-by-side tables are in the files),
+    then each method's t-test against none with the trials on each side."""
+    several = len(by_construal) > 1
+    records = []
+    for label, table in by_construal.items():
+        for construal, r in table.iterrows():
+            record = {"Condition": label} if several else {}
+            record["Method"] = names.construal_names.get(construal, construal)
+            record["Success (%) [95 % CI]"] = cell(r["success_pct"], None, 1, (r["success_lo"], r["success_hi"]))
+            if paper is not None:
+                record["Paper (%)"] = cell(paper.construals["success_pct"].get(construal, np.nan), None, 2)
+            record["Trials"] = f"{r['trials']:.0f}"
+            record[PLAN_TIME.title] = cell(r["plan_time_s_mean"], r["plan_time_s_sd"], PLAN_TIME.decimals)
+            record[DISTANCE.title] = cell(r["distance_mean"], r["distance_sd"], DISTANCE.decimals)
+            records.append(record)
+    frame = pd.DataFrame(records)
+    text = markdown_table(frame.set_index(frame.columns[0]), frame.columns[0])
+    for dropped in (DISTANCE.title, PLAN_TIME.title):    # the least needed first, while it is too wide
+        if max(map(len, text.splitlines())) <= width or dropped not in frame:
+            break
+        frame = frame.drop(columns=dropped)
+        text = markdown_table(frame.set_index(frame.columns[0]), frame.columns[0])
+    lines = [text, "", "Welch t-tests of success against none (n: trials on each side; all pairs in report.md):"]
+    for label, t in tests.items():
+        for (a, b), r in t.iterrows():
+            if a != "none":
+                continue
+            lines.append(f"  {label + ': ' if several else ''}{names.construal_names.get(b, b)}: "
+                         f"{r['success_b']:.1f} % vs none {r['success_a']:.1f} % (n {r['n_b']:.0f} / {r['n_a']:.0f}), "
+                         f"{paper_style(r['t'], r['df'], r['p'])}")
+    return "\n".join(lines)
 
 
 #: At most this many failed trials are drawn (each from its record); the rest are listed.
@@ -248,6 +292,8 @@ def ttest_section(per_condition: Mapping[str, pd.DataFrame], paper: PaperResults
         if label != PAPER:
             cells["Success (%) a / b" + tag] = [f"{sa:.2f} / {sb:.2f}" if np.isfinite(sa) and np.isfinite(sb)
                                                 else "n/a" for sa, sb in zip(t["success_a"], t["success_b"])]
+            cells["n a / b" + tag] = [f"{na:.0f} / {nb:.0f}" if np.isfinite(na) and np.isfinite(nb) else "n/a"
+                                      for na, nb in zip(t["n_a"], t["n_b"])]
         cells["t-test" + tag] = [paper_style(*v) for v in zip(t["t"], t["df"], t["p"])]
     if paper is not None:
         printed = paper.ttests.reindex(index)["t"].to_numpy()
@@ -259,7 +305,8 @@ def ttest_section(per_condition: Mapping[str, pd.DataFrame], paper: PaperResults
     cells.index = [f"{construal.get(a, a)} vs {construal.get(b, b)}" for a, b in index]
     note = ("Welch's two-sample t-tests of trial success (1 success, 0 failure per trial); t = (mean of b - "
             "mean of a) / its standard error, df the Welch-Satterthwaite degrees of freedom (rounded, as the "
-            "paper prints them), p two-sided.")
+            "paper prints them), p two-sided; n the trials on each side (the paper's grid has 300 a method). "
+            "A large p says these trials do not tell the two methods apart, not that they are alike.")
     if paper is not None:
         note += (" The paper prints |t|, so Δ compares |t|. Its df are not Welch's: all six equal n_a + n_b - 2 "
                  "for one set of group sizes (data/paper_results.yaml).")

@@ -1,8 +1,8 @@
 """Figure 5: success rate (%) by map complexity, a bar per construal method, as the paper draws it.
 
 One panel per condition (and the paper's, when comparing), on the same axes, so they read side by
-side. Bars carry their value; the legend carries each method's overall success rate, as the
-paper's does ("None (56.03)").
+side. Bars carry their value and, for ours, a whisker over the rate's 95 % interval; the legend
+carries each method's overall success rate, as the paper's does ("None (56.03)").
 """
 
 from __future__ import annotations
@@ -63,13 +63,17 @@ def draw_bars(ax, rates: pd.DataFrame, names: Mapping[str, str], overall: Mappin
     for k, construal in enumerate(CONSTRUALS):
         if construal not in rates.index:
             continue
-        values = [rates.at[construal, m] if m in rates.columns else np.nan for m in MAPS]
+        values = np.array([rates.at[construal, m] if m in rates.columns else np.nan for m in MAPS], dtype=float)
         rate = overall.get(construal, np.nan)
         label = names.get(construal, construal).title() + (f" ({rate:.2f})" if np.isfinite(rate) else "")
-        bars = ax.bar(x + (k - 1.5) * width, np.nan_to_num(values), width, color=COLOURS[construal], label=label)
-        for bar, v in zip(bars, values):
+        low, high = (np.array([rates.at[construal, f"{m}_{end}"] if f"{m}_{end}" in rates.columns else np.nan
+                               for m in MAPS], dtype=float) for end in ("lo", "hi"))
+        errors = np.nan_to_num(np.vstack([values - low, high - values]))    # the 95 % interval, where known
+        bars = ax.bar(x + (k - 1.5) * width, np.nan_to_num(values), width, color=COLOURS[construal], label=label,
+                      yerr=errors, error_kw={"ecolor": "grey", "elinewidth": 0.8, "capsize": 2})
+        for bar, v, top in zip(bars, values, np.fmax(values, high)):
             if np.isfinite(v):
-                ax.text(bar.get_x() + bar.get_width() / 2, v + (1 if v >= 0 else -1), f"{v:.1f}", ha="center",
+                ax.text(bar.get_x() + bar.get_width() / 2, top + (1 if v >= 0 else -1), f"{v:.1f}", ha="center",
                         va="bottom" if v >= 0 else "top", fontsize=7, fontweight="bold")
     ax.set_xticks(x, [m.title() for m in MAPS])
     ax.set_xlabel("Map Complexity")

@@ -25,14 +25,17 @@ class Measure:
     decimals: int = 2
     compare: bool = True    # the paper has this column: show it and the difference
     shared: bool = False    # the same for every condition (data carried along): one column
+    interval: tuple[str, str] | None = None   # the columns of its 95 % interval, shown as "value [lo, hi]"
 
 
-def cell(mean: float, sd: float | None, decimals: int) -> str:
+def cell(mean: float, sd: float | None, decimals: int, interval: tuple[float, float] | None = None) -> str:
     if not np.isfinite(mean):
         return "n/a"
     text = f"{mean:.{decimals}f}"
     if sd is not None:
         text += f" ± {sd:.{decimals}f}" if np.isfinite(sd) else " ± n/a"
+    if interval is not None and all(np.isfinite(interval)):
+        text += f" [{interval[0]:.1f}, {interval[1]:.1f}]"
     return text
 
 
@@ -82,7 +85,12 @@ def side_by_side(tables: Mapping[str, pd.DataFrame], measures: Sequence[Measure]
             if m.sd:
                 numeric[m.sd + name] = sd
             sds = sd if sd is not None else [None] * len(mean)
-            formatted[m.title + name] = [cell(v, s, m.decimals) for v, s in zip(mean, sds)]
+            bounds = [None] * len(mean)
+            if m.interval and label != PAPER:       # the paper printed no intervals
+                lo, hi = (column(m, label, c) for c in m.interval)
+                numeric[m.interval[0] + name], numeric[m.interval[1] + name] = lo, hi
+                bounds = list(zip(lo, hi))
+            formatted[m.title + name] = [cell(v, s, m.decimals, b) for v, s, b in zip(mean, sds, bounds)]
         if m.compare and paper is not None:
             for label in tables:
                 diff = column(m, label, m.mean) - column(m, PAPER, m.mean)

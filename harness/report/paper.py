@@ -57,6 +57,8 @@ def paper_results() -> PaperResults:
         "success_pct": where.number(r, "success", "construals", i),
         **where.mean_sd(r, "plan_time", "construals", i), **where.mean_sd(r, "distance", "construals", i)}
         for i, r in enumerate(data["construals"])])
+    for part in ("mean", "sd"):      # the paper printed minutes; our tables show seconds
+        construals[f"plan_time_s_{part}"] = 60.0 * construals.pop(f"plan_time_{part}")
     ttests = pd.DataFrame([{
         "a": where.choice(r, "a", CONSTRUALS, "ttests", i), "b": where.choice(r, "b", CONSTRUALS, "ttests", i),
         "t": where.number(r, "t", "ttests", i), "df": where.number(r, "df", "ttests", i),
