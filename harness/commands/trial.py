@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from collections.abc import Sequence
@@ -54,7 +55,11 @@ class Narrator:
                 what = "skipped: none of its plans could score high enough to run"
             else:
                 what = f"{d.plans} plan(s){note}"
-            self.say(f"  level {d.level} depth {d.depth}: needs {', '.join(d.needed)} -> {what}")
+            replaced = ""
+            if d.expanded:
+                whose = "its" if len(d.expanded) == 1 else "their"
+                replaced = f" ({', '.join(d.expanded)} predicted nowhere: replaced by {whose} ingredients)"
+            self.say(f"  level {d.level} depth {d.depth}: needs {', '.join(d.needed)}{replaced} -> {what}")
         self.say(f"  {len(session.ranked)} distinct plan(s); top:")
         for plan in session.ranked[:self.top]:
             self.say(f"    {plan.score:.3f}  (level {plan.level}, depth {plan.depth})  {plan.describe()}")
@@ -92,7 +97,8 @@ def run(args: argparse.Namespace) -> int:
                 outcome = _recorded(cfg, ctx, spec, client, narrator, args)
             else:
                 outcome = run_trial(ctx, spec, client, observer=narrator, keep_paths=args.png is not None)
-    json.dump(outcome.row.to_dict(), sys.stdout, indent=1)
+    row = dataclasses.replace(outcome.row, record=str(args.record)) if args.record else outcome.row
+    json.dump(row.to_dict(), sys.stdout, indent=1)
     sys.stdout.write("\n")
     if args.png:
         from harness.report.trial_plot import plot_trial

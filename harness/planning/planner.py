@@ -64,6 +64,9 @@ class DepthReport:
     plans: int
     capped: bool
     below_bar: bool = False         # the rest of its plans could not rank among those that run
+    #: ``paper`` expansion: items predicted nowhere, replaced by their ingredients (which ``needed``
+    #: then holds, or, when an ingredient is predicted nowhere either, the items before replacing)
+    expanded: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -133,7 +136,8 @@ class _Bar:
 
 
 def _plans(level: Level, needed: tuple[str, ...], depth: int, settings: PlannerSettings,
-           reports: list[DepthReport], report_depth: int, bar: _Bar) -> tuple[list[Plan], str]:
+           reports: list[DepthReport], report_depth: int, bar: _Bar,
+           expanded: tuple[str, ...] = ()) -> tuple[list[Plan], str]:
     b = level.predictions
     options = {item: b.locations_of(item) for item in needed}
 
@@ -143,7 +147,7 @@ def _plans(level: Level, needed: tuple[str, ...], depth: int, settings: PlannerS
     found, ended = enumerate_plans(needed, options, b.locations, settings.plan_cap,
                                    wanted=lambda n: not bar.low(score(n)))
     reports.append(DepthReport(level.index, report_depth, needed, (), len(found), ended == "capped",
-                               ended == "unwanted"))
+                               ended == "unwanted", expanded))
     scores = {n: score(n) for n in {a.n_locations for a in found}}
     plans = [Plan(needed, a.where, b.locations, a.n_locations, depth, level.index, scores[a.n_locations])
              for a in found]
@@ -197,9 +201,12 @@ def _paper_level(level: Level, task: str, recipes: Recipes, possession: frozense
                  settings: PlannerSettings, reports: list[DepthReport], bar: _Bar) -> list[Plan]:
     plans: list[Plan] = []
     for depth, frontier in enumerate(expansion_depths(recipes, task, settings.max_expansions, possession)):
-        resolved = _resolve(frontier, level.predictions, recipes, possession, settings.max_expansions - depth)
+        expanded: list[str] = []
+        resolved = _resolve(frontier, level.predictions, recipes, possession, settings.max_expansions - depth,
+                            expanded)
         if isinstance(resolved, _Unresolved):
-            reports.append(DepthReport(level.index, depth, frontier, resolved.items, 0, False))
+            reports.append(DepthReport(level.index, depth, frontier, resolved.items, 0, False,
+                                       expanded=tuple(expanded)))
             continue
         needed, extra = resolved
         if not needed:                 # everything needed is in possession: nothing to visit
@@ -207,7 +214,7 @@ def _paper_level(level: Level, task: str, recipes: Recipes, possession: frozense
             made = [Plan.of((), level.predictions.locations, depth, level.index,
                             settings.score(0, depth, level.index, level.value))]
         else:
-            made, _ = _plans(level, needed, depth + extra, settings, reports, depth, bar)
+            made, _ = _plans(level, needed, depth + extra, settings, reports, depth, bar, tuple(expanded))
         bar.offer(made)
         plans += made
     return plans
@@ -219,9 +226,10 @@ class _Unresolved:
 
 
 def _resolve(items: Sequence[str], predictions: Beliefs, recipes: Recipes, possession: frozenset[str],
-             remaining: int) -> tuple[tuple[str, ...], int] | _Unresolved:
+             remaining: int, expanded: list[str]) -> tuple[tuple[str, ...], int] | _Unresolved:
     """The items to look for: in possession dropped, predicted kept, unpredicted replaced by their
-    ingredients while depth remains; (items, deepest extra expansion), or the items left unresolved."""
+    ingredients while depth remains (each so replaced is added to ``expanded``); (items, deepest
+    extra expansion), or the items left unresolved."""
     out: list[str] = []
     extra = 0
     for item in items:
@@ -230,7 +238,8 @@ def _resolve(items: Sequence[str], predictions: Beliefs, recipes: Recipes, posse
         if predictions.locations_of(item):
             out.append(item)
         elif recipes.has_recipe(item) and remaining > 0:
-            sub = _resolve(recipes.ingredients[item], predictions, recipes, possession, remaining - 1)
+            expanded.append(item)
+            sub = _resolve(recipes.ingredients[item], predictions, recipes, possession, remaining - 1, expanded)
             if isinstance(sub, _Unresolved):
                 return sub
             out.extend(sub[0])
