@@ -24,24 +24,28 @@ $(VENV): pyproject.toml
 test: $(VENV)
 	$(PY) -m pytest -q
 
-# The demo grid (configs/demo.yaml) on mock servers the harness starts itself, then its report.
+# The demo (configs/paper_demo.yaml: the paper's grid at one seed) on mock servers the harness
+# starts itself, then its report.
 demo: $(VENV)
-	$(PY) -m harness --log-level WARNING sweep --config configs/demo.yaml --out results/demo
+	$(PY) -m harness --log-level WARNING sweep --config configs/paper_demo.yaml --out results/demo
 	$(PY) -m harness --log-level WARNING report results/demo
 
 # The paper's grid against real Malmo clients (backend.malmo in configs/paper.yaml, default
 # 127.0.0.1:9000; one worker per client listed: WORKERS=N).
 WORKERS ?= 1
 sweep: $(VENV)
+	mkdir -p results && echo results/paper > results/.last_sweep
 	$(PY) -m harness sweep --config configs/paper.yaml --backend malmo --workers $(WORKERS) --out results/paper
 
 # The same grid on mock servers, one per worker, in teleport motion.
 sweep-mock: $(VENV)
+	mkdir -p results && echo results/paper-mock > results/.last_sweep
 	$(PY) -m harness --log-level WARNING sweep --config configs/paper.yaml --backend mock --motion teleport \
 		--workers $(or $(MOCK_WORKERS),2) --out results/paper-mock
 
-# The report of the last sweep, next to the paper's numbers; RESULTS="results/a results/b"
-# reports several result directories side by side.
+# The report of the last sweep started by `make sweep` or `make sweep-mock` (they note it in
+# results/.last_sweep), next to the paper's numbers; RESULTS="results/a results/b" reports several
+# result directories side by side.
 RESULTS ?= $$(cat results/.last_sweep 2>/dev/null || echo results/paper)
 
 report: $(VENV)
