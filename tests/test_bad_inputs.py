@@ -11,16 +11,20 @@ from __future__ import annotations
 import os
 import shutil
 import socket
+import sqlite3
 import subprocess
 import sys
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import pytest
 
 from harness import PROJECT_ROOT
 from harness.commands.errors import EXIT_DATA, EXIT_NO_GAME, EXIT_USAGE
+from harness.experiment.store import ResultStore
 from harness.malmo.record import Recorder
 from harness.world.malmo_types import schema_dir
+from results_store import trial_row
 
 CLT = (sys.executable, "-m", "harness")
 MOCK = (sys.executable, "-m", "mock_minecraft")
@@ -73,6 +77,8 @@ BAD_INPUTS: dict[str, Bad] = {
                                  ("--task", "'caek'", "'cake'")),
     "mission: task in capitals": Bad(("mission", "--map", "low", "--task", "Cake", "--seed", "1"), EXIT_USAGE,
                                      ("--task", "'Cake'", "did you mean 'cake'")),
+    "mission: a value shown as typed": Bad(("mission", "--map", "low", "--task", "dark  oak boat", "--seed", "1"),
+                                           EXIT_USAGE, ("--task", "'dark  oak boat'", "did you mean 'dark oak boat'")),
     "mission: bad map": Bad(("mission", "--map", "huge", "--task", "cake", "--seed", "1"), EXIT_USAGE, ("'huge'",)),
     "mission: bad seed": Bad(("mission", "--map", "low", "--task", "cake", "--seed", "x"), EXIT_USAGE,
                              ("--seed", "'x'")),
@@ -151,6 +157,12 @@ BAD_INPUTS: dict[str, Bad] = {
                             ("--set trial.max_plan=3", "did you mean 'max_plans'")),
     "trial: unwritable picture": Bad((*TRIAL, "--png", "/proc/no-such/t.png"), EXIT_USAGE,
                                      ("--png", "/proc/no-such/t.png")),
+    "trial: picture under a file": Bad((*TRIAL, "--png", "{a_file}/t.png"), EXIT_USAGE,
+                                       ("--png", "{a_file}", "is a file, not a directory")),
+    "trial: connection refused, default time-out": Bad((*TRIAL, "--backend", "malmo", "--set",
+                                                        "backend.malmo=['127.0.0.1:{closed_port}']", "--log-level",
+                                                        "WARNING"), EXIT_NO_GAME,
+                                                       ("no Malmo at 127.0.0.1:{closed_port}", "refused")),
     "trial: no Malmo": Bad((*TRIAL, "--backend", "malmo", "--set", "backend.malmo=['127.0.0.1:{closed_port}']",
                             "--set", "backend.connect_timeout_s=1", "--log-level", "WARNING"), EXIT_NO_GAME,
                            ("127.0.0.1:{closed_port}",)),
@@ -171,9 +183,37 @@ BAD_INPUTS: dict[str, Bad] = {
                            ("every worker was taken out",)),
     "sweep: bad --set": Bad(("sweep", "--config", DEMO, "--set", "grid.maps=[huge]"), EXIT_USAGE,
                             ("--set grid.maps=[huge]", "'huge'")),
+    "sweep: a seed beyond the store's integers": Bad(("sweep", "--config", DEMO, "--set",
+                                                      "grid.seeds=[9223372036854775808]"), EXIT_USAGE,
+                                                     ("grid.seeds[0]", "9223372036854775808", "9223372036854775807")),
+    "sweep: a seed listed twice": Bad(("sweep", "--config", DEMO, "--set", "grid.seeds=[0, 0]"), EXIT_USAGE,
+                                      ("--set grid.seeds=[0, 0]", "grid.seeds[1]", "listed twice")),
+    "sweep: a map listed twice in the file": Bad(("sweep", "--config", "{dup_grid_yaml}"), EXIT_USAGE,
+                                                 ("{dup_grid_yaml}", "grid.maps[2]",
+                                                  "'low' is listed twice (first as grid.maps[0])")),
+    "sweep: --out is a file": Bad(("sweep", "--config", DEMO, "--out", "{a_file}"), EXIT_USAGE,
+                                  ("--out", "{a_file}", "is a file, not a directory")),
+    "sweep: an empty store": Bad(("sweep", "--config", DEMO, "--out", "{empty_store}"), EXIT_DATA,
+                                 ("{empty_store}/results.sqlite", "empty (0 bytes)")),
+    "sweep: another program's SQLite file": Bad(("sweep", "--config", DEMO, "--out", "{foreign_store}"),
+                                                EXIT_DATA, ("{foreign_store}/results.sqlite",
+                                                            "not a results store of this harness", "tables notes")),
+    "sweep: a damaged store": Bad(("sweep", "--config", DEMO, "--out", "{damaged_store}"), EXIT_DATA,
+                                  ("{damaged_store}/results.sqlite",)),
+    "sweep: connection refused, default time-out": Bad(("sweep", "--config", DEMO, "--backend", "malmo",
+                                                        "--workers", "1", "--out", "{tmp}/sweep-refused", "--set",
+                                                        "backend.malmo=['127.0.0.1:{closed_port}']", "--no-progress",
+                                                        "--log-level", "ERROR"), EXIT_NO_GAME,
+                                                       ("every worker was taken out",)),
     # clt report
     "report: no store": Bad(("report", "{tmp}"), EXIT_USAGE, ("{tmp}",)),
     "report: not a store": Bad(("report", "{not_store}"), EXIT_DATA, ("{not_store}",)),
+    "report: a damaged store": Bad(("report", "{damaged_store}", "--out", "{tmp}/damaged-report"), EXIT_DATA,
+                                   ("{damaged_store}/results.sqlite",)),
+    "report: --out is a file": Bad(("report", "{good_store}", "--out", "{a_file}"), EXIT_USAGE,
+                                   ("--out", "{a_file}", "is a file, not a directory")),
+    "report: --out under a file": Bad(("report", "{good_store}", "--out", "{a_file}/report"), EXIT_USAGE,
+                                      ("--out", "{a_file}", "is a file, not a directory")),
     # clt show and clt replay
     "show: no such record": Bad(("show", "{tmp}/absent.jsonl.gz"), EXIT_USAGE, ("RECORD", "{tmp}/absent.jsonl.gz")),
     "show: not a record": Bad(("show", "{not_xml}"), EXIT_DATA, ("{not_xml}", "line 1", "not a gzip file")),
@@ -221,13 +261,40 @@ def placeholders(tmp_path_factory, clt_dir):
         rec.note("plan_run_end", success=False, route=[], searches=[])
     (tmp / "cut.jsonl.gz").write_bytes(record.read_bytes()[:-12])
     busy = socket.create_server(("127.0.0.1", 0))
-    yield {"tmp": str(tmp), "dup_yaml": str(tmp / "dup.yaml"), "not_mission": str(tmp / "not-mission.xml"),
+    stores = results_stores(tmp)
+    yield {**stores,"tmp": str(tmp), "dup_yaml": str(tmp / "dup.yaml"), "not_mission": str(tmp / "not-mission.xml"),
            "not_xml": str(tmp / "not-xml.txt"), "damaged_data": str(damaged), "closed_port": str(closed),
            "busy_port": str(busy.getsockname()[1]),
            "bad_port_yaml": str(tmp / "bad-port.yaml"), "broken_schemas": str(broken),
            "binary": str(tmp / "binary.yaml"), "not_store": str(tmp / "not-a-store"),
            "record": str(record), "cut_record": str(tmp / "cut.jsonl.gz")}
     busy.close()
+
+
+def results_stores(tmp: Path) -> dict[str, str]:
+    """Results directories in a bad state (and a good one), and a regular file where a directory
+    belongs."""
+    (tmp / "a-file").write_text("a regular file\n")
+    (tmp / "dup-grid.yaml").write_text(f"extends: {PROJECT_ROOT / DEMO}\ngrid: {{maps: [low, medium, low]}}\n")
+    (tmp / "empty-store").mkdir()
+    (tmp / "empty-store" / "results.sqlite").write_bytes(b"")
+    (tmp / "foreign-store").mkdir()
+    con = sqlite3.connect(tmp / "foreign-store" / "results.sqlite")
+    con.execute("CREATE TABLE notes (text TEXT)")
+    con.commit()
+    con.close()
+    rows = [trial_row("cake", c, "low", seed, True) for c in ("none", "direct") for seed in range(20)]
+    for name in ("good-store", "damaged-store"):
+        with ResultStore(tmp / name) as store:
+            for row in rows:
+                store.put_row(row, 1)
+    damaged = tmp / "damaged-store" / "results.sqlite"
+    with open(damaged, "r+b") as fh:          # garbage over its second and third pages
+        fh.seek(4096)
+        fh.write(b"\x5a" * 8192)
+    return {"a_file": str(tmp / "a-file"), "dup_grid_yaml": str(tmp / "dup-grid.yaml"),
+            "empty_store": str(tmp / "empty-store"), "foreign_store": str(tmp / "foreign-store"),
+            "good_store": str(tmp / "good-store"), "damaged_store": str(tmp / "damaged-store")}
 
 
 @pytest.mark.parametrize("case", list(BAD_INPUTS))
