@@ -179,3 +179,14 @@ def test_every_shipped_condition_loads_and_differs_from_the_paper_where_it_says(
     text = conditions["paper_text"]
     assert (text.trial.scoring, text.trial.expansion, text.agent.identification) == ("paper", "paper", "narrowed")
     assert paper.grid == text.grid
+
+
+def test_the_demo_is_the_papers_condition_at_one_seed_on_the_mock():
+    from harness.config import resolved_settings
+
+    paper = resolved_settings(load_config(PROJECT_ROOT / "configs" / "paper.yaml"))
+    demo = resolved_settings(load_config(PROJECT_ROOT / "configs" / "paper_demo.yaml"))
+    differs = {f"{section}.{key}" for section, values in paper.items() if isinstance(values, dict)
+               for key in values if demo[section][key] != values[key]}
+    assert differs == {"grid.seeds", "agent.motion", "backend.kind", "experiment.out", "experiment.workers"}
+    assert demo["grid"]["seeds"] == [0] and demo["trial"]["max_plans"] == 20     # the first seed, not a chosen one

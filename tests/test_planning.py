@@ -269,3 +269,14 @@ def test_the_bar_skips_the_plans_below_the_best_few():
     # one-location plans of both depths tie at the top
     assert len(full.ranked) == 3 + 81 and len(one.ranked) == 3 + 3
     assert {p.key for p in one.ranked} == {p.key for p in full.ranked if p.n_locations == 1}
+
+
+def test_a_depth_report_names_the_items_replaced_by_their_ingredients():
+    mapping = {"milk": ["kitchen"], "egg": ["farm"], "wheat": ["farm"], "sugar cane": ["store"]}
+    s = session(mapping, "paper")
+    assert [(d.depth, sorted(d.needed), d.expanded) for d in s.depths][:2] == [
+        (0, ["egg", "milk", "sugar cane", "wheat"], ("cake", "sugar")),     # cake, then its sugar, replaced
+        (1, ["egg", "milk", "sugar cane", "wheat"], ("sugar",))]
+    unresolved = session({"milk": ["kitchen"]}, "paper").depths[0]    # cake replaced, then egg predicted nowhere
+    assert (unresolved.needed, unresolved.expanded, unresolved.unpredicted) == (("cake",), ("cake",), ("egg",))
+    assert all(d.expanded == () for d in session(mapping, "authors").depths)

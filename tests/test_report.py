@@ -302,3 +302,12 @@ def test_the_papers_numbers_as_transcribed_agree_with_each_other():
     # its ten tasks are those of configs/paper.yaml, by their truth.xlsx names, in the same order
     assert paper.task_order == list(load_config(PROJECT_ROOT / "configs" / "paper.yaml").grid.tasks)
     assert paper.task_names["arrow of harming (instant damage ii)"] == "tipped arrow"
+
+
+@pytest.mark.parametrize("successes, trials", [(0, 5), (3, 4), (18, 30), (30, 30), (212, 300)])
+def test_success_intervals_are_wilson_score_intervals(successes, trials):
+    from harness.report.tables import wilson_interval
+
+    ci = stats.binomtest(successes, trials).proportion_ci(confidence_level=0.95, method="wilson")
+    assert wilson_interval(successes, trials) == pytest.approx((100 * ci.low, 100 * ci.high), abs=1e-9)
+    assert all(math.isnan(v) for v in wilson_interval(0, 0))
