@@ -1,6 +1,7 @@
-# A small grid that runs end to end on the embedded mock in about a minute (make demo):
-# three of the paper's tasks on all three maps, every construal method, two seeds, in
-# teleport motion. Every key is documented in harness/config.py.
+# A small, quick condition on the embedded mock, for single trials, examples and tests: the
+# harness's defaults, three of the paper's tasks on all three maps, every construal method, two
+# seeds, at most 5 plans, in teleport motion (make demo runs paper_demo.yaml instead). Every key
+# is documented in harness/config.py.
 name: demo
 
 data:
