@@ -1,8 +1,8 @@
 """How a harness process ends: the same way for every stop signal, and never after its parent.
 
 - :func:`handle_signals` (a command's process): SIGINT, SIGTERM and SIGHUP raise
-  :class:`Interrupted` in the main thread, as Python's own SIGINT handler raises
-  KeyboardInterrupt, so the cleanup that runs for Ctrl-C (``finally`` and ``with`` blocks that stop
+  :class:`Interrupted` in the main thread (outside finalisers, where it would be lost), as
+  Python's own SIGINT handler raises KeyboardInterrupt, so the cleanup that runs for Ctrl-C (``finally`` and ``with`` blocks that stop
   mock servers and workers) runs for the others too, and the command exits 128 + the signal's
   number. A second signal cuts that cleanup short; the watches below still stop every child.
 - :func:`exit_on_signals` (a sweep's worker process): SIGTERM and SIGHUP stop the worker's own
@@ -22,6 +22,7 @@ import threading
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from types import FrameType
 
 log = logging.getLogger(__name__)
 
@@ -51,13 +52,30 @@ class Interrupted(KeyboardInterrupt):
         return Interrupted(self.signum, hint)
 
 
+#: How long a stop signal that came during a finaliser waits before it is raised again.
+REDELIVER_S = 0.05
+
+
 def handle_signals() -> None:
-    """From now on, the stop signals raise :class:`Interrupted` in the main thread."""
-    def interrupt(signum: int, _frame: object) -> None:
+    """From now on, the stop signals raise :class:`Interrupted` in the main thread. A signal that
+    comes while a finaliser (``__del__``) runs is raised again a moment later: Python prints and
+    drops an exception raised there, and the command would go on as if nothing had come."""
+    def interrupt(signum: int, frame: FrameType | None) -> None:
+        if _in_finaliser(frame):
+            threading.Timer(REDELIVER_S, signal.pthread_kill, (threading.main_thread().ident, signum)).start()
+            return
         raise Interrupted(signum)
 
     for s in STOP_SIGNALS:
         signal.signal(s, interrupt)
+
+
+def _in_finaliser(frame: FrameType | None) -> bool:
+    while frame is not None:
+        if frame.f_code.co_name == "__del__":
+            return True
+        frame = frame.f_back
+    return False
 
 
 def exit_on_signals(stop_children: Callable[[], None]) -> None:

@@ -23,6 +23,7 @@ from harness.config import load_config
 from harness.experiment.store import ResultStore
 from harness.experiment.sweep import run_sweep
 from harness.malmo.client import MalmoEnvClient, MalmoUnavailable
+from harness.processes import Interrupted, stop_signals
 from process_tree import alive, cmdline, is_loopback, listening, started  # noqa: F401 - started: a fixture
 from results_store import trial_row, write_store
 
@@ -115,8 +116,7 @@ REAL_TIME = ("--set", "backend.mock_clock=free", "--set", "mission.ms_per_tick=5
 @pytest.mark.parametrize("command, stop, whole_group", [
     (("walk", "--map", "high", "--to", "hospital"), signal.SIGINT, True),      # Ctrl-C at a terminal
     (("trial", "--task", "cake", "--construal", "none", "--map", "low", "--seed", "0"), signal.SIGHUP, False),
-    (("walk", "--map", "high", "--to", "hospital"), signal.SIGTERM, False),
-], ids=["walk, Ctrl-C", "trial, SIGHUP", "walk, SIGTERM"])
+], ids=["walk, Ctrl-C", "trial, SIGHUP"])         # SIGTERM: the sweep's test
 def test_a_stop_signal_ends_a_walk_or_a_trial_with_its_mock_server(command, stop, whole_group, started, clt_dir):
     argv = [sys.executable, "-m", "harness", "--log-level", "WARNING", command[0], "--config", str(DEMO),
             *command[1:], *REAL_TIME]
@@ -137,6 +137,20 @@ def test_a_stop_signal_ends_a_walk_or_a_trial_with_its_mock_server(command, stop
     _, stderr = proc.communicate(timeout=60)
     assert (proc.returncode, stderr) == (128 + stop, f"clt: interrupted by {stop.name}\n")
     assert not any(alive(p) for p in procs)           # stopped before the command ended
+
+
+def test_a_stop_signal_that_comes_while_a_finaliser_runs_is_not_lost():
+    class Closing:
+        def __del__(self):          # as a ZipFile closes itself when the garbage collector drops it
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(0.1)
+
+    with pytest.raises(Interrupted) as err:
+        with stop_signals():
+            Closing()
+            for _ in range(300):
+                time.sleep(0.01)
+    assert err.value.signum == signal.SIGTERM and err.value.exit_code == 143
 
 
 def test_kill_9_of_the_driver_alone_leaves_no_worker_or_mock_and_the_store_file_holds_its_trials(
@@ -177,39 +191,39 @@ def test_a_second_sweep_on_a_store_being_written_is_refused(tmp_path, started, c
     assert first.wait(60) == 143
 
 
-def read_only_report(store_dir: Path, out: Path) -> subprocess.CompletedProcess:
-    """``clt report store_dir --out out`` with ``store_dir`` mounted read-only (a private mount
-    namespace: the mount ends with the command, whatever happens), or, where no namespace can be
-    made, as a non-root user who cannot write there."""
-    report = [sys.executable, "-m", "harness", "report", str(store_dir), "--out", str(out)]
+def read_only_report(stores: Path, out: Path) -> subprocess.CompletedProcess:
+    """``clt report`` of every directory in ``stores``, with ``stores`` mounted read-only (in a
+    private mount namespace: the mount ends with the command, whatever happens), or, where no
+    namespace can be made, as a non-root user who cannot write there."""
+    report = [sys.executable, "-m", "harness", "report", *map(str, sorted(stores.iterdir())), "--out", str(out)]
     script = ('mount --bind "$1" "$1" && mount -o remount,bind,ro "$1" && ! touch "$1/probe" 2>/dev/null '
               '&& shift && exec "$@"')
     if shutil.which("unshare") and subprocess.run(["unshare", "--mount", "--map-root-user", "true"]).returncode == 0:
-        argv = ["unshare", "--mount", "--map-root-user", "sh", "-c", script, "sh", str(store_dir), *report]
+        argv = ["unshare", "--mount", "--map-root-user", "sh", "-c", script, "sh", str(stores), *report]
     else:
         assert os.geteuid() != 0, "no mount namespace, and root writes whatever the file modes: no read-only store"
-        for path in (*store_dir.iterdir(), store_dir):
+        for path in sorted(stores.rglob("*"), reverse=True) + [stores]:
             path.chmod(0o555 if path.is_dir() else 0o444)
         argv = report
     return subprocess.run(argv, capture_output=True, text=True, timeout=120, cwd=PROJECT_ROOT)
 
 
-@pytest.mark.parametrize("journal", ["wal", "rollback"])
-def test_report_reads_a_store_on_a_read_only_disk(journal, tmp_path):
-    rows = [trial_row("cake", construal, "low", seed, seed % 2 == 0)
-            for construal in ("none", "direct") for seed in range(3)]
-    store = tmp_path / "store"
-    if journal == "wal":         # as earlier versions wrote it: reading it needs a -shm file beside it
-        write_store(store, rows)
-    else:
-        with ResultStore(store) as s:
-            for row in rows:
-                s.put_row(row, 1)
-        (store / "results.sqlite.lock").unlink()
-    done = read_only_report(store, tmp_path / "report")
+def test_report_reads_stores_on_a_read_only_disk(tmp_path):
+    def rows(condition):
+        return [trial_row("cake", construal, "low", seed, seed % 2 == 0, condition=condition,
+                          config_hash=condition[0] * 64) for construal in ("none", "direct") for seed in range(3)]
+
+    stores = tmp_path / "stores"
+    write_store(stores / "wal", rows("wal"))      # as earlier versions wrote it: read, it needs a -shm beside it
+    with ResultStore(stores / "rollback") as s:   # as the sweep writes it now
+        for row in rows("rollback"):
+            s.put_row(row, 1)
+    (stores / "rollback" / "results.sqlite.lock").unlink()
+    done = read_only_report(stores, tmp_path / "report")
     assert done.returncode == 0, done.stderr
-    assert "| none | 66.7 [20.8, 93.9] | 3 |" in done.stdout
-    assert sorted(p.name for p in store.iterdir()) == ["results.sqlite"]     # nothing written beside it
+    for condition in ("wal", "rollback"):
+        assert f"| {condition} | none | 66.7 [20.8, 93.9] | 3 |" in done.stdout
+        assert sorted(p.name for p in (stores / condition).iterdir()) == ["results.sqlite"]   # nothing beside it
 
 
 def closed_port() -> int:
