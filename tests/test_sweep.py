@@ -33,7 +33,7 @@ def small(tmp_path: Path, *lines: str, name: str = "small") -> Path:
 
 
 def stored(out: Path) -> dict[str, tuple[str, int, str | None, str | None]]:
-    db = sqlite3.connect(out / "results.sqlite")
+    db = sqlite3.connect(f"file:{out / 'results.sqlite'}?mode=ro", uri=True)   # read-only: never creates the file
     try:
         return {k: (s, a, e, r) for k, s, a, e, r in db.execute("SELECT key, status, attempts, error, row FROM trials")}
     finally:
