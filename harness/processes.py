@@ -8,6 +8,8 @@
 - :func:`exit_on_signals` (a sweep's worker process): SIGTERM and SIGHUP stop the worker's own
   children and end it at once; SIGINT is left to the driver, which a Ctrl-C at the terminal
   reaches too.
+- :func:`handlers_kept`: the stop signals' handlers restored after a library call that installs
+  its own (``ray.init``).
 - :func:`watch_parent`: a daemon thread that sends this process SIGTERM once the process that
   started it is gone (killed with ``kill -9``, say): worker processes, and through
   ``python -m mock_minecraft --parent-pid`` every mock server, stop by themselves within a second.
@@ -96,14 +98,23 @@ def exit_on_signals(stop_children: Callable[[], None]) -> None:
 def stop_signals() -> Iterator[None]:
     """:func:`handle_signals` for the block; the handlers before it are back afterwards (a
     command run inside another program, a test say, leaves its handlers as they were)."""
-    previous = {s: signal.getsignal(s) for s in STOP_SIGNALS}
-    handle_signals()
+    with handlers_kept():
+        handle_signals()
+        yield
+
+
+@contextmanager
+def handlers_kept() -> Iterator[None]:
+    """The stop signals' handlers after the block as they were before it (a library that puts in
+    its own, as ``ray.init`` does for SIGTERM, would end the process without its cleanup)."""
+    kept = {s: signal.getsignal(s) for s in STOP_SIGNALS}
     try:
         yield
     finally:
-        for s, handler in previous.items():
-            if handler is not None:
-                signal.signal(s, handler)
+        if threading.current_thread() is threading.main_thread():
+            for s, handler in kept.items():
+                if handler is not None:
+                    signal.signal(s, handler)
 
 
 def interrupted(exc: BaseException) -> Interrupted:

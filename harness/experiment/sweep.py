@@ -26,12 +26,10 @@ import logging
 import multiprocessing as mp
 import os
 import queue
-import signal
-import threading
 import time
 from collections import deque
 from collections.abc import Callable, Iterator
-from contextlib import closing, contextmanager
+from contextlib import closing
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -39,7 +37,7 @@ from harness.config import Config, ConfigError, check_tasks, config_hash, resolv
 from harness.experiment.store import ResultStore, trial_key
 from harness.experiment.trial import TrialSpec
 from harness.malmo.client import MalmoUnavailable
-from harness.processes import CLEANUP_GRACE_S, STOP_SIGNALS, exit_on_signals, watch_parent
+from harness.processes import CLEANUP_GRACE_S, exit_on_signals, handlers_kept, watch_parent
 from harness.world import load_world
 
 log = logging.getLogger(__name__)
@@ -300,18 +298,6 @@ def _import_ray(local: bool):
     return ray
 
 
-@contextmanager
-def _signal_handlers_kept() -> Iterator[None]:
-    """The stop signals' handlers as they were before the block (``ray.init`` puts its own in for
-    SIGTERM, which would end the driver without its cleanup)."""
-    kept = {s: signal.getsignal(s) for s in STOP_SIGNALS}
-    yield
-    if threading.current_thread() is threading.main_thread():
-        for s, handler in kept.items():
-            if handler is not None:
-                signal.signal(s, handler)
-
-
 def _run_ray(cfg: Config, out: Path, todo: list[TrialSpec], addresses: list[str | None]) -> Iterator:
     local = cfg.experiment.ray_address is None
     ray = _import_ray(local)
@@ -319,7 +305,7 @@ def _run_ray(cfg: Config, out: Path, todo: list[TrialSpec], addresses: list[str 
 
     started_here = not ray.is_initialized()
     if started_here:
-        with _signal_handlers_kept():
+        with handlers_kept():         # ray.init puts its own in for SIGTERM, which skips our cleanup
             ray.init(address=cfg.experiment.ray_address, include_dashboard=False, log_to_driver=False,
                      ignore_reinit_error=True)
     Actor = ray.remote(num_cpus=1, max_restarts=3)(TrialWorker)
