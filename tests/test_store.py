@@ -42,7 +42,7 @@ def test_the_store_makes_its_directory_and_keeps_an_errors_words(tmp_path):
                                                                             None)]
     (mode,), = db.execute("PRAGMA journal_mode")
     db.close()
-    assert mode == "wal"                   # readers (the report) read while the sweep writes
+    assert mode == "delete"                # a rollback journal: every commit lands in results.sqlite itself
 
 
 def test_each_condition_has_its_own_done_trials_and_rows(tmp_path):
