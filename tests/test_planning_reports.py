@@ -21,7 +21,7 @@ def test_the_authors_expansion_reports_the_depth_that_ended_it():
 def test_the_papers_expansion_stops_at_the_depth_limit_and_names_what_is_still_unpredicted():
     s = session(KNOWN, "paper", max_expansions=1)
     assert s.ranked == ()
-    assert s.depths == (DepthReport(0, 0, ("cake",), ("sugar",), 0, False),
+    assert s.depths == (DepthReport(0, 0, ("cake",), ("sugar",), 0, False, expanded=("cake",)),
                         DepthReport(0, 1, ("milk", "egg", "sugar", "wheat"), ("sugar",), 0, False))
     deeper = session(KNOWN, "paper", max_expansions=2)
     (plan,) = deeper.ranked

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from harness.report.tables import success_by_map_and_construal, summary_by
+from harness.report.tables import success_by_map_and_construal, summary_by, wilson_interval
 from harness.report.ttests import construal_pairs, paper_style, welch_success_tests
 from results_store import trial_row
 
@@ -26,10 +26,16 @@ def test_figure5s_values_are_in_the_papers_order_with_the_drop_from_low_to_high(
         ("clustering", "low", [False, False]), ("clustering", "high", [True, True]),
         ("none", "low", [True, False, False, False]), ("none", "high", [False])]))
     assert list(table.index) == ["none", "similarity", "clustering"]
-    assert list(table.columns) == ["low", "medium", "high", "drop"] and table.columns.name is None
+    assert list(table.columns) == ["low", "medium", "high", "drop", "low_lo", "low_hi", "medium_lo", "medium_hi",
+                                   "high_lo", "high_hi"] and table.columns.name is None
     assert table.loc["none", "low"] == 25.0 and table.loc["similarity", "high"] == 50.0
     assert math.isnan(table.loc["none", "medium"])
     assert list(table["drop"]) == [-25.0, -50.0, 100.0]
+    # each rate's 95 % interval is the Wilson interval of its own successes and trials
+    assert (table.loc["none", "low_lo"], table.loc["none", "low_hi"]) == wilson_interval(1, 4)
+    assert (table.loc["clustering", "high_lo"], table.loc["clustering", "high_hi"]) == wilson_interval(2, 2)
+    assert table.loc["none", "low_lo"] < 25.0 < table.loc["none", "low_hi"]
+    assert math.isnan(table.loc["none", "medium_lo"]) and math.isnan(table.loc["none", "medium_hi"])
 
 
 def test_a_summary_keeps_the_given_order_and_names_its_index():
@@ -91,7 +97,7 @@ def test_bars_are_the_values_in_the_papers_places_labels_and_colours():
 
     fig, ax = plt.subplots()
     draw_bars(ax, figure5_rates(), {"none": "none", "clustering": "clustering"}, {"none": 25.0})
-    none, clustering = ax.containers
+    none, clustering = (c for c in ax.containers if isinstance(c, matplotlib.container.BarContainer))
     assert [b.get_height() for b in none] == [50.0, 25.0, 0.0]
     assert [b.get_height() for b in clustering] == [75.0, 0.0, 100.0]      # a map not run: no bar height
     width = 0.8 / 4
