@@ -312,7 +312,7 @@ def test_valid_and_invalid_missions_from_many_connections_at_once_are_all_answer
         t.start()
     for t in threads:
         t.join(120)
-    assert not failures and len(answers) == 8 * 16
+    assert not failures and len(answers) == 8 * 16, f"{failures}; the mock's log:\n{mock.log_text()[-4000:]}"
     assert all(expected == got for expected, got in answers)
     assert "internal error" not in mock.log_text()
 
