@@ -22,7 +22,7 @@ from harness.agent.body import Body
 from harness.agent.plan_run import PlanVisit, run_plan
 from harness.agent.session import client_for, mission_factory, navigator, search_ticks
 from harness.config import Config, load_config, with_overrides
-from harness.malmo.backends import mock_clock_args, mock_servers
+from harness.malmo.backends import mock_args, mock_servers
 from harness.world import World, load_world
 
 
@@ -34,7 +34,7 @@ def free(cfg: Config, ms_per_tick: int, jitter: float) -> Config:
 def oracle_found(world: World, cfg: Config, map_name: str, seed: int, items) -> list[bool]:
     """Each item's one-location plan run on a mock with ``cfg``'s clock: was the item found?"""
     found = []
-    with mock_servers(1, extra_args=mock_clock_args(cfg.backend)) as (address,):
+    with mock_servers(1, extra_args=mock_args(cfg.backend)) as (address,):
         nav = navigator(world, cfg)
         build = mission_factory(world, cfg, map_name=map_name, seed=seed, summary="free clock benchmark")
         for p in items:
@@ -49,7 +49,7 @@ def oracle_found(world: World, cfg: Config, map_name: str, seed: int, items) -> 
 
 def walk_across(world: World, cfg: Config, start_name: str, end_name: str) -> str:
     start, end = world.town.location(start_name).entrance, world.town.location(end_name).entrance
-    with mock_servers(1, extra_args=mock_clock_args(cfg.backend)) as (address,):
+    with mock_servers(1, extra_args=mock_args(cfg.backend)) as (address,):
         nav = navigator(world, cfg)
         build = mission_factory(world, cfg, map_name="high", seed=0, summary="free clock benchmark")
         with client_for(address, cfg) as client:

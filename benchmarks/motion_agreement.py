@@ -3,7 +3,8 @@
 Each mode's trials go into a results store of its own under ``--out`` (``continuous/`` and
 ``teleport/``), so an interrupted run resumes and a finished one is only read again. Prints the
 wall time of each sweep, success per mode overall and per map (and per construal), how many
-trials agree on success, and, with ``--list``, the trials that do not.
+trials agree on success and how many on their whole outcome (ticks, distance, plan runs and
+observations too), and, with ``--list``, the trials that disagree on success.
 
     python benchmarks/motion_agreement.py [--config configs/paper.yaml] [--seeds 0 1] [--maps low medium high]
                                           [--tasks ...] [--workers 2] [--out /tmp/motion-agreement] [--list]
@@ -26,6 +27,8 @@ from harness.experiment.store import ResultStore
 from harness.experiment.sweep import run_sweep
 
 MODES = ("teleport", "continuous")      # the quick one first
+#: The row fields a trial's outcome is compared on, beyond success (wall-clock fields left out).
+OUTCOME = ("result", "ticks", "distance_cm", "plan_runs", "observations")
 
 
 def main() -> int:
@@ -47,6 +50,7 @@ def main() -> int:
         grid["tasks"] = args.tasks
     base = with_overrides(load_config(args.config, args.overrides), backend={"kind": "mock"}, grid=grid)
     results: dict[str, dict[tuple, bool]] = {}
+    outcomes: dict[str, dict[tuple, tuple]] = {}
     for mode in MODES:
         cfg = with_overrides(base, agent={"motion": mode})
         out = args.out / mode
@@ -55,8 +59,9 @@ def main() -> int:
         print(f"{mode:<11} {summary.done} trial(s) run, {summary.skipped} already stored: "
               f"{time.perf_counter() - t0:.1f} s wall on {args.workers} worker(s)", flush=True)
         with ResultStore(out, readonly=True) as store:
-            results[mode] = {(r["map"], r["seed"], r["task"], r["construal"]): r["result"] == "success"
-                             for r in store.rows(config_hash(cfg))}
+            rows = {(r["map"], r["seed"], r["task"], r["construal"]): r for r in store.rows(config_hash(cfg))}
+        results[mode] = {k: r["result"] == "success" for k, r in rows.items()}
+        outcomes[mode] = {k: tuple(r[f] for f in OUTCOME) for k, r in rows.items()}
     keys = sorted(set(results["continuous"]) & set(results["teleport"]))
     if not keys:
         print("no trial finished in both modes", file=sys.stderr)
@@ -66,6 +71,8 @@ def main() -> int:
     print(f"\n{len(keys)} trials in both modes: agree on {agree} ({100 * agree / len(keys):.1f} %); success "
           f"continuous {sum(walk[k] for k in keys)} ({100 * sum(walk[k] for k in keys) / len(keys):.1f} %), "
           f"teleport {sum(hop[k] for k in keys)} ({100 * sum(hop[k] for k in keys) / len(keys):.1f} %)")
+    same = sum(outcomes["continuous"][k] == outcomes["teleport"][k] for k in keys)
+    print(f"identical outcomes ({', '.join(OUTCOME)}): {same} of {len(keys)}")
     for index, label in ((0, "map"), (3, "construal")):
         split: dict[str, list[tuple]] = defaultdict(list)
         for k in keys:

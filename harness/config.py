@@ -251,6 +251,10 @@ class BackendConfig:
                                                               "(1 + u), u uniform in [-jitter, jitter]")
     mock_step_waits: bool = _spec(True, doc="mock, free clock: a Step with no new tick waits for the next (up to "
                                             "3 s), as Malmo's does; false: it answers at once with no observation")
+    mock_spin_us: int = _spec(0, ge=0, neutral=True,
+                              doc="mock: microseconds a connection polls for the next request before sleeping "
+                                  "(mock_minecraft --spin-us). 0: a worker and its mock share the CPUs, and polling "
+                                  "takes them from the other workers (measured: benchmarks/sweep_speed.py)")
     connect_timeout_s: float = _spec(30.0, neutral=True, gt=0.0)
     read_timeout_s: float = _spec(60.0, neutral=True, gt=0.0)
     start_timeout_s: float = _spec(180.0, neutral=True, gt=0.0,

@@ -14,7 +14,7 @@ from harness.agent.body import Body
 from harness.agent.plan_run import PlanVisit, run_plan
 from harness.agent.session import client_for, mission_factory, navigator, search_ticks
 from harness.config import config_from_mapping
-from harness.malmo.backends import MockServer, mock_clock_args
+from harness.malmo.backends import MockServer, mock_args
 from harness.malmo.client import mission_init_document
 from harness.malmo.observation import parse_observation
 from harness.malmo.protocol import Connection
@@ -192,10 +192,13 @@ def test_walk_trial_and_sweep_backends_start_the_mock_on_the_configured_clock(wo
 
 def test_the_backend_passes_the_clock_options_to_the_mock():
     cfg = config(50, mock_start_delay_s=1.5, mock_tick_jitter=0.2)
-    assert mock_clock_args(cfg.backend) == ["--clock", "free", "--start-delay", "1.5", "--tick-jitter", "0.2"]
+    assert mock_args(cfg.backend) == ["--clock", "free", "--start-delay", "1.5", "--tick-jitter", "0.2",
+                                      "--spin-us", "0"]
     answering = config(50, mock_step_waits=False)
-    assert mock_clock_args(answering.backend)[-1] == "--no-step-wait"
-    assert mock_clock_args(config_from_mapping({"backend": {"kind": "mock"}}).backend) == []
+    assert mock_args(answering.backend)[-3:] == ["--no-step-wait", "--spin-us", "0"]
+    assert mock_args(config_from_mapping({"backend": {"kind": "mock"}}).backend) == ["--spin-us", "0"]
+    polling = config_from_mapping({"backend": {"kind": "mock", "mock_spin_us": 200}}).backend
+    assert mock_args(polling) == ["--spin-us", "200"]
 
 
 # -- the agent under it ---------------------------------------------------------------------------
@@ -245,7 +248,7 @@ def test_a_plan_run_with_a_start_delay_and_tick_jitter_completes(world):
     middle = world.town.location("lake").middle
     lake = min((p for p in by_loc["lake"] if len(world.items.names_of_type(p.malmo_type)) == 1
                 and p.malmo_type != "air"), key=lambda p: np.hypot(p.x + 0.5 - middle[0], p.z + 0.5 - middle[1]))
-    server = MockServer(extra_args=mock_clock_args(cfg.backend))
+    server = MockServer(extra_args=mock_args(cfg.backend))
     try:
         with client_for(server.address, cfg) as client:
             result = run_plan(client, world, navigator(world, cfg), map_name="low",

@@ -20,7 +20,7 @@ from harness.config import Config, config_hash
 from harness.experiment.recording import record_trial
 from harness.experiment.store import trial_key
 from harness.experiment.trial import MapContext, TrialSpec, run_trial
-from harness.malmo.backends import Address, MockServer, mock_clock_args, parse_address
+from harness.malmo.backends import Address, MockServer, mock_args, parse_address
 from harness.malmo.client import MalmoEnvClient, MalmoUnavailable, MissionError
 from harness.malmo.protocol import ProtocolError
 from harness.world import load_world
@@ -59,7 +59,7 @@ class TrialWorker:
             return self.malmo
         if self.server is None or self.server.process.poll() is not None:
             b = self.cfg.backend
-            self.server = MockServer(b.ticks_per_step, b.lag_ticks, extra_args=mock_clock_args(b))
+            self.server = MockServer(b.ticks_per_step, b.lag_ticks, extra_args=mock_args(b))
         return self.server.address
 
     def _client(self) -> MalmoEnvClient:

@@ -13,7 +13,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from harness.config import BackendConfig, config_from_mapping
-from harness.malmo.backends import Address, MockServer, mock_clock_args, parse_address
+from harness.malmo.backends import Address, MockServer, mock_args, parse_address
 from harness.malmo.client import MalmoEnvClient
 
 log = logging.getLogger(__name__)
@@ -57,7 +57,7 @@ class Service:
             return parse_address(self.config.malmo[0])
         if self._mock is None:
             cfg = self.config
-            self._mock = MockServer(cfg.ticks_per_step, cfg.lag_ticks, extra_args=mock_clock_args(cfg))
+            self._mock = MockServer(cfg.ticks_per_step, cfg.lag_ticks, extra_args=mock_args(cfg))
         return self._mock.address
 
     def client(self) -> MalmoEnvClient:

@@ -66,12 +66,13 @@ def wait_until_answering(address: Address, timeout: float = 10.0) -> None:
             time.sleep(0.1)
 
 
-def mock_clock_args(cfg: BackendConfig) -> list[str]:
-    """The mock's clock options for ``backend.mock_clock`` and its companions."""
+def mock_args(cfg: BackendConfig) -> list[str]:
+    """The mock's options for ``backend.mock_clock`` and its companions, and ``backend.mock_spin_us``."""
+    spin = ["--spin-us", str(cfg.mock_spin_us)]
     if cfg.mock_clock == "stepped":
-        return []
+        return spin
     return ["--clock", "free", "--start-delay", repr(cfg.mock_start_delay_s),
-            "--tick-jitter", repr(cfg.mock_tick_jitter), *([] if cfg.mock_step_waits else ["--no-step-wait"])]
+            "--tick-jitter", repr(cfg.mock_tick_jitter), *([] if cfg.mock_step_waits else ["--no-step-wait"]), *spin]
 
 
 class MockServer:
@@ -169,7 +170,7 @@ def mock_servers(n: int, ticks_per_step: int = 1, lag_ticks: int = 0,
 def services(cfg: BackendConfig, n: int = 1) -> Iterator[list[Address]]:
     """The MalmoEnv addresses for ``n`` parallel workers under the configured backend."""
     if cfg.kind == "mock":
-        with mock_servers(n, cfg.ticks_per_step, cfg.lag_ticks, mock_clock_args(cfg)) as addresses:
+        with mock_servers(n, cfg.ticks_per_step, cfg.lag_ticks, mock_args(cfg)) as addresses:
             yield addresses
         return
     addresses = [parse_address(a) for a in cfg.malmo]
