@@ -219,3 +219,40 @@ def test_items_at_the_edge_of_item_obs_are_seen_in_both_motions_or_in_neither(wo
         assert leg.outcome == "reached", (motion, leg)
         seen[motion] = shown & set(kinds)
     assert seen["continuous"] == seen["teleport"] == near
+
+
+def test_an_item_the_walker_picks_up_vanishes_from_both_motions_views_at_the_same_tick(world, mock):
+    """A straight diagonal walk across the (emptied) landfill over an apple (0.42 blocks from the
+    way: the walker picks it up) and past a bone 2.8 blocks off (seen, out of pickup reach): each
+    item is first and last shown at the same tick in both motions, the apple only until the tick
+    the walker reaches it, and both bodies end up holding it. (Teleporting, the look-around taken
+    before the walker got there still holds the apple: unless the body jumps where the walker
+    would pick it up, it is shown on after the walker's pickup, and sighted where walking never
+    sees it.)"""
+    import re
+
+    start, end = (70.9, 597.5), (88.9, 615.5)            # z - x = 526.6 along the way
+    drawing = (f'<DrawItem x="80" y="{GROUND_Y}" z="606" type="apple"/>'       # z - x = 526: 0.42 off
+               f'<DrawItem x="83" y="{GROUND_Y}" z="615" type="bone"/>')       # z - x = 532: 2.8 off
+    shown, held = {}, {}
+    for motion in MOTIONS:
+        cfg = config(motion, astar="ours")
+        xml = mission_factory(world, cfg, map_name="low", seed=SEED)(start)
+        xml = re.sub(r"<Draw(Item|Block) [^>]*/>", "", xml)
+        xml = xml.replace("</DrawingDecorator>", drawing + "</DrawingDecorator>", 1)
+        ticks: dict[str, list[int]] = {"apple": [], "bone": []}
+        with client_for(mock, cfg) as client:
+            body = Body(client, client.start_mission(xml),
+                        lambda o: [ticks[e.name].append(o.total_time) for e in o.items_in("item_obs")
+                                   if e.name in ticks])
+            leg = navigator(world, cfg).walk_to(body, end)
+            assert leg.outcome == "reached", (motion, leg)
+            if motion == "teleport":
+                body.walker.finish()                           # the body where the walker is
+            held[motion] = {s.item for s in body.obs.held()}
+        shown[motion] = {name: (min(t), max(t)) for name, t in ticks.items() if t}
+    assert shown["continuous"] == shown["teleport"]
+    assert set(shown["continuous"]) == {"apple", "bone"}
+    (_, apple_gone), (_, bone_gone) = shown["continuous"]["apple"], shown["continuous"]["bone"]
+    assert apple_gone < bone_gone                          # the apple went first: picked up on the way
+    assert "apple" in held["continuous"] and held["continuous"] == held["teleport"]

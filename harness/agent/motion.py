@@ -17,7 +17,8 @@ turning from leg to leg, as the walking body does. A look-around holds while not
 while something does (drawn items fall for the first ticks of a mission, and items pushed out of
 blocks fly for a second or two), the body jumps after the model every tick, in step with the
 game, so the walker sees each item where it is at that tick (and the body picks up what the
-walker would).
+walker would). Where the walker comes within reach of picking an item up, the body jumps there
+too: the game picks it up, and the views that follow no longer show it, as the walker's would not.
 """
 
 from __future__ import annotations
@@ -140,8 +141,10 @@ class Teleporting:
         limit = self.body.time_limit_ticks
         if self.reaches_exit() or (limit is not None and self.ticks >= limit):
             self.finish()            # the mission ends there, as the walker's would (MissionOver)
-        elif not self.look.settled:
-            self.finish()            # in step with the game while something moves
+        elif not self.look.settled or self.look.within_pickup(m.x0, m.x1, m.z0, m.z1):
+            # in step with the game while something moves, and where the walker would pick an
+            # item up (the body does, and the next views are without it, as the walker's are)
+            self.finish()
         x, z = m.x, m.z
         # what a view depends on: the grid window (the floored position), the items in range,
         # and where the lookups place it (they change at whole and half blocks)

@@ -17,6 +17,11 @@ from mission_xml.geometry import BLOCK_LOOK, BLOCK_OBS_MAX, BLOCK_OBS_MIN, ITEM_
 
 RANGE_NAME, GRID_NAME = "item_obs", "block_obs"
 
+#: Vanilla's pickup: an item whose box (0.25 wide and tall) meets the player's box (0.6 x 1.8 x
+#: 0.6) grown by 1.0 sideways and 0.5 up and down (``../shared/minecraft/PHYSICS.md``).
+PICKUP_REACH, PICKUP_REACH_Y = 1.0, 0.5
+ITEM_HALF_WIDTH, ITEM_HEIGHT, BODY_HEIGHT = 0.125, 0.25, 1.8
+
 
 class MissingLookAround(ValueError):
     """The mission a teleporting agent runs has no look-around ranges."""
@@ -43,6 +48,10 @@ class LookAround:
         #: (index, x, z) of the items at the body's height, where item_obs can show them
         self._level = tuple((k, e.x, e.z) for k, e in enumerate(self.items) if abs(e.y - obs.y) < ry)
         self._since: tuple[float, float, float, tuple[int, ...]] | None = None   # (x, z, margin, in range)
+        #: the items at a height the body's pickup box reaches, and (x, z, margin) of the last look
+        y0, y1 = obs.y - PICKUP_REACH_Y, obs.y + BODY_HEIGHT + PICKUP_REACH_Y
+        self._reachable = tuple((e.x, e.z) for e in self.items if e.y + ITEM_HEIGHT > y0 and e.y < y1)
+        self._clear_since: tuple[float, float, float] | None = None
         #: how far (in x and in z) from the body a view can be cut: its grid and item ranges fit
         self.reach = half - max(BLOCK_OBS_MAX[0], BLOCK_OBS_MAX[2], *ITEM_OBS_RANGE[::2]) - 1
 
@@ -67,6 +76,26 @@ class LookAround:
         found = tuple(inside)
         self._since = (x, z, margin, found)
         return found
+
+    def within_pickup(self, x0: float, x1: float, z0: float, z1: float) -> bool:
+        """Whether a walker whose box spans x0..x1, z0..z1 would pick up one of the look-around's
+        items now (once its pickup delay is over): its box grown by the pickup reach meets the
+        item's, strictly, as the game tests it. Worked out anew only once the box has moved as far
+        as the nearest item was from that reach."""
+        since = self._clear_since
+        x, z = (x0 + x1) / 2.0, (z0 + z1) / 2.0
+        if since is not None and abs(x - since[0]) < since[2] and abs(z - since[1]) < since[2]:
+            return False
+        gx0, gx1, gz0, gz1 = x0 - PICKUP_REACH, x1 + PICKUP_REACH, z0 - PICKUP_REACH, z1 + PICKUP_REACH
+        margin = math.inf
+        for ex, ez in self._reachable:
+            ix0, ix1, iz0, iz1 = ex - ITEM_HALF_WIDTH, ex + ITEM_HALF_WIDTH, ez - ITEM_HALF_WIDTH, ez + ITEM_HALF_WIDTH
+            if ix1 > gx0 and ix0 < gx1 and iz1 > gz0 and iz0 < gz1:
+                self._clear_since = None
+                return True
+            margin = min(margin, max(gx0 - ix1, ix0 - gx1, gz0 - iz1, iz0 - gz1))
+        self._clear_since = (x, z, margin)
+        return False
 
     def view(self, x: float, y: float, z: float, yaw: float, total_time: int) -> Observation:
         """The walker's observation standing at (x, y, z), facing ``yaw``, at ``total_time``."""
