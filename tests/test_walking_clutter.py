@@ -187,7 +187,8 @@ def test_a_teleport_search_is_the_walk_fast_forwarded(world, mock):
     assert hopper.position == pytest.approx(walker.position, abs=1e-3)      # tp writes 3 decimals
     moved = [t for t in views if t > 0]
     assert len(moved) > 100 and all(views[t] == steps[t] for t in moved)     # to the last bit
-    assert hopper.stats.steps * 5 < walker.stats.steps                      # and it is fast
+    # and it takes far fewer Steps, even here, where it jumps wherever the walker picks an item up
+    assert hopper.stats.steps * 4 < walker.stats.steps
 
 
 def test_items_at_the_edge_of_item_obs_are_seen_in_both_motions_or_in_neither(world, mock):

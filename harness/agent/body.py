@@ -168,17 +168,23 @@ class Body:
         for watch in self.watchers:
             watch(obs)
 
-    def jump(self, x: float, y: float, z: float, yaw: float, ticks: int, distance_cm: int) -> Observation:
+    def jump(self, x: float, y: float, z: float, yaw: float, ticks: int, distance_cm: int,
+             until: Callable[[Observation], bool] | None = None) -> Observation:
         """``tp`` to where the walker the body stands in for has walked, facing its way, and take
         the mission's clock and distance to be the walker's (``ticks`` since the mission began,
         ``distance_cm`` walked). Returns the observation that shows the body there (not
-        dispatched). Past the mission's time limit the mission is over, as walking would find it."""
+        dispatched). Past the mission's time limit the mission is over, as walking would find it.
+        ``until``: once there, stand (while the game's clock is behind the walker's) until an
+        observation meets it: an item the walker would pick up whose pickup delay the game's
+        clock, lagging behind, has not yet run out."""
         try:
             self.act([f"tp {x:.3f} {y:g} {z:.3f}", f"setYaw {yaw:.3f}"], dispatch=False)
             window = TickWindow(self, LANDING_TICKS)
             # a real client runs a Step's commands after the observation it returns: wait (a few
             # ticks at most) for one that shows the body where it went (a stepped mock's does)
             while math.dist((self.obs.x, self.obs.z), (x, z)) > 0.01 and window.open():
+                self.act([], dispatch=False)
+            while until is not None and not until(self.obs) and self.stats.server_ticks < ticks:
                 self.act([], dispatch=False)
         finally:        # the jump that reaches an exit marker ends the mission: its time counts too
             s = self.stats

@@ -141,10 +141,10 @@ class Teleporting:
         limit = self.body.time_limit_ticks
         if self.reaches_exit() or (limit is not None and self.ticks >= limit):
             self.finish()            # the mission ends there, as the walker's would (MissionOver)
-        elif not self.look.settled or self.look.within_pickup(m.x0, m.x1, m.z0, m.z1):
-            # in step with the game while something moves, and where the walker would pick an
-            # item up (the body does, and the next views are without it, as the walker's are)
-            self.finish()
+        elif not self.look.settled:
+            self.finish()            # in step with the game while something moves
+        elif self.look.within_pickup(m.x0, m.x1, m.z0, m.z1):
+            self.finish(picking_up=True)   # the body picks it up, and the next views are without it
         x, z = m.x, m.z
         # what a view depends on: the grid window (the floored position), the items in range,
         # and where the lookups place it (they change at whole and half blocks)
@@ -173,12 +173,16 @@ class Teleporting:
         self._exit_check_at = self.model.ticks + max(0, math.floor(gap / TICK_REACH))
         return gap <= 0.0
 
-    def finish(self) -> None:
-        """Jump the body to the walker, and look around from there."""
+    def finish(self, picking_up: bool = False) -> None:
+        """Jump the body to the walker, and look around from there. ``picking_up``: where the
+        walker picks an item up; the body stands there until the game has picked it up too (its
+        clock may still be short of the item's pickup delay)."""
         if self.at_body:
             return
         m = self.model
-        self.body.jump(m.x, self.ground_y, m.z, m.reported_yaw, self.ticks, self.start_cm + m.walked_cm)
+        box = (m.x0, m.x1, m.z0, m.z1)
+        until = (lambda obs: not LookAround(obs).within_pickup(*box)) if picking_up else None
+        self.body.jump(m.x, self.ground_y, m.z, m.reported_yaw, self.ticks, self.start_cm + m.walked_cm, until)
         self.look = LookAround(self.body.obs)
         self.at_body = True
         self._shown = None

@@ -50,7 +50,8 @@ class LookAround:
         self._since: tuple[float, float, float, tuple[int, ...]] | None = None   # (x, z, margin, in range)
         #: the items at a height the body's pickup box reaches, and (x, z, margin) of the last look
         y0, y1 = obs.y - PICKUP_REACH_Y, obs.y + BODY_HEIGHT + PICKUP_REACH_Y
-        self._reachable = tuple((e.x, e.z) for e in self.items if e.y + ITEM_HEIGHT > y0 and e.y < y1)
+        self._reachable = tuple((e.x, e.z) for e in obs.items_in(ITEM_LOOK)          # not the agent itself
+                                if e.y + ITEM_HEIGHT > y0 and e.y < y1)
         self._clear_since: tuple[float, float, float] | None = None
         #: how far (in x and in z) from the body a view can be cut: its grid and item ranges fit
         self.reach = half - max(BLOCK_OBS_MAX[0], BLOCK_OBS_MAX[2], *ITEM_OBS_RANGE[::2]) - 1
