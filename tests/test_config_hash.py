@@ -21,7 +21,8 @@ REVIEWED_NEUTRAL = {
     "knowledge.vectors_cache", "knowledge.vectors_path", "knowledge.dump", "knowledge.requests_per_hour",
     "knowledge.requests_per_minute", "knowledge.timeout_s", "knowledge.max_attempts", "knowledge.max_wait_s",
     "knowledge.offline", "backend.malmo", "backend.connect_timeout_s", "backend.read_timeout_s",
-    "backend.start_timeout_s"}
+    "backend.start_timeout_s",
+    "backend.mock_spin_us"}          # how the mock waits for a request, not what its world does
 
 #: Keys that are valid only beside another (checked together): set on both sides of a comparison.
 COMPANIONS = {"knowledge.vectors": {"vectors_path": "/nowhere/numberbatch-en-19.08.txt.gz"},
