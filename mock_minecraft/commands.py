@@ -12,6 +12,7 @@ from __future__ import annotations
 import logging
 import math
 import re
+from functools import lru_cache
 from typing import TYPE_CHECKING
 
 from mock_minecraft.jsonfmt import to_float32
@@ -34,6 +35,7 @@ _JAVA_BLANKS = "".join(chr(c) for c in range(33))       # what String.trim() rem
 _PLAIN_DIGITS = "0123456789.-"
 
 
+@lru_cache(maxsize=8192)      # an agent sends the same few hundred values tick after tick
 def java_float(text: str) -> float:
     """``Float.valueOf``: Java's syntax (``NaN``, ``Infinity``, decimal or hex, an optional f/F/d/D,
     blanks around); ValueError if it is not a number. Out of float range -> +-Infinity, as Java."""

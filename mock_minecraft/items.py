@@ -160,18 +160,20 @@ class ItemEntity(FeetPosition):
     def block(self) -> tuple[int, int, int]:
         return floor(self.x), floor(self.y), floor(self.z)
 
-    def replay_to(self, now: int) -> None:
+    def replay_to(self, now: int) -> bool:
         """A replayed fall's state after tick ``now``: the item store applies the states only when
-        the item is looked at (or the fall needs it), not tick by tick."""
+        the item is looked at (or the fall needs it), not tick by tick. True if it changed."""
         states = self.fall.states  # type: ignore[union-attr]
         applied = min(max(now - self.spawned_at, 0), len(states))
-        if applied != self.fall_at:
-            self.fall_at = applied
-            if applied:
-                box, motion, self.on_ground = states[applied - 1]
-                self.box[:] = box
-                self.motion[:] = motion
-            self.json_changed()
+        if applied == self.fall_at:
+            return False
+        self.fall_at = applied
+        if applied:
+            box, motion, self.on_ground = states[applied - 1]
+            self.box[:] = box
+            self.motion[:] = motion
+        self.json_changed()
+        return True
 
     def tick(self, world: VoxelWorld, rng: random.Random) -> None:
         """``EntityItem.onUpdate``: gravity, a push out of the block it is in (then no collision
@@ -342,8 +344,8 @@ class ItemStore:
     def _replay(self, item: ItemEntity, now: int) -> None:
         """Apply a replayed fall's state and file the item where it is now (the fall's events
         include every block it enters, so it is filed anew before it can be in another cell)."""
-        item.replay_to(now)
-        self._refile(item)
+        if item.replay_to(now):
+            self._refile(item)
 
     def _fall_over(self, item: ItemEntity) -> None:
         item.fall = None

@@ -48,11 +48,23 @@ def _java_layout(shortest: str, value: float) -> str:
     return f"{'-' if sign else ''}{digits_text[0]}.{digits_text[1:] or '0'}E{power}"
 
 
+def _scientific(shortest: str) -> str:
+    """Java's ``d.dddE±n`` form of a shortest round-trip decimal (``repr``'s, with or without its
+    own exponent): string work only, as a step writes a few of these (small motions) every tick."""
+    sign = "-" if shortest[0] == "-" else ""
+    body, _, exponent = shortest.lstrip("-").partition("e")
+    whole, _, fraction = body.partition(".")
+    digits = (whole + fraction).lstrip("0")
+    power = len(whole) - 1 - (len(whole) + len(fraction) - len(digits)) + (int(exponent) if exponent else 0)
+    digits = digits.rstrip("0") or "0"
+    return f"{sign}{digits[0]}.{digits[1:] or '0'}E{power}"
+
+
 def java_double(value: float) -> str:
     """``Double.toString(value)``."""
     if 1e-3 <= abs(value) < 1e7:
         return repr(value)
-    return _special(value) or _java_layout(repr(value), value)
+    return _special(value) or _scientific(repr(value))
 
 
 def _shortest_float32(value: float) -> str:

@@ -18,6 +18,17 @@ if TYPE_CHECKING:
     from mock_minecraft.simulation import Mission
 
 
+def position_json(p) -> tuple[str, str, str]:
+    """The player's x, y and z as Java prints them, worked out once for the several producers
+    that write them into one observation (until the player's box moves)."""
+    box = p.box
+    key = (box[0], box[1], box[2], box[3], box[5])
+    cached = p.position_json
+    if cached is None or cached[0] != key:
+        cached = p.position_json = (key, (java_double(p.x), java_double(p.y), java_double(p.z)))
+    return cached[1]
+
+
 class FullStats:
     """ObservationFromFullStats: all 20 keys; the counters the mock has no cause for are constant."""
     #: Computed by Minecraft's server and relayed to the client: what ``--lag`` delays.
@@ -28,11 +39,12 @@ class FullStats:
 
     def write(self, parts: list[str], m: "Mission") -> None:
         p = m.player
+        xs, ys, zs = position_json(p)
         parts.append(
             f'"DistanceTravelled":{p.distance_travelled_cm},"TimeAlive":{p.time_alive},"MobsKilled":0,'
             f'"PlayersKilled":0,"DamageTaken":0,"DamageDealt":0,"Life":20.0,"Score":0,"Food":20,"XP":0,'
-            f'"IsAlive":true,"Air":300,"Name":{self.name},"XPos":{java_double(p.x)},'
-            f'"YPos":{java_double(p.y)},"ZPos":{java_double(p.z)},"Pitch":{java_float(p.server_pitch)},'
+            f'"IsAlive":true,"Air":300,"Name":{self.name},"XPos":{xs},'
+            f'"YPos":{ys},"ZPos":{zs},"Pitch":{java_float(p.server_pitch)},'
             f'"Yaw":{java_float(to_float32(fmod(p.yaw, 360.0)))},"WorldTime":{m.world_time},'
             f'"TotalTime":{m.total_time}')
 
@@ -78,8 +90,9 @@ class NearbyEntities:
     def _agent(m: "Mission") -> str:
         p = m.player
         mx, my, mz = p.motion
-        return (f'{{"yaw":{java_float(p.yaw)},"x":{java_double(p.x)},"y":{java_double(p.y)},'
-                f'"z":{java_double(p.z)},"pitch":{java_float(p.pitch)},"id":"{p.uuid}",'
+        xs, ys, zs = position_json(p)
+        return (f'{{"yaw":{java_float(p.yaw)},"x":{xs},"y":{ys},'
+                f'"z":{zs},"pitch":{java_float(p.pitch)},"id":"{p.uuid}",'
                 f'"motionX":{java_double(mx)},"motionY":{java_double(my)},"motionZ":{java_double(mz)},'
                 f'"life":20.0,"name":{m.player_name_json}}}')
 

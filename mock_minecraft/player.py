@@ -47,6 +47,8 @@ class Player(FeetPosition):
         self.name = name
         self.uuid = offline_uuid(name)
         self.box = [0.0] * 6
+        #: (box corners, (x, y, z) as Java prints them): observations.position_json's memo
+        self.position_json: tuple | None = None
         self.set_position(x, y, z)
         self.yaw = to_float32(yaw)
         self.pitch = to_float32(pitch)

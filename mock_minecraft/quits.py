@@ -9,6 +9,7 @@ The mission's ``quit`` command and the client's ``<Quit/>`` end it directly (sim
 
 from __future__ import annotations
 
+from bisect import bisect_left, bisect_right
 from math import sqrt
 from typing import TYPE_CHECKING
 
@@ -46,11 +47,17 @@ class ReachingPosition:
     def __init__(self, spec: Handler):
         self.markers = [(h.number("x"), h.number("y"), h.number("z"), to_float32(h.number("tolerance", 0.5)),
                          h.attrs.get("description", "")) for h in spec.all("Marker")]
+        # a town's exits are many markers: a tick looks only at those whose x is near the player's
+        self._by_x = sorted(range(len(self.markers)), key=lambda i: self.markers[i][0])
+        self._xs = [self.markers[i][0] for i in self._by_x]
+        self._reach = max((t for *_, t, _ in self.markers), default=0.0) + 1.0
 
     def check(self, m: "Mission") -> str | None:
         p = m.player
         px, py, pz = p.x, p.y, p.z
-        for x, y, z, tolerance, description in self.markers:
+        lo, hi = bisect_left(self._xs, px - self._reach), bisect_right(self._xs, px + self._reach)
+        for i in sorted(self._by_x[lo:hi]):      # the first in document order wins
+            x, y, z, tolerance, description = self.markers[i]
             dx, dy, dz = px - x, py - y, pz - z
             # a block beyond the tolerance the 32-bit rounding of the distance cannot bridge
             if dx * dx + dy * dy + dz * dz <= (tolerance + 1.0) ** 2 and distance_to(p, x, y, z) <= tolerance:

@@ -18,8 +18,10 @@ from mock_minecraft.blocks import FULL_CUBE, BlockRegistry, UnknownBlock
 from mock_minecraft.commands import java_float as java_float_value
 from mock_minecraft.inventory import Inventory, Stack, item_stack
 from mock_minecraft.jsonfmt import java_double, java_float, to_float32
-from mock_minecraft.mission import MissionRefused, NotAMission, parse_mission_init
+from mock_minecraft.mission import Handler, MissionRefused, NotAMission, parse_mission_init
 from mock_minecraft.physics import move
+from mock_minecraft.player import Player
+from mock_minecraft.quits import ReachingPosition
 from mock_minecraft.server import MockServer
 from mock_minecraft.simulation import Mission, RunOptions
 from mock_minecraft.world import VoxelWorld
@@ -34,7 +36,10 @@ def registry() -> BlockRegistry:
 
 @pytest.mark.parametrize("value, text", [(227.0, "227.0"), (0.5, "0.5"), (1e-4, "1.0E-4"),
                                          (-0.0784000015258789, "-0.0784000015258789"),
-                                         (12345678.9, "1.23456789E7"), (0.0, "0.0"), (-0.0, "-0.0")])
+                                         (12345678.9, "1.23456789E7"), (0.0, "0.0"), (-0.0, "-0.0"),
+                                         (-6.068485489073472e-05, "-6.068485489073472E-5"), (9.99e-4, "9.99E-4"),
+                                         (-0.00012, "-1.2E-4"), (1e7, "1.0E7"), (1.5e16, "1.5E16"), (1e22, "1.0E22"),
+                                         (1.7976931348623157e308, "1.7976931348623157E308")])
 def test_doubles_print_as_java_does(value, text):
     assert java_double(value) == text
 
@@ -390,3 +395,28 @@ def test_item_ids_are_the_version_4_uuids_of_the_missions_random_bits(bits):
 
     from mock_minecraft.items import uuid4_text
     assert uuid4_text(bits) == str(uuid.UUID(int=bits, version=4))
+
+
+def _player_at(x: float, z: float) -> Player:
+    return Player("Agent", x, 4.0, z, 0.0, 0.0)
+
+
+def test_of_several_markers_a_player_reaches_the_first_listed_wins_and_far_ones_never_do():
+    """Markers listed out of x order, two of them overlapping: the first in the document is the
+    one reported, wherever it sorts by x; one beyond its tolerance is not reached."""
+    def marker(x: float, z: float, tolerance: float, description: str) -> Handler:
+        return Handler("Marker", {"x": str(x), "y": "4", "z": str(z), "tolerance": str(tolerance),
+                                  "description": description})
+    quit_ = ReachingPosition(Handler("AgentQuitFromReachingPosition", {}, (
+        marker(40.0, 0.0, 1.0, "far east"), marker(10.5, 0.5, 3.0, "wide"), marker(9.5, 0.5, 1.0, "narrow"),
+        marker(-30.0, 0.0, 20.0, "big west"))))
+
+    class At:                       # what check() reads of a mission: its player
+        def __init__(self, x: float, z: float):
+            self.player = _player_at(x, z)
+
+    assert quit_.check(At(9.5, 0.5)) == "wide"           # both overlap here: the first listed
+    assert quit_.check(At(7.0, 0.5)) is None             # 3.5 from "wide", 2.5 from "narrow"
+    assert quit_.check(At(-15.0, 0.0)) == "big west"     # 15 from its x, within its 20
+    assert quit_.check(At(40.5, 0.0)) == "far east"
+    assert quit_.check(At(42.0, 0.0)) is None
