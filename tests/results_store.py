@@ -1,5 +1,6 @@
 """Hand-made results stores for report tests: trial rows with chosen numbers, written to
-``results.sqlite`` by the store schema the sweep writes (table ``trials``, WAL mode)."""
+``results.sqlite`` by the store's schema (table ``trials``) as earlier versions wrote it (WAL mode,
+no table ``conditions``)."""
 
 from __future__ import annotations
 
@@ -8,10 +9,7 @@ import sqlite3
 from pathlib import Path
 
 from harness.experiment.row import TrialRow
-
-SCHEMA = """CREATE TABLE trials (
-    key TEXT PRIMARY KEY, config_hash TEXT, condition TEXT, task TEXT, construal TEXT, map TEXT,
-    seed INTEGER, status TEXT, attempts INTEGER, error TEXT, row TEXT, finished_at TEXT)"""
+from harness.experiment.store import TRIALS_SCHEMA, trial_key
 
 
 def trial_row(task: str, construal: str, map_name: str, seed: int, success: bool, *, distance_cm: int = 100_000,
@@ -38,10 +36,10 @@ def write_store(directory: Path, rows: list[dict], errors: list[dict] = ()) -> P
     path = directory / "results.sqlite"
     con = sqlite3.connect(path)
     con.execute("PRAGMA journal_mode=WAL")
-    con.execute(SCHEMA)
+    con.execute(TRIALS_SCHEMA)
     for status, items in (("done", rows), ("error", errors)):
         for r in items:
-            key = f"{r['config_hash']}/{r['task']}/{r['construal']}/{r['map']}/{r['seed']}"
+            key = trial_key(r["config_hash"], r["task"], r["construal"], r["map"], r["seed"])
             con.execute("INSERT INTO trials VALUES (?,?,?,?,?,?,?,?,?,?,?,?)", (
                 key, r["config_hash"], r["condition"], r["task"], r["construal"], r["map"], r["seed"], status,
                 1, None if status == "done" else "RuntimeError: boom", json.dumps(r) if status == "done" else None,

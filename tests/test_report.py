@@ -242,12 +242,12 @@ def corrupt(kind, directory):
     path = directory / "results.sqlite"
     if kind == "text":
         path.write_text("iTrial,iTask\n0,cake\n")
-        return "not a readable SQLite results store"
+        return "not a results store, or a damaged one (file is not a database)"     # the sweep's words too
     con = sqlite3.connect(path)
     if kind == "foreign":
         con.execute("CREATE TABLE runs (id INTEGER)")
         con.commit()
-        return "not a results store: it has no table 'trials'"
+        return "not a results store of this harness (it holds tables runs)"
     con.close()
     row = trial_row("cake", "none", "low", 0, S)
     if kind == "bad json":
@@ -255,7 +255,7 @@ def corrupt(kind, directory):
         con = sqlite3.connect(path)
         con.execute("UPDATE trials SET row = '{\"task\": '")
         con.commit()
-        return f"trial {'a' * 64}/cake/none/low/0: row is not JSON"
+        return f"trial '{'a' * 64}/cake/none/low/0': its row is not valid JSON"
     if kind == "missing field":
         del row["distance_cm"]
         write_store(directory, [row])

@@ -34,7 +34,7 @@ from harness.world.files import DataError
 FILE_NAME = "results.sqlite"
 LOCK_SUFFIX = ".lock"
 
-_SCHEMA = """
+TRIALS_SCHEMA = """
 CREATE TABLE IF NOT EXISTS trials (
     key TEXT PRIMARY KEY,
     config_hash TEXT NOT NULL,
@@ -66,16 +66,23 @@ class StoreInUse(RuntimeError):
 
 
 def trial_key(config_hash: str, task: str, construal: str, map_name: str, seed: int) -> str:
+    """A trial's key in the store (and, quoted, its record's file name)."""
     return f"{config_hash}/{task}/{construal}/{map_name}/{seed}"
+
+
+def store_file(where: Path) -> Path:
+    """``DIR/results.sqlite``, or ``where`` itself when it names the store file."""
+    return where if where.is_file() else where / FILE_NAME
 
 
 class ResultStore:
     """``with ResultStore(dir) as store: ...``; the directory is created when missing. A writer
-    (``readonly=False``) holds the store's lock until :meth:`close`."""
+    (``readonly=False``) holds the store's lock until :meth:`close`. A reader may be given the
+    store file itself (:func:`store_file`)."""
 
     def __init__(self, directory: Path, *, readonly: bool = False):
-        self.directory = Path(directory)
-        self.path = self.directory / FILE_NAME
+        self.path = store_file(Path(directory)) if readonly else Path(directory) / FILE_NAME
+        self.directory = self.path.parent
         self._lock: int | None = None
         if readonly:
             if not self.path.is_file():
@@ -92,10 +99,7 @@ class ResultStore:
                 self._release()
                 raise
         try:
-            found = self._checked(lambda: [r[1] for r in self._db.execute("PRAGMA table_info(trials)")])
-            if tuple(found) != COLUMNS:
-                raise DataError(f"{self.path}: not a results store of this harness (table trials has columns "
-                                f"{', '.join(found) or 'none'})")
+            self._checked(lambda: _check_schema(self.path, self._db))
             if not readonly:
                 self._checked(lambda: self._db.execute(_CONDITIONS_SCHEMA))
         except BaseException:
@@ -159,25 +163,51 @@ class ResultStore:
 
     # -- reading ---------------------------------------------------------------------------
     def done_keys(self, config_hash: str | None = None) -> set[str]:
-        query = "SELECT key FROM trials WHERE status = 'done'"
-        args: tuple = ()
-        if config_hash is not None:
-            query += " AND config_hash = ?"
-            args = (config_hash,)
-        return self._checked(lambda: {k for (k,) in self._db.execute(query, args)})
+        return {key for (key,) in self._done("key", config_hash)}
 
     def rows(self, config_hash: str | None = None) -> Iterator[dict[str, Any]]:
-        """The finished trials' rows (of one condition when ``config_hash`` is given)."""
-        query = "SELECT key, row FROM trials WHERE status = 'done'"
+        """The finished trials' rows (of one condition when ``config_hash`` is given), in key order."""
+        for _, row in self.keyed_rows(config_hash):
+            yield row
+
+    def keyed_rows(self, config_hash: str | None = None) -> list[tuple[str, dict[str, Any]]]:
+        """(key, row) of every finished trial (of one condition when ``config_hash`` is given), in key order."""
+        out = []
+        for key, text in self._done("key, row", config_hash):
+            try:
+                out.append((key, json.loads(text)))
+            except (TypeError, ValueError):
+                raise DataError(f"{self.path}: trial {key!r}: its row is not valid JSON") from None
+        return out
+
+    def _done(self, columns: str, config_hash: str | None) -> list[tuple]:
+        query = f"SELECT {columns} FROM trials WHERE status = 'done'"
         args: tuple = ()
         if config_hash is not None:
             query += " AND config_hash = ?"
             args = (config_hash,)
-        for key, text in self._checked(lambda: self._db.execute(query + " ORDER BY key", args).fetchall()):
+        return self._checked(lambda: self._db.execute(query + " ORDER BY key", args).fetchall())
+
+    def error_count(self) -> int:
+        """Trials stored with an error (run again by the next sweep)."""
+        return self._checked(lambda: self._db.execute("SELECT count(*) FROM trials WHERE status = 'error'")
+                             .fetchone()[0])
+
+    def settings(self) -> dict[str, dict[str, Any]]:
+        """Each condition's resolved config (config hash -> settings); none in stores written before
+        the sweep recorded them."""
+        def read() -> list[tuple[str, str]]:
+            if not self._db.execute("SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'conditions'") \
+                    .fetchone():
+                return []
+            return self._db.execute("SELECT config_hash, settings FROM conditions ORDER BY config_hash").fetchall()
+        out = {}
+        for digest, text in self._checked(read):
             try:
-                yield json.loads(text)
-            except (TypeError, ValueError):
-                raise DataError(f"{self.path}: trial {key!r}: its row is not valid JSON") from None
+                out[digest] = json.loads(text)
+            except ValueError as exc:
+                raise DataError(f"{self.path}: condition {digest}: its settings are not JSON ({exc})") from None
+        return out
 
 
 # --------------------------------------------------------------------------- opening
@@ -223,12 +253,24 @@ def _create(path: Path) -> None:
     db = sqlite3.connect(part)
     try:
         db.execute("PRAGMA journal_mode=DELETE")
-        db.execute(_SCHEMA)
+        db.execute(TRIALS_SCHEMA)
         db.execute(_CONDITIONS_SCHEMA)
         db.commit()
     finally:
         db.close()
     os.replace(part, path)
+
+
+def _check_schema(path: Path, db: sqlite3.Connection) -> None:
+    """A store of this harness: a table ``trials`` with the columns of :data:`COLUMNS`."""
+    tables = [name for (name,) in db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")]
+    if "trials" not in tables:
+        raise DataError(f"{path}: not a results store of this harness (it holds "
+                        f"{'tables ' + ', '.join(tables) if tables else 'no tables'}); it is left as it is: "
+                        "give another results directory")
+    found = tuple(r[1] for r in db.execute("PRAGMA table_info(trials)"))
+    if found != COLUMNS:
+        raise DataError(f"{path}: not a results store of this harness (table trials has columns {', '.join(found)})")
 
 
 def _open_for_writing(path: Path) -> sqlite3.Connection:
@@ -238,11 +280,7 @@ def _open_for_writing(path: Path) -> sqlite3.Connection:
                         "is left as it is: remove it, or give another results directory")
     db = sqlite3.connect(path, timeout=30.0)
     try:
-        tables = [name for (name,) in db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")]
-        if "trials" not in tables:
-            raise DataError(f"{path}: not a results store of this harness (it holds "
-                            f"{'tables ' + ', '.join(tables) if tables else 'no tables'}); it is left as it is: "
-                            "give another results directory")
+        _check_schema(path, db)
         problems = [p for (p,) in db.execute("PRAGMA quick_check")]
         if problems != ["ok"]:
             raise sqlite3.DatabaseError(f"damaged: {problems[0]}")

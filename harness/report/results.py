@@ -1,5 +1,6 @@
 """Reading finished trials from one or more results stores (``<dir>/results.sqlite``), read-only
-(nothing is written beside a store, so archived stores on read-only disks are read as they are).
+(nothing is written beside a store, so archived stores on read-only disks are read as they are),
+through :class:`~harness.experiment.store.ResultStore`, the one definition of the store.
 
 A directory without a store is a :class:`NoResultsStore` (a wrong path given); every problem
 with a store (not SQLite, not a results store, a row that is not a trial row, no finished
@@ -9,9 +10,7 @@ field.
 
 from __future__ import annotations
 
-import json
 import logging
-import sqlite3
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,13 +18,12 @@ from pathlib import Path
 import pandas as pd
 
 from harness.config import ConfigError
-from harness.experiment.store import open_readonly
+from harness.experiment.store import FILE_NAME as STORE_NAME
+from harness.experiment.store import ResultStore, store_file
 from harness.world import DataError
 
 log = logging.getLogger(__name__)
 
-STORE_NAME = "results.sqlite"
-STORE_COLUMNS = ("key", "config_hash", "condition", "task", "construal", "map", "seed", "status", "row")
 CONSTRUALS = ("none", "direct", "similarity", "clustering")
 MAPS = ("low", "medium", "high")
 RESULTS = ("success", "failure")
@@ -66,7 +64,7 @@ class Source:
 
 def store_path(directory: Path) -> Path:
     """``DIR/results.sqlite``, or DIR itself when it names the store file."""
-    return directory if directory.is_file() else directory / STORE_NAME
+    return store_file(directory)
 
 
 def read_store(directory: Path) -> tuple[pd.DataFrame, Source]:
@@ -76,56 +74,26 @@ def read_store(directory: Path) -> tuple[pd.DataFrame, Source]:
     if not path.is_file():
         raise NoResultsStore(f"{path}: no results store here (expected {STORE_NAME} from clt sweep)")
     try:
-        con = open_readonly(path)
-    except sqlite3.DatabaseError as exc:
-        raise ResultsError(f"{path}: not a readable SQLite results store: {exc}") from None
-    except sqlite3.Error as exc:
-        raise ResultsError(f"{path}: cannot open results store: {exc}") from None
-    try:
-        columns = {r[1] for r in con.execute("PRAGMA table_info(trials)")}
-        if not columns:
-            raise ResultsError(f"{path}: not a results store: it has no table 'trials'")
-        missing = [c for c in STORE_COLUMNS if c not in columns]
-        if missing:
-            raise ResultsError(f"{path}: not a results store: table 'trials' has no column(s) {', '.join(missing)}")
-        stored = con.execute("SELECT key, status, row FROM trials ORDER BY key").fetchall()
-        settings = _settings(path, con)
-    except sqlite3.DatabaseError as exc:
-        raise ResultsError(f"{path}: not a readable SQLite results store: {exc}") from None
-    finally:
-        con.close()
-    rows = [parse_row(path, key, text) for key, status, text in stored if status == "done"]
-    source = Source(directory, path, done=len(rows), errors=sum(1 for _, s, _ in stored if s != "done"),
-                    settings=settings)
+        with ResultStore(path, readonly=True) as store:
+            stored = store.keyed_rows()
+            errors = store.error_count()
+            settings = store.settings()
+    except DataError as exc:
+        raise ResultsError(str(exc)) from None
+    rows = [check_row(path, key, row) for key, row in stored]
+    source = Source(directory, path, done=len(rows), errors=errors, settings=settings)
     if not rows:
         raise ResultsError(f"{path}: no finished trials (status 'done') to report ({source.errors} stored with an error)")
     frame = pd.DataFrame(rows, columns=[*ROW_FIELDS, *OPTIONAL_FIELDS])
     frame["source"] = str(directory)
-    frame["store_key"] = [key for key, status, _ in stored if status == "done"]
+    frame["store_key"] = [key for key, _ in stored]
     return frame, source
 
 
-def _settings(path: Path, con: sqlite3.Connection) -> dict[str, dict]:
-    """The conditions' resolved configs (none in stores written before the sweep recorded them)."""
-    if not con.execute("SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'conditions'").fetchone():
-        return {}
-    out = {}
-    for config_hash, text in con.execute("SELECT config_hash, settings FROM conditions"):
-        try:
-            out[config_hash] = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise ResultsError(f"{path}: condition {config_hash}: its settings are not JSON ({exc})") from None
-    return out
-
-
-def parse_row(path: Path, key: str, text: str | None) -> dict:
+def check_row(path: Path, key: str, row: object) -> dict:
     """One stored trial row, with the fields the report reads checked."""
-    try:
-        row = json.loads(text) if text is not None else None
-    except json.JSONDecodeError as exc:
-        raise ResultsError(f"{path}: trial {key}: row is not JSON ({exc})") from None
     if not isinstance(row, dict):
-        raise ResultsError(f"{path}: trial {key}: row should be a JSON object, not {text!r:.60}")
+        raise ResultsError(f"{path}: trial {key}: row should be a JSON object, not {row!r:.60}")
     for name, types in ROW_FIELDS.items():
         if name not in row:
             raise ResultsError(f"{path}: trial {key}: row has no field {name!r}")
