@@ -4,6 +4,8 @@ A trial's record is written while it runs under a temporary name (``<key>.jsonl.
 results directory's ``records/``), so a crash leaves a partial record that says what it is. At the
 end :func:`finish_record` closes it and renames it to ``<key>.jsonl.gz``, or, under ``failures``,
 deletes it when the trial succeeded. Re-running a trial (a resumed sweep) rewrites its record whole.
+A worker without the results directory at hand (a Ray actor) records into a directory of its own
+and sends the record back; :func:`keep_record` writes it into the results directory.
 :class:`RecordingObserver` writes the trial loop's planning sessions and run entries into the record;
 :func:`record_trial` does all of it around one trial.
 """
@@ -83,6 +85,17 @@ def finish_record(rec: Recorder | None, success: bool, mode: str, **summary: Any
         return None
     if final != part:
         part.replace(final)
+    return final
+
+
+def keep_record(out_dir: Path, relative: str, data: bytes) -> Path:
+    """A record that came back from a worker elsewhere (a Ray node), written whole under its name
+    in ``out_dir`` (through a ``.part`` file, so a crash never leaves a cut record under it)."""
+    final = Path(out_dir) / relative
+    final.parent.mkdir(parents=True, exist_ok=True)
+    part = final.with_name(final.name + PART)
+    part.write_bytes(data)
+    part.replace(final)
     return final
 
 
