@@ -5,14 +5,10 @@ the sweep completing, and every trial's record back in the driver's results dire
 
 from __future__ import annotations
 
-import os
 import re
-import sqlite3
 import subprocess
 import sys
 import threading
-import time
-from pathlib import Path
 
 import pytest
 
@@ -21,8 +17,8 @@ from harness.config import load_config
 from harness.experiment.ray_executor import import_ray
 from harness.experiment.store import ResultStore
 from harness.experiment.sweep import grid, run_sweep
-from test_scheduler import parent_of
-from test_sweep import mock_pids_under, small, stored
+from test_scheduler import kill_mid_sweep, parent_of
+from test_sweep import small, stored
 
 NODE = {"num_cpus": 1, "node_ip_address": "127.0.0.1", "object_store_memory": 80 * 2**20}
 GRID = "grid: {maps: [low], tasks: [oak sign, lava], construals: [none, direct], seeds: [3]}"
@@ -72,18 +68,14 @@ def swept(cluster, tmp_path_factory):
     sweep = threading.Thread(target=lambda: result.update(s=run_sweep(cfg, out, workers=2, executor="ray")),
                              daemon=True)
     sweep.start()
-    killed = None
-    deadline = time.monotonic() + 240
-    while killed is None and time.monotonic() < deadline and sweep.is_alive():
-        try:
-            started = len(stored(out)) >= 1
-        except sqlite3.OperationalError:
-            started = False
-        busy = [node_running(pid, nodes) for pid in mock_pids_under(os.getpid())] if started else []
-        if any(busy):
-            killed = next(n for n in busy if n is not None)
-            c.remove_node(killed, allow_graceful=False)     # its raylet, and with it the worker and its mock
-        time.sleep(0.05)
+
+    def kill_node(mocks: list[int]):
+        busy = [n for n in (node_running(pid, nodes) for pid in mocks) if n is not None]
+        if busy:
+            c.remove_node(busy[0], allow_graceful=False)     # its raylet, and with it the worker and its mock
+        return busy[0] if busy else None
+
+    killed = kill_mid_sweep(out, sweep, 1, kill_node)
     sweep.join(600)
     assert killed is not None and not sweep.is_alive()
     return cfg, out, result["s"], killed

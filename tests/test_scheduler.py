@@ -24,6 +24,30 @@ def parent_of(pid: int) -> int:
     return int(Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[1])
 
 
+def kill_mid_sweep(out: Path, sweep: threading.Thread, stored_first: int, kill):
+    """Once ``stored_first`` trials are in the store, ``kill(mock pids)`` (a sweep's mock servers
+    show which workers are at work): what it returns (what it killed), or None to look again."""
+    deadline = time.monotonic() + 240
+    while time.monotonic() < deadline and sweep.is_alive():
+        try:
+            started = len(stored(out)) >= stored_first
+        except sqlite3.OperationalError:          # the store or its table is not there yet
+            started = False
+        mocks = mock_pids_under(os.getpid()) if started else []
+        killed = kill(mocks) if mocks else None
+        if killed is not None:
+            return killed
+        time.sleep(0.05)
+    return None
+
+
+def kill_worker(mocks: list[int]) -> int:
+    """The worker process (or Ray actor) that started the first mock, killed."""
+    worker = parent_of(mocks[0])
+    os.kill(worker, signal.SIGKILL)
+    return worker
+
+
 def wait_until(condition, what: str, within: float = 120.0) -> None:
     deadline = time.monotonic() + within
     while not condition():
@@ -60,18 +84,7 @@ def test_a_killed_worker_is_replaced_every_trial_is_stored_once_and_a_rerun_resu
     sweep = threading.Thread(target=lambda: result.update(s=run_sweep(cfg, out, workers=1, executor=executor)),
                              daemon=True)
     sweep.start()
-    killed = None
-    deadline = time.monotonic() + 240
-    while killed is None and time.monotonic() < deadline and sweep.is_alive():
-        try:
-            started = len(stored(out)) >= 2           # a trial of this sweep stored: the next one is running
-        except sqlite3.OperationalError:
-            started = False
-        mocks = mock_pids_under(os.getpid()) if started else []
-        if mocks:
-            killed = parent_of(mocks[0])              # the worker process (or Ray actor) that started the mock
-            os.kill(killed, signal.SIGKILL)
-        time.sleep(0.05)
+    killed = kill_mid_sweep(out, sweep, 2, kill_worker)     # a trial of this sweep stored: the next one runs
     sweep.join(600)
     assert killed is not None and not sweep.is_alive()
     summary = result["s"]

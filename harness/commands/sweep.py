@@ -61,6 +61,9 @@ def run(args: argparse.Namespace) -> int:
     rate = summary.done / summary.wall_s if summary.wall_s > 0 else 0.0
     print(f"{summary.done} trial(s) run ({summary.succeeded} succeeded), {summary.skipped} already stored, "
           f"{summary.errors} error(s); {summary.wall_s:.1f} s wall, {rate:.2f} trials/s; store {out / FILE_NAME}")
+    if summary.nodes:
+        print(f"on {len(summary.nodes)} Ray node(s): "
+              + ", ".join(f"{node[:12]} {n}" for node, n in summary.nodes.most_common()))
     return 1 if summary.errors else 0
 
 
