@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 
 from harness.config import Config, with_overrides
-from harness.construal import METHODS, ConstrualParams, Facts, construe, initial_beliefs, revise
+from harness.construal import CONSTRUAL_METHODS, ConstrualParams, Facts, construe, initial_beliefs, revise
 from harness.construal.direct import level_table
 from harness.knowledge.build import build_knowledge
 from harness.world import load_world
@@ -61,7 +61,7 @@ def main() -> None:
               f"pairs, all seen {int(seen.matrix.sum())}, dense {int(dense.matrix.sum())}; "
               f"median of {args.repeat} runs, ms per level")
         print(f"  {'method':<11} {'params':<8} {'beliefs':<9} " + " ".join(f"{'level ' + str(l):>8}" for l in range(3)))
-        for method in METHODS:
+        for method in CONSTRUAL_METHODS.names():
             for label, params in (("paper", ConstrualParams()), ("authors", ConstrualParams.authors())):
                 for name, beliefs in (("initial", initial), ("all seen", seen), ("dense", dense)):
                     cells = [median_ms(lambda: construe(method, beliefs, Facts(), level, knowledge, params),

@@ -3,7 +3,10 @@
 The whole schema lives here, one dataclass per section, so a researcher reads every knob
 of the harness in one place. Loading checks every key: an unknown key, a wrong type or an
 out-of-range value raises :class:`ConfigError` naming the file, the key path and the value,
-for example ``configs/paper.yaml: grid.maps[2]: 'huge' is not one of low, medium, high``.
+for example ``configs/paper.yaml: grid.maps[2]: 'huge' is not a registered map complexity
+(registered: low, medium, high; ...)``. The construal methods, map complexities and motions a
+config may name are those of their registries (:mod:`harness.registry`), with the entries the
+modules listed under ``plugins`` register.
 
 Relative paths in a config file are resolved against the directory of that file, so a
 config means the same thing from any working directory.
@@ -20,14 +23,17 @@ import types
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal, Mapping, Sequence
+from typing import Annotated, Any, Literal, Mapping, Sequence
 
 import yaml
 
 from harness import PROJECT_ROOT
+from harness.registry import CONSTRUAL_METHODS, MAPS, MOTIONS, PluginError, Registry, load_plugins
 
-MapName = Literal["low", "medium", "high"]
-ConstrualName = Literal["none", "direct", "similarity", "clustering"]
+#: A name of a registered entry; the loader checks it against the registry when the config is read.
+MapName = Annotated[str, MAPS]
+ConstrualName = Annotated[str, CONSTRUAL_METHODS]
+MotionName = Annotated[str, MOTIONS]
 
 #: The authors' ten task items: ``random.seed(1); random.sample(id_item, 10)`` over truth.xlsx.
 PAPER_TASKS: tuple[str, ...] = (
@@ -48,11 +54,12 @@ class ConfigError(ValueError):
     """A configuration value is missing, unknown, mistyped or out of range."""
 
 
-def _spec(default: Any = dataclasses.MISSING, *, ge: float | None = None, le: float | None = None,
-          gt: float | None = None, nonempty: bool = False, unique: bool = False, neutral: bool = False,
-          doc: str = "") -> Any:
+def _spec(default: Any = dataclasses.MISSING, *, factory: Any = dataclasses.MISSING, ge: float | None = None,
+          le: float | None = None, gt: float | None = None, nonempty: bool = False, unique: bool = False,
+          neutral: bool = False, doc: str = "") -> Any:
     """A dataclass field with checks the loader enforces (``ge``/``le``/``gt``; ``unique``: a list
-    that names nothing twice).
+    that names nothing twice). ``factory`` makes the default when a config is built (a registry's
+    built-in names, known once its home module is imported).
 
     ``neutral``: the key does not change what a trial does (where files are, time-outs, labels), so
     :func:`config_hash` leaves it out; every other key is hashed.
@@ -60,6 +67,8 @@ def _spec(default: Any = dataclasses.MISSING, *, ge: float | None = None, le: fl
     meta = {"ge": ge, "le": le, "gt": gt, "nonempty": nonempty, "unique": unique, "neutral": neutral, "doc": doc}
     if isinstance(default, (list, dict, set)):
         raise TypeError("use a tuple for sequence defaults")
+    if factory is not dataclasses.MISSING:
+        return field(default_factory=factory, metadata=meta)
     return field(default=default, metadata=meta)
 
 
@@ -93,9 +102,11 @@ SEED_MIN, SEED_MAX = -(2 ** 63), 2 ** 63 - 1
 class GridConfig:
     """The experiment grid: every combination is one trial (so no list names a value twice)."""
     tasks: tuple[str, ...] = _spec(PAPER_TASKS, nonempty=True, unique=True, doc="task items (truth.xlsx id_item)")
-    maps: tuple[MapName, ...] = _spec(("low", "medium", "high"), nonempty=True, unique=True)
-    construals: tuple[ConstrualName, ...] = _spec(("none", "direct", "similarity", "clustering"), nonempty=True,
-                                                  unique=True)
+    maps: tuple[MapName, ...] = _spec(factory=MAPS.builtins, nonempty=True, unique=True,
+                                      doc="map complexities (default: the built-in low, medium, high)")
+    construals: tuple[ConstrualName, ...] = _spec(
+        factory=CONSTRUAL_METHODS.builtins, nonempty=True, unique=True,
+        doc="construal methods (default: the built-in none, direct, similarity, clustering)")
     seeds: tuple[int, ...] = _spec(tuple(range(10)), nonempty=True, unique=True, ge=SEED_MIN, le=SEED_MAX,
                                    doc="trial seeds: integers the results store can hold (64-bit)")
 
@@ -207,7 +218,8 @@ class MissionConfig:
 @dataclass(frozen=True)
 class AgentConfig:
     """The body: navigation, control and search."""
-    motion: Literal["continuous", "teleport"] = _spec("continuous")
+    motion: MotionName = _spec("continuous", doc="how the body goes: a registered motion (continuous: walking on "
+                                                  "the game; teleport: jumps after a model of the walker)")
     route: Literal["listed", "shortest"] = _spec("listed", doc="listed: the authors' clockwise order")
     search_seconds: float = _spec(60.0, gt=0.0, doc="game seconds of searching per location")
     waypoint_tolerance: float = _spec(1.0, gt=0.0, doc="blocks")
@@ -283,6 +295,11 @@ class ExperimentConfig:
 class Config:
     """A whole experiment. ``name`` labels its results."""
     name: str = _spec("experiment", neutral=True, doc="labels the results (not inherited by extends)")
+    plugins: tuple[str, ...] = _spec(
+        (), neutral=True, unique=True,
+        doc="modules imported, before anything else is read, in every process that reads this config or runs its "
+            "trials (sweep workers and Ray actors too): each registers construal methods, map complexities or "
+            "motions (harness.registry); they must be importable there (PYTHONPATH or installed)")
     data: DataConfig = _section(DataConfig)
     grid: GridConfig = _section(GridConfig, neutral=True)
     trial: TrialConfig = _section(TrialConfig)
@@ -317,6 +334,8 @@ def load_config(path: str | os.PathLike[str], overrides: Sequence[str] = ()) -> 
     p = Path(path)
     data = _read_with_extends(p, ())
     data.setdefault("name", p.stem)
+    if isinstance(data.get("plugins"), Sequence):      # the overrides may name what they register
+        _Loader(str(p), p.resolve().parent).build(Config, {"plugins": data["plugins"]}, "")
     for item in overrides:
         _merge(data, parse_override(item))
     return config_from_mapping(data, source=str(p), base_dir=p.resolve().parent)
@@ -587,7 +606,7 @@ class _Loader:
             return data
         if not isinstance(data, Mapping):
             self.fail(path, f"{data!r} should be a mapping of keys for section {cls.__name__}")
-        hints = typing.get_type_hints(cls)
+        hints = typing.get_type_hints(cls, include_extras=True)
         fields = {f.name: f for f in dataclasses.fields(cls) if not f.metadata.get("internal")}
         for key in data:
             if key not in fields:
@@ -596,6 +615,9 @@ class _Loader:
                 known = ", ".join(fields)
                 self.fail(_join(path, str(key)), f"unknown key{hint}; known keys here: {known}")
         values = {}
+        if "plugins" in data and "plugins" in fields:     # first: they register names the rest may use
+            self.import_plugins(self.convert(hints["plugins"], data["plugins"], _join(path, "plugins")),
+                                _join(path, "plugins"))
         for name, f in fields.items():
             if name in data:
                 sub = _join(path, name)
@@ -603,6 +625,13 @@ class _Loader:
                 self.check_range(f, value, sub)
                 values[name] = value
         return cls(**values)
+
+    def import_plugins(self, modules: Sequence[str], path: str) -> None:
+        for i, module in enumerate(modules):
+            try:
+                load_plugins((module,))
+            except PluginError as exc:
+                self.fail(f"{path}[{i}]", str(exc))
 
     def check_range(self, f: dataclasses.Field, value: Any, path: str) -> None:
         meta = f.metadata
@@ -629,6 +658,11 @@ class _Loader:
     def convert(self, tp: Any, value: Any, path: str) -> Any:
         origin = typing.get_origin(tp)
         args = typing.get_args(tp)
+        if origin is Annotated and isinstance(args[1], Registry):
+            name = self.convert(args[0], value, path)
+            if name not in args[1]:
+                self.fail(path, args[1].unknown(name))
+            return name
         if origin in (typing.Union, types.UnionType):
             if value is None and type(None) in args:
                 return None

@@ -17,12 +17,12 @@ from numpy: block names in, world points out.
 
 from __future__ import annotations
 
-import heapq
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 
 import numpy as np
 
+from harness.world.astar import astar
 from harness.world.blocks import collision_top
 from harness.world.maze import Maze
 from harness.world.town import Rect
@@ -280,23 +280,14 @@ class BlockMap:
         targets = self._goal_columns(goal, g, grid, reach)
         tr, tc = divmod(targets[0], nx) if targets else (gz, gx)
 
-        def h(r: int, c: int) -> float:
+        def h(i: int) -> float:
+            r, c = divmod(i, nx)
             dr, dc = abs(r - tr), abs(c - tc)
             return max(dr, dc) + (_SQRT2 - 1.0) * min(dr, dc)
 
-        best = {s: 0.0}
-        parent = {s: s}
-        heap = [(h(sr, sc), 0, s)]
-        counter = 0
-        found = None
-        goal_set = set(targets)
-        while heap:
-            _, _, i = heapq.heappop(heap)
-            if i in goal_set:
-                found = i
-                break
+        def neighbours(i: int) -> Iterator[tuple[int, float]]:
+            """The 8 neighbours in the window; a diagonal step only past two open sides."""
             r, c = divmod(i, nx)
-            gi = best[i]
             for dr, dc, cost in _STEPS:
                 rr, cc = r + dr, c + dc
                 if not (r0 <= rr <= r1 and c0 <= cc <= c1):
@@ -304,19 +295,12 @@ class BlockMap:
                 j = rr * nx + cc
                 if not grid[j] or (dr and dc and not (grid[rr * nx + c] and grid[r * nx + cc])):
                     continue
-                gj = gi + cost
-                if gj < best.get(j, math.inf) - 1e-9:
-                    best[j] = gj
-                    parent[j] = i
-                    counter += 1
-                    heapq.heappush(heap, (gj + h(rr, cc), counter, j))
-        reached = found is not None
-        if found is None:
-            found = min(best, key=lambda i: (math.dist(self.centre(i), goal), i))
-        cells = [found]
-        while cells[-1] != s:
-            cells.append(parent[cells[-1]])
-        cells.reverse()
+                yield j, cost
+
+        search = astar(s, set(targets), neighbours, h)
+        reached = search.found is not None
+        found = search.found if reached else min(search.best, key=lambda i: (math.dist(self.centre(i), goal), i))
+        cells = search.path_to(found)
         # from the start column's centre on: smoothing drops it where the body can go straight
         points = [self.centre(i) for i in cells]
         if reached and found == g:

@@ -1,7 +1,9 @@
 """The two motions, one walker: what a leg's controller commands, done on the game or in a model.
 
-The navigator (:mod:`harness.agent.navigation`) follows a leg with position feedback, a command
-per tick, through one of these:
+The navigator (:mod:`harness.agent.navigation`) plans the route and follows a leg with position
+feedback, a command per tick, through a :class:`Motion`: the small interface below. Which one is
+the config's ``agent.motion``, looked up in the motion registry (:data:`harness.registry.MOTIONS`),
+whose :class:`MotionMode` entries say how to start one; the built-in two:
 
 - :class:`Walking` (``continuous``) sends each command to the game and reads the body's new pose
   from the observation that comes back, which the sightings log and the block map see;
@@ -24,14 +26,17 @@ too: the game picks it up, and the views that follow no longer show it, as the w
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from functools import lru_cache
+from typing import Protocol
 
 from harness.agent.body import Body, wait_ticks
 from harness.agent.controller import Command
 from harness.agent.local_map import BlockMap
 from harness.agent.views import LookAround
 from harness.agent.walker_model import WalkerModel
+from harness.registry import MOTIONS
 from harness.world.blocks import collision_boxes
 
 Point = tuple[float, float]
@@ -52,11 +57,52 @@ def obstacles(feet: str, head: str) -> tuple[tuple[float, float, float, float], 
     return tuple(out)
 
 
+class Motion(Protocol):
+    """How a body goes where the controller steers it, one command per tick."""
+
+    body: Body
+
+    @property
+    def position(self) -> Point: ...          # where the walker is (x, z)
+
+    @property
+    def yaw(self) -> float: ...
+
+    @property
+    def ticks(self) -> int: ...               # game ticks since the mission began
+
+    @property
+    def tick_gap(self) -> int: ...            # ticks between the positions it reports
+
+    def act(self, command: Command) -> None: ...                      # one tick's turn/move
+
+    def hold(self, commands: Sequence[str], ticks: int) -> None: ...  # Malmo commands held for ticks
+
+    def finish(self) -> None: ...             # the leg is over: the body catches up with the walker
+
+
+@dataclass(frozen=True)
+class MotionMode:
+    """One entry of the motion registry: ``start(body, block_map, exits, ground_y,
+    turn_speed_degs)`` gives the leg's :class:`Motion`; ``looks_around``: the mission's
+    observation ranges are widened so that the body's look-around covers what a walker would see
+    on the way (:mod:`harness.agent.views`)."""
+    name: str
+    start: Callable[[Body, BlockMap, Sequence[tuple[float, float, float]], float, float], Motion]
+    looks_around: bool = False
+
+
 class Walking:
     """``continuous``: the commands go to the game."""
 
     def __init__(self, body: Body):
         self.body = body
+
+    @classmethod
+    def of(cls, body: Body, bmap: BlockMap, exits: Sequence[tuple[float, float, float]], ground_y: float,
+           turn_speed_degs: float) -> Walking:
+        """A walk on the game (the block map and the rest are the game's business)."""
+        return cls(body)
 
     @property
     def position(self) -> Point:
@@ -205,3 +251,7 @@ class Teleporting:
                 found = tuple((x + a, z + b, x + c, z + d) for a, b, c, d in obstacles(*seen))
             self._footprints[(x, z)] = found
         return found
+
+
+MOTIONS.register(MotionMode("continuous", Walking.of), builtin=True)
+MOTIONS.register(MotionMode("teleport", Teleporting.of, looks_around=True), builtin=True)

@@ -39,7 +39,8 @@ from dataclasses import dataclass
 from harness.agent.body import WALK_BLOCKS_PER_TICK, Body
 from harness.agent.controller import STOP, ControlGains, steer
 from harness.agent.local_map import HALF_WIDTH, BlockMap, near_exits, open_columns
-from harness.agent.motion import Teleporting, Walking
+from harness.agent.motion import Motion
+from harness.registry import MOTIONS
 from harness.world import PathFinder, World
 from harness.world.authors_astar import AuthorsPathFinder
 from harness.world.maze import Maze
@@ -51,7 +52,7 @@ Point = tuple[float, float]
 
 @dataclass(frozen=True)
 class NavigationSettings:
-    motion: str = "continuous"          # continuous | teleport
+    motion: str = "continuous"          # a registered motion (harness.agent.motion): continuous | teleport
     astar: str = "ours"                 # ours | authors: the coarse routes (see harness.config AgentConfig.astar)
     waypoint_tolerance: float = 1.0     # blocks, at the leg's final target
     pass_tolerance: float = 1.6         # blocks, at intermediate waypoints
@@ -216,16 +217,15 @@ class Navigator:
         finally:
             walk.finish()
 
-    def motion(self, body: Body) -> Walking | Teleporting:
-        """How the body goes: walking on the game, or teleporting after its walker's model."""
-        if self.settings.motion == "teleport":
-            return Teleporting.of(body, self.block_map(body), self.exits, self.settings.ground_y,
-                                  self.settings.gains.turn_speed_degs)
-        return Walking(body)
+    def motion(self, body: Body) -> Motion:
+        """How the body goes: the registered motion ``settings.motion`` (walking on the game,
+        teleporting after its walker's model, or a plugin's)."""
+        mode = MOTIONS.get(self.settings.motion)
+        return mode.start(body, self.block_map(body), self.exits, self.settings.ground_y,
+                          self.settings.gains.turn_speed_degs)
 
-    def _follow(self, walk: Walking | Teleporting, target: Point, stop_when, budget: int,
-                avoid_exits: bool) -> LegResult:
-        """The leg, a controller command per tick, in either motion."""
+    def _follow(self, walk: Motion, target: Point, stop_when, budget: int, avoid_exits: bool) -> LegResult:
+        """The leg, a controller command per tick, in whichever motion."""
         s = self.settings
         bmap = self.block_map(walk.body)
         start_ticks = walk.ticks
@@ -284,7 +284,7 @@ class Navigator:
         x1, z1 = history[-1][1], history[-1][2]
         return math.hypot(x1 - x0, z1 - z0) < s.stall_distance
 
-    def _recover(self, walk: Walking | Teleporting, bmap: BlockMap, goal: Point) -> None:
+    def _recover(self, walk: Motion, bmap: BlockMap, goal: Point) -> None:
         """The walker pushes against something its map says is open: the column its front
         meets is marked blocked, and it backs off a little before re-planning."""
         x, z = walk.position

@@ -12,6 +12,7 @@ from harness.agent.navigation import NavigationSettings, Navigator, Point
 from harness.config import Config
 from harness.malmo.backends import Address
 from harness.malmo.client import MalmoEnvClient
+from harness.registry import MOTIONS
 from harness.world import World
 
 
@@ -42,7 +43,7 @@ def mission_factory(world: World, cfg: Config, *, map_name: str, seed: int,
     """``agent_at -> mission XML`` for one trial's world (same map, same seed: same items)."""
     import mission_xml
 
-    look_around = cfg.agent.motion == "teleport"      # the wider ranges it cuts its walker's views from
+    look_around = MOTIONS.get(cfg.agent.motion).looks_around   # the wider ranges it cuts its walker's views from
 
     def build(agent_at: Point) -> str:
         return mission_xml.build_mission(world, cfg.mission, map_name=map_name, seed=seed,

@@ -9,6 +9,7 @@ import os
 from pathlib import Path
 
 from harness.config import Config, ConfigError, load_config, with_overrides
+from harness.registry import MOTIONS, Registry
 from harness.world import Location, World
 from harness.world.town import NotOnMap
 
@@ -88,10 +89,40 @@ def checked_task(task: str, world: World, flag: str = "--task") -> str:
     return task
 
 
+class _Registered:
+    """The names of a registry, read only when a help text is printed (the built-in entries
+    import their modules; a plain ``--help`` need not)."""
+
+    def __init__(self, registry: Registry):
+        self.registry = registry
+
+    def __str__(self) -> str:
+        return ", ".join(self.registry.names())
+
+
+def add_registered(parser: argparse.ArgumentParser, flag: str, registry: Registry, help: str,
+                   **kwargs) -> argparse.Action:
+    """A flag naming an entry of ``registry``. It is checked (:func:`registered`) once the config
+    is read, as its ``plugins`` may register the name; the help lists the registered ones."""
+    action = parser.add_argument(flag, metavar="NAME", help=f"{help}: a registered {registry.kind} "
+                                                            "(%(registered)s; a config's plugins register more)",
+                                 **kwargs)
+    action.registered = _Registered(registry)      # type: ignore[attr-defined]
+    return action
+
+
+def registered(registry: Registry, name: str, flag: str) -> str:
+    """``name`` when ``registry`` has it (after the config's plugins are imported), else an error
+    naming the flag, the value and the registered names."""
+    if name not in registry:
+        raise ConfigError(f"{flag}: {registry.unknown(name)}")
+    return name
+
+
 def add_game_options(parser: argparse.ArgumentParser) -> None:
     """``--backend`` and ``--motion``, which :func:`configured` applies over the config."""
     parser.add_argument("--backend", choices=("mock", "malmo"), help="override backend.kind")
-    parser.add_argument("--motion", choices=("continuous", "teleport"), help="override agent.motion")
+    add_registered(parser, "--motion", MOTIONS, "override agent.motion")
 
 
 def add_set_option(parser: argparse.ArgumentParser) -> None:
@@ -106,5 +137,5 @@ def configured(args: argparse.Namespace) -> Config:
     if getattr(args, "backend", None):
         cfg = with_overrides(cfg, backend={"kind": args.backend})
     if getattr(args, "motion", None):
-        cfg = with_overrides(cfg, agent={"motion": args.motion})
+        cfg = with_overrides(cfg, agent={"motion": registered(MOTIONS, args.motion, "--motion")})
     return cfg

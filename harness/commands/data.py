@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import NoReturn
 
 from harness.config import Config, ConfigError, load_config
+from harness.registry import MAPS
 from harness.world.files import DataError
 
 
@@ -76,14 +77,14 @@ def run_check(args: argparse.Namespace) -> int:
         problems.append(f"Malmo type check not done: {exc}")
 
     town = world.town
-    counts = ", ".join(f"{m} {len(town.locations(m))}" for m in ("low", "medium", "high"))
+    counts = ", ".join(f"{m} {len(town.locations(m))}" for m in MAPS.names())
     e = town.extent
     print(f"locations: {counts}; extent x {e.xmin:g}..{e.xmax:g}, z {e.zmin:g}..{e.zmax:g}")
-    for m_set, m in enumerate(("low", "medium", "high")):
-        names = {loc.name for loc in town.locations(m)}
-        stray = sorted({it.survey[m_set] for it in items} - names)
+    for m in MAPS:
+        names = {loc.name for loc in town.locations(m.name)}
+        stray = sorted({it.survey_location(m.set) for it in items} - names)
         if stray:
-            problems.append(f"survey locations not on the {m} map: {', '.join(stray)}")
+            problems.append(f"survey locations not on the {m.name} map: {', '.join(stray)}")
 
     maze = world.maze
     rows, cols = maze.shape

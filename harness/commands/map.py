@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from harness.world import MAP_SETS
+from harness.registry import MAPS
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -21,7 +21,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--map", default="high", choices=tuple(MAP_SETS), help="map complexity (default high)")
+    p.add_argument("--map", default=MAPS.builtins()[-1], choices=MAPS.names(),
+                   help="map complexity (default: the most complex built-in one)")
     p.add_argument("--seed", type=int, default=0, help="the trial seed of the generated mission (default 0)")
     p.add_argument("--config", type=Path, help="config whose mission section to use (default: built-in)")
     p.add_argument("--xml", type=Path, metavar="FILE", help="draw this Malmo mission file instead of generating one")

@@ -6,9 +6,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from harness.commands.arguments import add_set_option, say_if_moved, town_point
+from harness.commands.arguments import add_registered, add_set_option, registered, say_if_moved, town_point
 from harness.config import Config, ConfigError, load_config, unknown_item, with_set
-from harness.world import MAP_SETS
+from harness.registry import MAPS, MOTIONS
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -16,7 +16,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                        description="Write the mission XML of one plan run: the town, the items placed with the "
                                    "trial's seed, the agent. With --validate, check any file against Mission.xsd.")
     p.add_argument("--config", type=Path, help="experiment config (default: the built-in defaults)")
-    p.add_argument("--map", help="map complexity: low, medium or high")
+    add_registered(p, "--map", MAPS, "the map complexity")
     p.add_argument("--task", help="the trial's task item (a truth.xlsx id_item), recorded in About/Summary")
     p.add_argument("--seed", help="the trial seed (integer)")
     p.add_argument("--plan", help="the plan run within the trial (integer, recorded in About/Summary)")
@@ -44,8 +44,7 @@ def run(args: argparse.Namespace) -> int:
 
     cfg = load_config(args.config, args.overrides) if args.config else with_set(Config(), args.overrides)
     map_name = _required(args.map, "--map")
-    if map_name not in MAP_SETS:
-        raise ConfigError(f"--map: {map_name!r} is not one of {', '.join(MAP_SETS)}")
+    registered(MAPS, map_name, "--map")
     seed = _integer(_required(args.seed, "--seed"), "--seed")
     plan = None if args.plan is None else _integer(args.plan, "--plan")
     task = _required(args.task, "--task")
@@ -61,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         xml = build_mission(world, cfg.mission, map_name=map_name, seed=seed, agent_at=agent_at,
                             summary=mission_summary(task, map_name, seed, plan),
-                            look_around=cfg.agent.motion == "teleport")
+                            look_around=MOTIONS.get(cfg.agent.motion).looks_around)
     except ConfigError as exc:  # a mission.* value of the config
         raise ConfigError(f"{cfg.source}: {exc}") from None
     if args.census:

@@ -9,9 +9,8 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from harness.commands.arguments import add_game_options, add_set_option
-
-CONSTRUALS = ("none", "direct", "similarity", "clustering")
+from harness.commands.arguments import add_game_options, add_registered, add_set_option
+from harness.registry import CONSTRUAL_METHODS, MAPS
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -21,8 +20,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                                    "plan runs. The trial row goes to stdout as JSON.")
     p.add_argument("--config", type=Path, required=True)
     p.add_argument("--task", required=True, help="the task item (a truth.xlsx id_item)")
-    p.add_argument("--construal", required=True, choices=CONSTRUALS)
-    p.add_argument("--map", required=True, choices=("low", "medium", "high"))
+    add_registered(p, "--construal", CONSTRUAL_METHODS, "the construal method", required=True)
+    add_registered(p, "--map", MAPS, "the map complexity", required=True)
     p.add_argument("--seed", type=int, required=True, help="the trial seed (an integer)")
     add_game_options(p)
     add_set_option(p)
@@ -77,12 +76,14 @@ class Narrator:
 
 def run(args: argparse.Namespace) -> int:
     from harness.agent.session import client_for
-    from harness.commands.arguments import checked_task, configured, writable
+    from harness.commands.arguments import checked_task, configured, registered, writable
     from harness.experiment.trial import MapContext, TrialSpec, run_trial
     from harness.malmo.backends import services
     from harness.world import load_world
 
     cfg = configured(args)
+    registered(CONSTRUAL_METHODS, args.construal, "--construal")
+    registered(MAPS, args.map, "--map")
     for flag, path in (("--png", args.png), ("--record", args.record)):
         if path:
             writable(path, flag)        # before the trial, so that a typo costs no game time

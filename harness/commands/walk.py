@@ -5,15 +5,16 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from harness.commands.arguments import (add_game_options, add_set_option, location_on, positive_int, say_if_moved,
-                                        town_point, writable)
+from harness.commands.arguments import (add_game_options, add_registered, add_set_option, location_on, positive_int,
+                                        registered, say_if_moved, town_point, writable)
 from harness.commands.errors import EXIT_NOT_REACHED, EXIT_OK
+from harness.registry import MAPS
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("walk", help="walk to a location's entrance and print the trace (controller at work)")
     p.add_argument("--config", type=Path, required=True)
-    p.add_argument("--map", required=True, choices=("low", "medium", "high"))
+    add_registered(p, "--map", MAPS, "the map complexity", required=True)
     p.add_argument("--to", required=True, metavar="LOCATION", help="a location of --map, e.g. 'gas station'")
     p.add_argument("--from", dest="start", metavar="X,Z",
                    help="start inside the town, moved to the nearest free maze cell if need be (default: the "
@@ -36,6 +37,7 @@ def run(args: argparse.Namespace) -> int:
     from harness.world import load_world
 
     cfg = configured(args)
+    registered(MAPS, args.map, "--map")
     if args.png:
         writable(args.png, "--png")      # before the walk, so that a typo costs no mission
     world = load_world(cfg.clt_dir, cfg.data.verify_checksums)

@@ -1,7 +1,9 @@
 """Construals: from beliefs and facts, predict where each item is at one level of abstraction.
 
-Pure: numpy only, no files, sockets or clocks. Four methods, one module each, all with the
-signature ``construe(beliefs, facts, level, knowledge, params) -> Beliefs``:
+Pure: numpy only, no files, sockets or clocks. Four built-in methods, one module each, each with
+the signature ``construe(beliefs, facts, level, knowledge, params) -> Beliefs`` and a ``METHOD``
+entry (:class:`.methods.ConstrualMethod`: its function, its levels and their values, its report
+label and colour), registered here in this order in :data:`harness.registry.CONSTRUAL_METHODS`:
 
 - ``none``: the beliefs as they are;
 - ``direct``: ConceptNet's locations through RelatedTo hops (:mod:`.direct`);
@@ -17,20 +19,19 @@ from __future__ import annotations
 from harness.construal import clustering, direct, none, similarity
 from harness.construal.beliefs import Beliefs, Facts, apply_facts, initial_beliefs, revise
 from harness.construal.knowledge import Knowledge, MissingVectorError
+from harness.construal.methods import ConstrualMethod, method
 from harness.construal.params import ConstrualParams
+from harness.registry import CONSTRUAL_METHODS
 
-__all__ = ["METHODS", "Beliefs", "ConstrualParams", "Facts", "Knowledge", "MissingVectorError",
-           "apply_facts", "construe", "initial_beliefs", "revise"]
+__all__ = ["CONSTRUAL_METHODS", "Beliefs", "ConstrualMethod", "ConstrualParams", "Facts", "Knowledge",
+           "MissingVectorError", "apply_facts", "construe", "initial_beliefs", "method", "revise"]
 
-METHODS = {"none": none.construe, "direct": direct.construe,
-           "similarity": similarity.construe, "clustering": clustering.construe}
+# The registration order is the order of the config's default grid and of the report.
+for _builtin in (none, direct, similarity, clustering):
+    CONSTRUAL_METHODS.register(_builtin.METHOD, builtin=True)
 
 
 def construe(method: str, beliefs: Beliefs, facts: Facts, level: int, knowledge: Knowledge,
              params: ConstrualParams) -> Beliefs:
     """Predicted locations per item by ``method`` at ``level`` (0 = most concrete)."""
-    try:
-        fn = METHODS[method]
-    except KeyError:
-        raise ValueError(f"construal method {method!r} is not one of {', '.join(METHODS)}") from None
-    return fn(beliefs, facts, level, knowledge, params)
+    return CONSTRUAL_METHODS.get(method).construe(beliefs, facts, level, knowledge, params)

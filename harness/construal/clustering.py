@@ -20,6 +20,7 @@ import numpy as np
 
 from harness.construal.beliefs import Beliefs, Facts, apply_facts, revise
 from harness.construal.knowledge import Knowledge, VectorGroups, check_axes
+from harness.construal.methods import ConstrualMethod
 from harness.construal.params import WITHIN_TOLERANCE, ConstrualParams, level_value
 
 
@@ -104,3 +105,7 @@ def construe(beliefs: Beliefs, facts: Facts, level: int, knowledge: Knowledge,
     if params.clustering_keeps_beliefs:
         predicted |= beliefs.matrix
     return apply_facts(beliefs.with_matrix(predicted), facts)
+
+
+METHOD = ConstrualMethod("clustering", construe, lambda params: params.clustering_thresholds,
+                         label="clustering", colour="#1a7f1a", authors_abstraction=2)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from harness.construal.beliefs import Beliefs, Facts, apply_facts
 from harness.construal.knowledge import Knowledge, check_axes
+from harness.construal.methods import ConstrualMethod
 from harness.construal.params import ConstrualParams, level_value
 
 
@@ -28,3 +29,7 @@ def construe(beliefs: Beliefs, facts: Facts, level: int, knowledge: Knowledge,
     hops = level_value(params.direct_hops, level, "direct retrieval hops")
     table = level_table(knowledge, hops, params.direct_cumulative)
     return apply_facts(table, facts, add_sightings=params.direct_uses_facts)
+
+
+METHOD = ConstrualMethod("direct", construe, lambda params: tuple(float(h) for h in params.direct_hops),
+                         label="direct retrieval", colour="#d62728", authors_abstraction=0)

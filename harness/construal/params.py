@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 
 from harness.config import ConstrualConfig
+from harness.registry import CONSTRUAL_METHODS
 
 #: Slack for "within the threshold": the cosine distance of two equal vectors computed in
 #: floating point may come out a few ulps above 0, and must still count as within 0.
@@ -27,14 +28,8 @@ class ConstrualParams(ConstrualConfig):
                    similarity_decimals=3, clustering_strict_join=True, clustering_keeps_beliefs=False)
 
     def levels(self, method: str) -> int:
-        """How many construal levels ``method`` has."""
-        if method == "direct":
-            return len(self.direct_hops)
-        if method == "similarity":
-            return len(self.similarity_thresholds)
-        if method == "clustering":
-            return len(self.clustering_thresholds)
-        return max(len(self.direct_hops), len(self.similarity_thresholds), len(self.clustering_thresholds))
+        """How many construal levels ``method`` (a registered one) has."""
+        return CONSTRUAL_METHODS.get(method).levels(self)
 
 
 def level_value(values: tuple, level: int, what: str):

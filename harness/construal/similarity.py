@@ -10,6 +10,7 @@ import numpy as np
 
 from harness.construal.beliefs import Beliefs, Facts, apply_facts, revise
 from harness.construal.knowledge import Knowledge, check_axes
+from harness.construal.methods import ConstrualMethod
 from harness.construal.params import WITHIN_TOLERANCE, ConstrualParams, level_value
 
 
@@ -42,3 +43,7 @@ def construe(beliefs: Beliefs, facts: Facts, level: int, knowledge: Knowledge,
         if len(there):
             predicted[:, k] = inherits[:, there].any(axis=1)
     return apply_facts(beliefs.with_matrix(predicted), facts)
+
+
+METHOD = ConstrualMethod("similarity", construe, lambda params: params.similarity_thresholds,
+                         label="similarity", colour="#1f1fff", authors_abstraction=1)

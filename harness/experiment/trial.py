@@ -32,11 +32,12 @@ from harness.agent.navigation import Navigator, Point
 from harness.agent.plan_run import PlanRunResult, PlanVisit, run_plan
 from harness.agent.session import mission_factory, navigator, search_ticks
 from harness.config import Config, config_hash
-from harness.construal import ConstrualParams, Knowledge, construe, initial_beliefs
+from harness.construal import CONSTRUAL_METHODS, ConstrualParams, Knowledge, construe, initial_beliefs
 from harness.experiment.learning import TrialMemory
 from harness.experiment.row import RunEntry, TrialRow
 from harness.malmo.client import MalmoEnvClient
 from harness.planning import Level, Plan, PlannerSettings, PlanningSession, Recipes, ScoreRule, plan_session
+from harness.registry import load_plugins
 from harness.world import World
 
 log = logging.getLogger(__name__)
@@ -73,6 +74,7 @@ class MapContext:
 
     @classmethod
     def build(cls, cfg: Config, world: World, map_name: str, knowledge: Knowledge | None = None) -> MapContext:
+        load_plugins(cfg.plugins)     # in every process that runs trials: a sweep's workers and Ray actors
         if knowledge is None:
             from harness.knowledge.build import build_knowledge
 
@@ -94,12 +96,9 @@ class TrialOutcome:
 
 
 def level_values(method: str, params: ConstrualParams) -> tuple[float, ...]:
-    """Each level's hop count or threshold, as the authors' score reads it (none: thresholds)."""
-    if method == "direct":
-        return tuple(float(h) for h in params.direct_hops)
-    if method == "clustering":
-        return params.clustering_thresholds
-    return params.similarity_thresholds
+    """Each level's hop count or threshold, as the authors' score reads it (the method's entry
+    in the construal registry says which)."""
+    return CONSTRUAL_METHODS.get(method).level_values(params)
 
 
 def planner_settings(cfg: Config, method: str, n_locations: int, params: ConstrualParams,

@@ -19,6 +19,7 @@ import mission_xml
 from harness.config import Config, ConfigError, load_config, unknown_item, with_overrides
 from harness.gym.sources import MissionDocument
 from harness.malmo.client import NS, mission_element
+from harness.registry import MAPS
 from harness.world import World, load_world
 from harness.world.files import load_data
 from mission_xml.build import XML_DECLARATION
@@ -41,8 +42,8 @@ class TownTask:
         cfg = config if isinstance(config, Config) else (load_config(config) if config is not None else Config())
         if time_limit_ms is not None:
             cfg = with_overrides(cfg, mission={"time_limit_ms": time_limit_ms})
-        if map_name not in ("low", "medium", "high"):
-            raise ConfigError(f"map_name: {map_name!r} is not one of low, medium, high")
+        if map_name not in MAPS:
+            raise ConfigError(f"map_name: {MAPS.unknown(map_name)}")
         self.config, self.task, self.map_name = cfg, task, map_name
         problem = unknown_item(task, list(self.world.items))
         if problem:

@@ -18,13 +18,25 @@ from pathlib import Path
 
 import pandas as pd
 
+from harness.construal.methods import authors_loop_order
+from harness.registry import CONSTRUAL_METHODS, MAPS
 from harness.report.conditions import Condition
-from harness.report.results import MAPS
 
 AUTHORS_COLUMNS = ("iTrial", "iTask", "iAbs", "iSet", "iPPR", "iSeed", "tsStart", "tsEnd", "tPlan", "tRun",
                    "tTotal", "tMC", "dMC", "nObs", "nPS", "nRunNP", "nRun", "result", "lastPlan")
-ABSTRACTION = {"direct": 0, "similarity": 1, "clustering": 2, "none": None}
-LOOP_ORDER = {"direct": 0, "similarity": 1, "clustering": 2, "none": 3}
+
+
+def abstraction(method: str) -> int | None:
+    """A method's ``iAbs`` (its registered ``authors_abstraction``): None, an empty cell, for none, a
+    plugin's method and one not registered here."""
+    return CONSTRUAL_METHODS.get(method).authors_abstraction if method in CONSTRUAL_METHODS else None
+
+
+def loop_order(methods: Sequence[str]) -> dict[str, int]:
+    """Each method's place in their loop (abstractions 0, 1, 2, none, then the others)."""
+    order = authors_loop_order()
+    extra = sorted(set(methods) - set(order))
+    return {**order, **{m: len(order) + k for k, m in enumerate(extra)}}
 
 
 def authors_time(iso: str) -> str:
@@ -39,13 +51,14 @@ def authors_plan(last_plan: list) -> str:
 def authors_rows(rows: pd.DataFrame, task_order: Sequence[str]) -> pd.DataFrame:
     """``rows`` (one condition) as the authors' results table, in their loop's order."""
     tasks = list(task_order) + sorted(set(rows["task"]) - set(task_order))
+    map_sets = {m: MAPS.get(m).set if m in MAPS else len(MAPS) for m in set(rows["map"])}
     ordered = rows.assign(
-        _task=rows["task"].map(tasks.index), _abs=rows["construal"].map(LOOP_ORDER),
-        _set=rows["map"].map(MAPS.index)).sort_values(["_task", "_abs", "_set", "plans_per_replan", "seed"])
+        _task=rows["task"].map(tasks.index), _abs=rows["construal"].map(loop_order(list(rows["construal"]))),
+        _set=rows["map"].map(map_sets)).sort_values(["_task", "_abs", "_set", "plans_per_replan", "seed"])
     return pd.DataFrame({
         "iTrial": range(len(ordered)),
         "iTask": ordered["task"].to_numpy(),
-        "iAbs": pd.Series([ABSTRACTION[c] for c in ordered["construal"]], dtype=object),  # None: an empty cell
+        "iAbs": pd.Series([abstraction(c) for c in ordered["construal"]], dtype=object),  # None: an empty cell
         "iSet": ordered["_set"].to_numpy(),
         "iPPR": ordered["plans_per_replan"].to_numpy(),
         "iSeed": ordered["seed"].to_numpy(),

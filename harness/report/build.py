@@ -8,6 +8,7 @@ and writes the files.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import re
 from collections.abc import Mapping, Sequence
@@ -17,14 +18,17 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from harness.registry import PluginError, load_plugins
 from harness.report import tables
 from harness.report.authors_xlsx import write_authors_xlsx
 from harness.report.conditions import Condition, label_conditions
 from harness.report.figure5 import plot_figure5
 from harness.report.layout import PAPER, Measure, cell, delta_cell, side_by_side
 from harness.report.markdown import markdown_table
+from harness.report.axes import baseline, construals, maps
+from harness.report.axes import label as method_label
 from harness.report.paper import PaperResults, paper_results
-from harness.report.results import CONSTRUALS, MAPS, Source, read_results
+from harness.report.results import Source, read_results
 from harness.report.ttests import paper_style, welch_success_tests
 
 log = logging.getLogger(__name__)
@@ -36,8 +40,13 @@ PLAN_TIME = Measure("Plan Time* (s)", "plan_time_s_mean", "plan_time_s_sd", 3)
 TABLE2 = (DISTANCE, Measure("Survey Agreement (%)", "survey_agreement", compare=False, shared=True), SUCCESS, TRIALS)
 TABLE3 = (DISTANCE, SUCCESS, TRIALS)
 TABLE4 = (PLAN_TIME, DISTANCE, SUCCESS, TRIALS)
-FIGURE5 = (*(Measure(m.title(), m, decimals=1, interval=(f"{m}_lo", f"{m}_hi")) for m in MAPS),
-           Measure("Low → High", "drop", decimals=1))
+
+
+def figure5_measures(map_names: Sequence[str]) -> tuple[Measure, ...]:
+    """Figure 5's columns: each map's success rate, then the drop from the first map to the last."""
+    return (*(Measure(m.title(), m, decimals=1, interval=(f"{m}_lo", f"{m}_hi")) for m in map_names),
+            Measure(f"{map_names[0].title()} → {map_names[-1].title()}", "drop", decimals=1))
+
 #: What every table's success rates carry, said once under each.
 INTERVAL_NOTE = ("Success rates carry their 95 % Wilson score interval, [low, high]: the rates these trials are "
                  "consistent with; where two intervals overlap much, these trials do not tell the two apart (the "
@@ -85,8 +94,12 @@ def build_report(directories: Sequence[Path], out: Path, *, compare_paper: bool 
     """Read the stores, compute every table per condition and write the report into ``out``;
     ``census``: with the census of every trial world (:mod:`harness.report.visibility`)."""
     rows, sources = read_results(list(directories))
+    import_recorded_plugins(sources)
     rows, conditions = label_conditions(rows, reserved=(PAPER,))
+    methods, map_names = construals(rows["construal"]), maps(rows["map"])
     paper = paper_results()
+    paper = dataclasses.replace(paper, construal_names={m: method_label(m, paper.construal_names) for m in
+                                                        (*paper.construal_names, *methods)})
     per_condition = {c.label: rows[rows["label"] == c.label] for c in conditions}
     compared = paper if compare_paper else None
 
@@ -102,17 +115,17 @@ def build_report(directories: Sequence[Path], out: Path, *, compare_paper: bool 
                       each(lambda r: tables.by_task(r, paper.task_order, paper.survey_agreement)), TABLE2,
                       compared.tasks if compared else None, paper.task_order, task_display(paper)),
         table_section("table3", "Table 3: by map complexity", f"Distance* over successful trials only. {INTERVAL_NOTE}",
-                      "Map Complexity", each(tables.by_map), TABLE3, compared.maps if compared else None, MAPS),
+                      "Map Complexity", each(tables.by_map), TABLE3, compared.maps if compared else None, map_names),
         table_section("table4", "Table 4: by construal method", "Plan time* (seconds: the paper printed minutes, "
                       "shown here in seconds) and distance* over successful trials only. " + INTERVAL_NOTE,
                       "Construal Method", by_construal, TABLE4,
-                      compared.construals if compared else None, CONSTRUALS, paper.construal_names),
+                      compared.construals if compared else None, methods, paper.construal_names),
         *(census_sections(rows, sources, paper) if census else ()),
         ttest_section(tests, compared, paper),
         table_section("figure5_csv", "Figure 5: success rate (%) by map complexity",
                       "Per construal method and map; the last column is the change from the low to the high map "
-                      f"in percentage points. {INTERVAL_NOTE}", "Construal Method", by_map_and_construal, FIGURE5,
-                      compared.figure5 if compared else None, CONSTRUALS, paper.construal_names),
+                      f"in percentage points. {INTERVAL_NOTE}", "Construal Method", by_map_and_construal,
+                      figure5_measures(map_names), compared.figure5 if compared else None, methods, paper.construal_names),
     ]
     out.mkdir(parents=True, exist_ok=True)
     for s in sections:
@@ -152,13 +165,14 @@ def headline(by_construal: Mapping[str, pd.DataFrame], tests: Mapping[str, pd.Da
             break
         frame = frame.drop(columns=dropped)
         text = markdown_table(frame.set_index(frame.columns[0]), frame.columns[0])
-    lines = [text, "", "Welch t-tests of success against none (n: trials on each side; all pairs in report.md):"]
+    base = baseline()
+    lines = [text, "", f"Welch t-tests of success against {base} (n: trials on each side; all pairs in report.md):"]
     for label, t in tests.items():
         for (a, b), r in t.iterrows():
-            if a != "none":
+            if a != base:
                 continue
             lines.append(f"  {label + ': ' if several else ''}{names.construal_names.get(b, b)}: "
-                         f"{r['success_b']:.1f} % vs none {r['success_a']:.1f} % (n {r['n_b']:.0f} / {r['n_a']:.0f}), "
+                         f"{r['success_b']:.1f} % vs {base} {r['success_a']:.1f} % (n {r['n_b']:.0f} / {r['n_a']:.0f}), "
                          f"{paper_style(r['t'], r['df'], r['p'])}")
     return "\n".join(lines)
 
@@ -215,10 +229,23 @@ def write_figure5(rates: Mapping[str, pd.DataFrame], by_construal: Mapping[str, 
     overall = {label: t["success_pct"].to_dict() for label, t in by_construal.items()}
     differences = {}
     if paper is not None:
-        differences = {label: r[list(MAPS)] - paper.figure5.reindex(r.index)[list(MAPS)] for label, r in rates.items()}
+        columns = [m for m in maps() if m in paper.figure5.columns]
+        differences = {label: r[columns] - paper.figure5.reindex(r.index)[columns] for label, r in rates.items()}
         panels[PAPER_PANEL] = paper.figure5
         overall[PAPER_PANEL] = paper.construals["success_pct"].to_dict()
     return plot_figure5(panels, overall, names, out, differences)
+
+
+def import_recorded_plugins(sources: Sequence[Source]) -> None:
+    """The plugin modules the stores' conditions were run with, imported where they can be (so
+    that their methods are labelled and coloured as registered); one that cannot is named, and
+    its methods are shown under their own names."""
+    for source in sources:
+        for settings in source.settings.values():
+            try:
+                load_plugins(tuple(settings.get("plugins") or ()))
+            except PluginError as exc:
+                log.warning("%s: %s", source.store, exc)
 
 
 def task_display(paper: PaperResults) -> dict[str, str]:

@@ -13,10 +13,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from harness.report.results import CONSTRUALS, MAPS
-
-#: The paper's bar colours: none black, direct red, similarity blue, clustering green.
-COLOURS = {"none": "black", "direct": "#d62728", "similarity": "#1f1fff", "clustering": "#1a7f1a"}
+from harness.report.axes import colour, construals, label, maps
 
 
 def plot_figure5(panels: Mapping[str, pd.DataFrame], overall: Mapping[str, Mapping[str, float]],
@@ -57,24 +54,28 @@ def plot_figure5(panels: Mapping[str, pd.DataFrame], overall: Mapping[str, Mappi
 
 
 def draw_bars(ax, rates: pd.DataFrame, names: Mapping[str, str], overall: Mapping[str, float]) -> None:
-    """One group of bars per map, one bar per construal, each labelled with its value."""
-    width = 0.8 / len(CONSTRUALS)
-    x = np.arange(len(MAPS))
-    for k, construal in enumerate(CONSTRUALS):
-        if construal not in rates.index:
-            continue
-        values = np.array([rates.at[construal, m] if m in rates.columns else np.nan for m in MAPS], dtype=float)
+    """One group of bars per map, one bar per construal (however many), each labelled with its value;
+    the paper's bar colours (none black, direct red, similarity blue, clustering green) are theirs in
+    the construal registry."""
+    methods = construals(rates.index)
+    columns = maps()
+    width = 0.8 / max(1, len(methods))
+    x = np.arange(len(columns))
+    for k, construal in enumerate(methods):
+        values = np.array([rates.at[construal, m] if m in rates.columns else np.nan for m in columns],
+                          dtype=float)
         rate = overall.get(construal, np.nan)
-        label = names.get(construal, construal).title() + (f" ({rate:.2f})" if np.isfinite(rate) else "")
+        legend = label(construal, names).title() + (f" ({rate:.2f})" if np.isfinite(rate) else "")
         low, high = (np.array([rates.at[construal, f"{m}_{end}"] if f"{m}_{end}" in rates.columns else np.nan
-                               for m in MAPS], dtype=float) for end in ("lo", "hi"))
+                               for m in columns], dtype=float) for end in ("lo", "hi"))
         errors = np.nan_to_num(np.vstack([values - low, high - values]))    # the 95 % interval, where known
-        bars = ax.bar(x + (k - 1.5) * width, np.nan_to_num(values), width, color=COLOURS[construal], label=label,
+        offset = (k - (len(methods) - 1) / 2) * width
+        bars = ax.bar(x + offset, np.nan_to_num(values), width, color=colour(construal, methods), label=legend,
                       yerr=errors, error_kw={"ecolor": "grey", "elinewidth": 0.8, "capsize": 2})
         for bar, v, top in zip(bars, values, np.fmax(values, high)):
             if np.isfinite(v):
                 ax.text(bar.get_x() + bar.get_width() / 2, top + (1 if v >= 0 else -1), f"{v:.1f}", ha="center",
                         va="bottom" if v >= 0 else "top", fontsize=7, fontweight="bold")
-    ax.set_xticks(x, [m.title() for m in MAPS])
+    ax.set_xticks(x, [m.title() for m in columns])
     ax.set_xlabel("Map Complexity")
     ax.legend(loc="upper center", ncol=2, fontsize=8)

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from harness.report.results import CONSTRUALS, MAPS
+from harness.registry import CONSTRUAL_METHODS, MAPS
 from harness.world import DataError
 from harness.world.files import load_data
 
@@ -50,22 +50,24 @@ def paper_results() -> PaperResults:
         **where.mean_sd(r, "distance", "tasks", i),
         "survey_agreement": where.number(r, "survey_agreement", "tasks", i)} for i, r in enumerate(data["tasks"])])
     maps = pd.DataFrame([{
-        "map": where.choice(r, "map", MAPS, "maps", i), "success_pct": where.number(r, "success", "maps", i),
+        "map": where.choice(r, "map", MAPS.names(), "maps", i), "success_pct": where.number(r, "success", "maps", i),
         **where.mean_sd(r, "distance", "maps", i)} for i, r in enumerate(data["maps"])])
     construals = pd.DataFrame([{
-        "construal": where.choice(r, "construal", CONSTRUALS, "construals", i),
+        "construal": where.choice(r, "construal", CONSTRUAL_METHODS.names(), "construals", i),
         "success_pct": where.number(r, "success", "construals", i),
         **where.mean_sd(r, "plan_time", "construals", i), **where.mean_sd(r, "distance", "construals", i)}
         for i, r in enumerate(data["construals"])])
     for part in ("mean", "sd"):      # the paper printed minutes; our tables show seconds
         construals[f"plan_time_s_{part}"] = 60.0 * construals.pop(f"plan_time_{part}")
     ttests = pd.DataFrame([{
-        "a": where.choice(r, "a", CONSTRUALS, "ttests", i), "b": where.choice(r, "b", CONSTRUALS, "ttests", i),
+        "a": where.choice(r, "a", CONSTRUAL_METHODS.names(), "ttests", i),
+        "b": where.choice(r, "b", CONSTRUAL_METHODS.names(), "ttests", i),
         "t": where.number(r, "t", "ttests", i), "df": where.number(r, "df", "ttests", i),
         "p": where.number(r, "p", "ttests", i)} for i, r in enumerate(data["ttests"])])
-    figure5 = pd.DataFrame({c: {m: where.number(data["figure5"].get(c, {}), m, f"figure5.{c}", None) for m in MAPS}
-                            for c in CONSTRUALS}).T
-    figure5["drop"] = figure5["high"] - figure5["low"]
+    paper_maps = MAPS.builtins()           # the paper's grid: the built-in maps and methods
+    figure5 = pd.DataFrame({c: {m: where.number(data["figure5"].get(c, {}), m, f"figure5.{c}", None)
+                                for m in paper_maps} for c in CONSTRUAL_METHODS.builtins()}).T
+    figure5["drop"] = figure5[paper_maps[-1]] - figure5[paper_maps[0]]
     return PaperResults(
         tasks=tasks.set_index("task"), maps=maps.set_index("map"), construals=construals.set_index("construal"),
         ttests=ttests.set_index(["a", "b"]), figure5=figure5,

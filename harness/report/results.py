@@ -26,8 +26,6 @@ log = logging.getLogger(__name__)
 
 STORE_NAME = "results.sqlite"
 STORE_COLUMNS = ("key", "config_hash", "condition", "task", "construal", "map", "seed", "status", "row")
-CONSTRUALS = ("none", "direct", "similarity", "clustering")
-MAPS = ("low", "medium", "high")
 RESULTS = ("success", "failure")
 
 #: Trial-row fields the report reads, with the types a row must give them.
@@ -42,7 +40,9 @@ ROW_FIELDS: dict[str, tuple[type, ...]] = {
 }
 #: Fields a row may lack (rows of older stores): the trial's game-traffic record, relative to its store.
 OPTIONAL_FIELDS: dict[str, tuple[type, ...]] = {"record": (str, type(None))}
-CHOICES = {"construal": CONSTRUALS, "map": MAPS, "result": RESULTS}
+#: Fields with a closed set of values (a construal or map may be any name, a plugin's too: the report
+#: orders and labels them from the registries, :mod:`harness.report.axes`).
+CHOICES = {"result": RESULTS}
 
 
 class ResultsError(DataError):

@@ -14,7 +14,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from harness.report.results import CONSTRUALS, MAPS
+from harness.report.axes import construals, drop_ends, maps
 
 DISTANCE_UNIT_CM = 1e4  # the paper's "Distance (10^5)" = mean(distance_cm) / 1e4
 #: The normal quantile of a two-sided 95 % interval.
@@ -71,27 +71,28 @@ def by_task(rows: pd.DataFrame, task_order: Sequence[str], survey: Mapping[str, 
 
 def by_map(rows: pd.DataFrame) -> pd.DataFrame:
     """Table 3: per map complexity, distance* and success."""
-    return summary_by(rows, "map", MAPS, ("distance",))
+    return summary_by(rows, "map", maps(rows["map"]), ("distance",))
 
 
 def by_construal(rows: pd.DataFrame) -> pd.DataFrame:
     """Table 4: per construal method, plan time*, distance* and success."""
-    return summary_by(rows, "construal", CONSTRUALS, ("plan_time_s", "distance"))
+    return summary_by(rows, "construal", construals(rows["construal"]), ("plan_time_s", "distance"))
 
 
 def success_by_map_and_construal(rows: pd.DataFrame) -> pd.DataFrame:
     """Figure 5's values: success % per construal (rows) and map (columns, NaN for a map not
     run), each with its 95 % interval (``<map>_lo``, ``<map>_hi``), and ``drop``, the change from
-    the low to the high map in percentage points (negative when success falls)."""
+    the least to the most complex map in percentage points (negative when success falls)."""
     m = trial_measures(rows)
     counts = m.pivot_table(index="construal", columns="map", values="success", aggfunc=["sum", "count"])
-    index = [c for c in CONSTRUALS if c in set(m["construal"])]
-    won = counts["sum"].reindex(index=index, columns=list(MAPS))
-    ran = counts["count"].reindex(index=index, columns=list(MAPS))
+    columns = maps(m["map"])
+    won = counts["sum"].reindex(index=construals(m["construal"]), columns=columns)
+    ran = counts["count"].reindex(index=construals(m["construal"]), columns=columns)
     rates = 100.0 * won / ran
     rates.columns.name = None
-    rates["drop"] = rates["high"] - rates["low"]
-    for map_name in MAPS:
+    low, high = drop_ends(columns) or (columns[0], columns[0])
+    rates["drop"] = rates[high] - rates[low]
+    for map_name in columns:
         intervals = [wilson_interval(k, n) for k, n in zip(won[map_name], ran[map_name])]
         rates[f"{map_name}_lo"] = [lo for lo, _ in intervals]
         rates[f"{map_name}_hi"] = [hi for _, hi in intervals]

@@ -14,13 +14,14 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from harness.report.results import CONSTRUALS
+from harness.report.axes import baseline, construals
 
 
 def construal_pairs(present: set[str]) -> list[tuple[str, str]]:
-    """none vs each method, then the methods against each other, as the paper lists them."""
-    methods = [c for c in CONSTRUALS if c in present and c != "none"]
-    against_none = [("none", m) for m in methods] if "none" in present else []
+    """none (the baseline) vs each method, then the methods against each other, as the paper lists them."""
+    base = baseline()
+    methods = [c for c in construals(present) if c != base]
+    against_none = [(base, m) for m in methods] if base in present else []
     return against_none + list(combinations(methods, 2))
 
 

@@ -23,7 +23,8 @@ import pandas as pd
 
 from harness.experiment.census import Census, take_census
 from harness.planning.recipes import Recipes
-from harness.report.results import MAPS, Source
+from harness.report.axes import maps
+from harness.report.results import Source
 from harness.world import World
 
 log = logging.getLogger(__name__)
@@ -80,7 +81,7 @@ def task_visibility(rows: pd.DataFrame, censuses: Mapping[tuple[str, int], Censu
     tasks = [t for t in order if t in set(rows["task"])] + sorted(set(rows["task"]) - set(order))
     for task in tasks:
         line: dict[str, float] = {}
-        for m in MAPS:
+        for m in maps(rows["map"]):
             trials = rows[(rows["task"] == task) & (rows["map"] == m)]
             seeds = sorted({int(s) for s in trials["seed"]} & {s for (cm, s) in censuses if cm == m})
             if not seeds:
@@ -90,7 +91,7 @@ def task_visibility(rows: pd.DataFrame, censuses: Mapping[tuple[str, int], Censu
             line[f"makeable {m}"] = 100.0 * sum(f[1] for f in found) / len(found)
             line[f"success {m}"] = 100.0 * float((trials["result"] == "success").mean())
         table[task] = line
-    columns = [f"{kind} {m}" for kind in ("seen", "makeable", "success") for m in MAPS]
+    columns = [f"{kind} {m}" for kind in ("seen", "makeable", "success") for m in maps(rows["map"])]
     return pd.DataFrame.from_dict(table, orient="index").reindex(columns=columns).dropna(axis=1, how="all")
 
 
@@ -102,4 +103,4 @@ def census_totals(censuses: Mapping[tuple[str, int], Census]) -> pd.DataFrame:
         t = totals.setdefault(m, {})
         for k, v in census.totals().items():
             t[k] = t.get(k, 0) + v
-    return pd.DataFrame.from_dict(totals, orient="index").reindex([m for m in MAPS if m in totals])
+    return pd.DataFrame.from_dict(totals, orient="index").reindex([m for m in maps(m for m, _ in censuses) if m in totals])

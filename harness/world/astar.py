@@ -8,13 +8,16 @@ routes, in :mod:`harness.world.authors_astar`), an unreachable goal is an error,
 any search when the two cells lie in different components.
 
 The neighbour table and the connected components are computed once per maze; a query is then a
-plain heap-based A* over integer cell ids, and its answer is kept (a trial asks for the same few
-legs, between entrances, search points and exits, again and again).
+plain heap-based A* over integer cell ids (:func:`astar`, which the agent's block map searches with
+too), and its answer is kept (a trial asks for the same few legs, between entrances, search points
+and exits, again and again).
 """
 
 from __future__ import annotations
 
 import heapq
+from collections.abc import Callable, Collection, Iterable
+from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
@@ -24,6 +27,52 @@ from harness.world.maze import Cell, Maze
 
 class Unreachable(ValueError):
     """No path exists between two points of the maze."""
+
+
+@dataclass(frozen=True)
+class Search:
+    """What an :func:`astar` search found: the goal node reached (None: none), and the cost and
+    parent of every node it reached."""
+    found: int | None
+    best: dict[int, float]
+    parent: dict[int, int]
+
+    def path_to(self, node: int) -> list[int]:
+        """The nodes from the start to ``node`` (a reached one), both included."""
+        out = [node]
+        while self.parent[out[-1]] != out[-1]:
+            out.append(self.parent[out[-1]])
+        out.reverse()
+        return out
+
+
+def astar(start: int, goals: Collection[int], neighbours: Callable[[int], Iterable[tuple[int, float]]],
+          h: Callable[[int], float], *, prefer_low_h: bool = False) -> Search:
+    """A* over integer nodes: ``neighbours(i)`` gives (node, step cost) pairs, ``h`` the heuristic.
+
+    Ties of f are broken by the lower h first when ``prefer_low_h``, then by the order nodes were
+    pushed (first pushed, first popped), so a search is deterministic. A node is re-expanded when
+    a stale heap entry of it pops (no closed set); a cost counts as lower only by more than 1e-9.
+    """
+    best = {start: 0.0}
+    parent = {start: start}
+    h0 = h(start)
+    heap = [(h0, h0 if prefer_low_h else 0.0, 0, start)]
+    counter = 0
+    while heap:
+        _, _, _, i = heapq.heappop(heap)
+        if i in goals:
+            return Search(i, best, parent)
+        gi = best[i]
+        for j, cost in neighbours(i):
+            gj = gi + cost
+            if gj < best.get(j, float("inf")) - 1e-9:
+                best[j] = gj
+                parent[j] = i
+                counter += 1
+                hj = h(j)
+                heapq.heappush(heap, (gj + hj, hj if prefer_low_h else 0.0, counter, j))
+    return Search(None, best, parent)
 
 
 #: Cell paths a PathFinder keeps (each a few dozen cells).
@@ -84,34 +133,10 @@ class PathFinder:
         def h(i: int) -> float:
             return abs(i // cols - gr) * dz + abs(i % cols - gc) * dx
 
-        best = {s: 0.0}
-        parent = {s: -1}
-        # (f, tie-breaker: lower h first, then a counter for a deterministic order, cell)
-        heap = [(h(s), h(s), 0, s)]
-        counter = 0
-        neighbours = self._neighbours
-        while heap:
-            _, _, _, i = heapq.heappop(heap)
-            if i == g:
-                break
-            gi = best[i]
-            for j, cost in neighbours[i]:
-                gj = gi + cost
-                if gj < best.get(j, float("inf")) - 1e-9:
-                    best[j] = gj
-                    parent[j] = i
-                    counter += 1
-                    hj = h(j)
-                    heapq.heappush(heap, (gj + hj, hj, counter, j))
-        else:  # pragma: no cover - excluded by the component check
+        found = astar(s, (g,), self._neighbours.__getitem__, h, prefer_low_h=True)
+        if found.found is None:  # pragma: no cover - excluded by the component check
             raise Unreachable(f"no path from cell {start} to cell {goal}")
-        path = []
-        i = g
-        while i != -1:
-            path.append((i // cols, i % cols))
-            i = parent[i]
-        path.reverse()
-        return path
+        return [(i // cols, i % cols) for i in found.path_to(g)]
 
     def path(self, start: tuple[float, float], goal: tuple[float, float]) -> list[tuple[float, float]]:
         """Waypoints (cell centres, world x, z) from the cell of ``start`` to the cell of ``goal``.

@@ -15,12 +15,13 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Literal
 
+from harness.registry import MAPS
 from harness.world.files import DataError, data_file, header_rows, load_data
 
 METHODS = ("craft", "smelt", "brew", "drop", "spawn", "gather", "empty")
 VARIANTS_FILE = "item_variants.yaml"
-_COLUMNS = ("type", "id_item", "id_block", "name", "s0_loc", "s1_loc", "s2_loc", "method",
-            "c0", "c1", "c2", "c3", "c4", "n0", "n1", "n2", "n3", "n4", "nC")
+_COLUMNS = ("type", "id_item", "id_block", "name", "method",
+            "c0", "c1", "c2", "c3", "c4", "n0", "n1", "n2", "n3", "n4", "nC")   # and each map's survey column
 
 
 @dataclass(frozen=True)
@@ -30,7 +31,7 @@ class Item:
     name: str                       # id_item: display name, unique
     malmo_type: str                 # id_block: the Malmo ItemType/BlockType name
     draw: Literal["item", "block"]  # DrawItem (ItemType rows) or DrawBlock (BlockType rows)
-    survey: tuple[str, str, str]    # survey location on the low, medium, high map
+    survey: tuple[str, ...]         # survey location per map location set (low, medium, high: s0..s2_loc)
     method: str                     # how it is obtained: craft, smelt, brew, drop, spawn, gather, empty
     ingredients: tuple[tuple[str, int], ...]  # (ingredient display name, count)
     output_count: int               # nC: items one recipe makes
@@ -122,7 +123,8 @@ def load_items(clt_dir: Path, verify: bool = True) -> ItemTable:
     path = data_file(Path(clt_dir), "truth.xlsx", verify)
     colours, variants, variants_path = load_variants()
     items = []
-    for i, row in enumerate(header_rows(path, _COLUMNS)):
+    surveyed = [m.survey_column for m in sorted(MAPS, key=lambda m: m.set)]
+    for i, row in enumerate(header_rows(path, (*_COLUMNS, *surveyed))):
         where = f"{path}: row {i + 2}"
         name = _text(row["id_item"])
         if name is None:
@@ -138,11 +140,11 @@ def load_items(clt_dir: Path, verify: bool = True) -> ItemTable:
             ing = _text(row[f"c{k}"])
             if ing is not None:
                 ingredients.append((ing, _count(row[f"n{k}"], f"{where} n{k}")))
-        survey = tuple(_text(row[f"s{k}_loc"]) or "" for k in range(3))
+        survey = tuple(_text(row[column]) or "" for column in surveyed)
         items.append(Item(
             index=i, name=name, malmo_type=_text(row["id_block"]) or "",
             draw="item" if kind == "ItemType" else "block",
-            survey=survey,  # type: ignore[arg-type]
+            survey=survey,
             method=method, ingredients=tuple(ingredients),
             output_count=_count(row["nC"], f"{where} nC"),
             colour=colours.get(name), variant=variants.get(name)))

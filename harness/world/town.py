@@ -1,7 +1,7 @@
-"""The town map: 18 labelled locations (``map.xlsx``) and the three map complexities.
+"""The town map: 18 labelled locations (``map.xlsx``) on the registered map complexities.
 
 A map of complexity low, medium or high holds the locations of sets 0, 0-1 or 0-2 (6, 12 or
-18 locations). The last row of map.xlsx (``loc == "map"``) is the whole extent of the town.
+18 locations; :mod:`harness.world.maps`). The last row of map.xlsx (``loc == "map"``) is the whole extent of the town.
 """
 
 from __future__ import annotations
@@ -14,8 +14,7 @@ from functools import cached_property
 from pathlib import Path
 
 from harness.world.files import DataError, data_file, header_rows
-
-MAP_SETS = {"low": 0, "medium": 1, "high": 2}
+from harness.world.maps import MAP_SETS
 _COLUMNS = ("set", "loc", "xmin", "xmax", "zmin", "zmax", "xent", "zent", "xmid", "zmid")
 
 
