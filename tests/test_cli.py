@@ -47,7 +47,8 @@ def test_config_errors_are_one_line_and_exit_2(tmp_path):
     bad.write_text("grid:\n  maps: [huge]\n")
     out = clt("data", "check", "--config", str(bad))
     assert out.returncode == 2
-    assert out.stderr.strip() == f"clt: error: {bad}: grid.maps[0]: 'huge' is not one of low, medium, high"
+    assert out.stderr.strip() == f"clt: error: {bad}: grid.maps[0]: 'huge' is not a registered map complexity " \
+                                 "(registered: low, medium, high; a plugin module listed under plugins: registers more)"
 
 
 def test_walk_against_no_malmo_is_one_clear_line(tmp_path, clt_dir):

@@ -39,14 +39,15 @@ def test_shipped_tasks_are_items(world):
 
 
 @pytest.mark.parametrize("text, message", [
-    ("grid:\n  maps: [low, medium, huge]\n", r"exp\.yaml: grid\.maps\[2\]: 'huge' is not one of low, medium, high"),
+    ("grid:\n  maps: [low, medium, huge]\n", r"exp\.yaml: grid\.maps\[2\]: 'huge' is not a registered map complexity \(registered: low, medium, "
+     r"high;"),
     ("grid:\n  seeds: [1, two]\n", r"exp\.yaml: grid\.seeds\[1\]: 'two' should be an integer"),
     ("trial:\n  max_plans: 0\n", r"exp\.yaml: trial\.max_plans: 0 is below the minimum 1"),
     ("trial:\n  max_plan: 3\n", r"exp\.yaml: trial\.max_plan: unknown key \(did you mean 'max_plans'\?\)"),
     ("colour: red\n", r"exp\.yaml: colour: unknown key"),
     ("trial: 5\n", r"exp\.yaml: trial: 5 should be a mapping"),
     ("construal:\n  similarity_thresholds: 0.8\n", r"construal\.similarity_thresholds: 0\.8 should be a list"),
-    ("agent:\n  motion: fly\n", r"agent\.motion: 'fly' is not one of continuous, teleport"),
+    ("agent:\n  motion: fly\n", r"agent\.motion: 'fly' is not a registered motion \(registered: continuous, teleport;"),
     ("grid:\n  seeds: []\n", r"grid\.seeds: must not be empty"),
     ("mission:\n  ms_per_tick: true\n", r"mission\.ms_per_tick: True should be an integer"),
     ("backend:\n  kind: mock\n  read_timeout_s: -1\n", r"backend\.read_timeout_s: -1\.0 must be greater than 0"),

@@ -7,12 +7,13 @@ import dataclasses
 import types
 import typing
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import pytest
 
 from harness.config import Config, ConfigError, RESULT_NEUTRAL_KEYS, config_from_mapping, config_hash, neutral_keys
 from harness.config import with_overrides
+from harness.registry import Registry
 
 #: The keys reviewed as outcome-neutral. Marking another key neutral (leaving it out of the hash, so
 #: two conditions differing only there would share results) must change this list in review too.
@@ -22,7 +23,9 @@ REVIEWED_NEUTRAL = {
     "knowledge.requests_per_minute", "knowledge.timeout_s", "knowledge.max_attempts", "knowledge.max_wait_s",
     "knowledge.offline", "backend.malmo", "backend.connect_timeout_s", "backend.read_timeout_s",
     "backend.start_timeout_s",
-    "backend.mock_spin_us"}          # how the mock waits for a request, not what its world does
+    "backend.mock_spin_us",          # how the mock waits for a request, not what its world does
+    "plugins"}                       # which modules register names: a trial's own names key it (and a
+                                     # plugin cannot re-register a name another module registered)
 
 #: Keys that are valid only beside another (checked together): set on both sides of a comparison.
 COMPANIONS = {"knowledge.vectors": {"vectors_path": "/nowhere/numberbatch-en-19.08.txt.gz"},
@@ -31,7 +34,7 @@ COMPANIONS = {"knowledge.vectors": {"vectors_path": "/nowhere/numberbatch-en-19.
 
 def leaf_keys(cls: type = Config, prefix: str = "") -> list[tuple[str, dataclasses.Field, Any]]:
     """(dotted key, field, type) of every key of the schema, sections walked into."""
-    hints = typing.get_type_hints(cls)
+    hints = typing.get_type_hints(cls, include_extras=True)
     out = []
     for f in dataclasses.fields(cls):
         if f.metadata.get("internal"):
@@ -52,9 +55,11 @@ def alternatives(tp: Any, value: Any) -> list[Any]:
         return ([None] if value is not None else []) + alternatives(inner, value)
     if origin is Literal:
         return [a for a in args if a != value]
+    if origin is Annotated and isinstance(args[1], Registry):      # a registered name: another one
+        return [name for name in args[1].names() if name != value]
     if origin is tuple:
-        if typing.get_origin(args[0]) is Literal:
-            return [list(value[:1]) if len(value) > 1 else [a for a in typing.get_args(args[0]) if a not in value][:1]]
+        if typing.get_origin(args[0]) in (Literal, Annotated):
+            return [list(value[:1]) if len(value) > 1 else [a for a in alternatives(args[0], None) if a not in value][:1]]
         if value:
             return [[alt, *value[1:]] for alt in alternatives(args[0], value[0])] + [list(value) * 2]
         return [[alt] for alt in alternatives(args[0], None)]

@@ -218,7 +218,7 @@ def test_levels_out_of_range_and_unknown_methods_are_clear_errors():
     b = initial_beliefs(k)
     with pytest.raises(ValueError, match="level 3 is out of range"):
         construe("similarity", b, Facts(), 3, k, ConstrualParams())
-    with pytest.raises(ValueError, match="'magic' is not one of none, direct, similarity, clustering"):
+    with pytest.raises(ValueError, match="'magic' is not a registered construal method \\(registered: none, direct, similarity, clustering"):
         construe("magic", b, Facts(), 0, k, ConstrualParams())
 
 

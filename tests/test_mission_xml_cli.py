@@ -57,7 +57,8 @@ def _error(argv: list[str], capsys) -> str:
     (["--task", "caek"], "--task: 'caek' is not an item of truth.xlsx (did you mean 'cake'?)"),
     (["--task", "Cake"], "--task: 'Cake' is not an item of truth.xlsx (did you mean 'cake'?)"),
     (["--at", "9999,9999"], "--at: '9999,9999' is outside the town (x -7..229, z 587..797); give a point inside it"),
-    (["--map", "huge"], "--map: 'huge' is not one of low, medium, high"),
+    (["--map", "huge"], "--map: 'huge' is not a registered map complexity (registered: low, medium, high; a plugin "
+                        "module listed under plugins: registers more)"),
     (["--seed", "three"], "--seed: 'three' is not an integer"),
     (["--at", "1,2,3"], "--at: '1,2,3' should be X,Z (two numbers, e.g. 42.5,700)"),
     (["--at", "1,nan"], "--at: '1,nan' should be two finite numbers"),

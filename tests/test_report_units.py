@@ -93,20 +93,21 @@ def test_bars_are_the_values_in_the_papers_places_labels_and_colours():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from harness.report.figure5 import COLOURS, draw_bars
+    from harness.registry import CONSTRUAL_METHODS
+    from harness.report.figure5 import draw_bars
 
     fig, ax = plt.subplots()
     draw_bars(ax, figure5_rates(), {"none": "none", "clustering": "clustering"}, {"none": 25.0})
     none, clustering = (c for c in ax.containers if isinstance(c, matplotlib.container.BarContainer))
     assert [b.get_height() for b in none] == [50.0, 25.0, 0.0]
     assert [b.get_height() for b in clustering] == [75.0, 0.0, 100.0]      # a map not run: no bar height
-    width = 0.8 / 4
-    assert [round(b.get_x() + b.get_width() / 2, 6) for b in none] == [round(x - 1.5 * width, 6) for x in range(3)]
-    assert [round(b.get_x() + b.get_width() / 2, 6) for b in clustering] == [round(x + 1.5 * width, 6)
+    width = 0.8 / 2                                                        # two methods, two bars a map
+    assert [round(b.get_x() + b.get_width() / 2, 6) for b in none] == [round(x - 0.5 * width, 6) for x in range(3)]
+    assert [round(b.get_x() + b.get_width() / 2, 6) for b in clustering] == [round(x + 0.5 * width, 6)
                                                                             for x in range(3)]
     assert none[0].get_width() == pytest.approx(width)
-    assert matplotlib.colors.to_hex(none[0].get_facecolor()) == matplotlib.colors.to_hex(COLOURS["none"])
-    assert matplotlib.colors.to_hex(clustering[0].get_facecolor()) == COLOURS["clustering"]
+    assert matplotlib.colors.to_hex(none[0].get_facecolor()) == matplotlib.colors.to_hex("black")
+    assert matplotlib.colors.to_hex(clustering[0].get_facecolor()) == CONSTRUAL_METHODS.get("clustering").colour
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["None (25.00)", "Clustering"]
     labels = sorted((round(t.get_position()[1], 3), t.get_text()) for t in ax.texts)
     assert labels == [(1.0, "0.0"), (26.0, "25.0"), (51.0, "50.0"), (76.0, "75.0"), (101.0, "100.0")]
@@ -127,7 +128,7 @@ def test_a_negative_difference_is_labelled_below_its_bar():
     draw_bars(ax, pd.DataFrame({"low": [-10.0], "medium": [5.0], "high": [0.0]}, index=["direct"]), {}, {})
     texts = {t.get_text(): (t.get_position()[1], t.get_verticalalignment()) for t in ax.texts}
     assert texts["-10.0"] == (-11.0, "top") and texts["5.0"] == (6.0, "bottom")
-    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["Direct"]
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["Direct Retrieval"]   # its registered label
     plt.close(fig)
 
 
@@ -144,3 +145,28 @@ def test_the_figure_has_a_panel_per_condition_and_a_row_of_differences_when_comp
     two = plot_figure5({"ours": figure5_rates(), "paper": figure5_rates()}, {}, names, tmp_path / "two.png",
                        differences={"ours": figure5_rates() - 10.0})
     assert size(two) == (2 * size(one)[0], 2 * size(one)[1])
+
+
+def test_figure5_draws_a_bar_per_method_however_many_centred_on_each_map():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from harness.report.figure5 import draw_bars
+
+    methods = ["none", "direct", "similarity", "clustering", "not_registered_here"]
+    rates = pd.DataFrame({"low": [10.0, 20, 30, 40, 50], "medium": [1.0, 2, 3, 4, 5], "high": [5.0, 4, 3, 2, 1]},
+                         index=list(reversed(methods)))           # the registry's order, not the frame's
+    fig, ax = plt.subplots()
+    draw_bars(ax, rates, {}, {})
+    bars = [c for c in ax.containers if isinstance(c, matplotlib.container.BarContainer)]
+    assert len(bars) == 5
+    width = 0.8 / 5
+    centres = [[round(b.get_x() + b.get_width() / 2, 6) for b in c] for c in bars]
+    assert centres == [[round(x + (k - 2) * width, 6) for x in range(3)] for k in range(5)]
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["None", "Direct Retrieval", "Similarity",
+                                                                   "Clustering", "Not_Registered_Here"]
+    assert [b[0].get_height() for b in bars] == [50.0, 40.0, 30.0, 20.0, 10.0]
+    assert len({matplotlib.colors.to_hex(c[0].get_facecolor()) for c in bars}) == 5
+    plt.close(fig)
