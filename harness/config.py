@@ -218,8 +218,9 @@ class MissionConfig:
 @dataclass(frozen=True)
 class AgentConfig:
     """The body: navigation, control and search."""
-    motion: MotionName = _spec("continuous", doc="how the body goes: a registered motion (continuous: walking on "
-                                                  "the game; teleport: jumps after a model of the walker)")
+    motion: MotionName = _spec(factory=lambda: MOTIONS.builtins()[0],
+                               doc="how the body goes: a registered motion (default continuous: walking on the game; "
+                                   "teleport: jumps after a model of the walker)")
     route: Literal["listed", "shortest"] = _spec("listed", doc="listed: the authors' clockwise order")
     search_seconds: float = _spec(60.0, gt=0.0, doc="game seconds of searching per location")
     waypoint_tolerance: float = _spec(1.0, gt=0.0, doc="blocks")

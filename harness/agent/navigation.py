@@ -52,7 +52,7 @@ Point = tuple[float, float]
 
 @dataclass(frozen=True)
 class NavigationSettings:
-    motion: str = "continuous"          # a registered motion (harness.agent.motion): continuous | teleport
+    motion: str = MOTIONS.builtins()[0]  # a registered motion (harness.agent.motion): continuous | teleport
     astar: str = "ours"                 # ours | authors: the coarse routes (see harness.config AgentConfig.astar)
     waypoint_tolerance: float = 1.0     # blocks, at the leg's final target
     pass_tolerance: float = 1.6         # blocks, at intermediate waypoints

@@ -6,6 +6,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from harness.registry import MAPS
 from harness.world import World
 
 Point = tuple[float, float]
@@ -61,8 +62,9 @@ def save(fig: Any, ax: Any, out: Path) -> None:
 
 
 def plot_path(world: World, path: Sequence[Point], waypoints: Sequence[Point], out: Path, *,
-              title: str = "", map_name: str = "high") -> None:
-    fig, ax = town_axes(world, map_name, title)
+              title: str = "", map_name: str | None = None) -> None:
+    """``map_name``: whose locations are drawn as on the map (default: the most complex built-in)."""
+    fig, ax = town_axes(world, map_name or MAPS.builtins()[-1], title)
     if waypoints:
         wx, wz = zip(*waypoints)
         ax.plot(wx, wz, "o--", color="tab:orange", ms=3, lw=0.8, label="A* waypoints")

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from harness.malmo.record import Mission, Note, Record, Run
+from harness.registry import MAPS
 from harness.world import World
 
 RUN_COLOURS = ("tab:red", "tab:purple", "tab:orange", "tab:cyan", "tab:brown", "tab:pink", "tab:olive",
@@ -140,7 +141,7 @@ def plot_record(world: World, record: Record, out: Path, run: int | None = None)
 
     runs = [r for r in record.runs() if run is None or r.number == run]
     map_name = next((r.start.get("map") for r in runs if r.start and r.start.get("map")),
-                    (record.header.get("meta") or {}).get("map", "high"))
+                    (record.header.get("meta") or {}).get("map", MAPS.builtins()[-1]))
     highlight = {}
     for r in runs:
         for v in (r.start or {}).get("visits") or []:
