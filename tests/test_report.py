@@ -261,9 +261,9 @@ def corrupt(kind, directory):
         write_store(directory, [row])
         return "row has no field 'distance_cm'"
     if kind == "bad value":
-        row["map"] = "huge"
+        row["result"] = "maybe"
         write_store(directory, [row])
-        return "map = 'huge' should be one of low, medium, high"
+        return "result = 'maybe' should be one of success, failure"
     write_store(directory, [], errors=[row])
     return "no finished trials (status 'done') to report (1 stored with an error)"
 
@@ -278,6 +278,21 @@ def test_a_bad_store_is_one_clear_error(kind, tmp_path):
         build_report([good, bad], tmp_path / "out")
     assert message in str(err.value)
     assert not (tmp_path / "out").exists()  # nothing written before every store has been read
+
+
+def test_a_method_no_registry_here_holds_is_reported_after_the_registered_ones(tmp_path):
+    # a store from a plugin this process cannot import: its rows still count, under their own name
+    rows = hand_rows() + [trial_row("oak sign", "elsewhere_method", "low", s, s % 2 == 0) for s in range(4)]
+    write_store(tmp_path / "store", rows)
+    report = build_report([tmp_path / "store"], tmp_path / "out")
+    table4 = read_csv(report.path("table4"))
+    assert list(table4) == ["none", "direct", "similarity", "elsewhere_method"]
+    assert number(table4["elsewhere_method"]["success_pct"]) == 50.0
+    assert number(table4["elsewhere_method"]["trials"]) == 4
+    assert list(read_csv(report.path("figure5_csv"))) == ["none", "direct", "similarity", "elsewhere_method"]
+    with open(report.path("ttests"), newline="", encoding="utf-8") as fh:
+        pairs = {(r[0], r[1]) for r in list(csv.reader(fh))[1:]}
+    assert ("none", "elsewhere_method") in pairs and ("direct", "elsewhere_method") in pairs
 
 
 def test_cli_missing_store_is_one_line_and_exit_2(tmp_path):
