@@ -127,6 +127,9 @@ def load_plugins(modules: Sequence[str]) -> None:
         except ImportError as exc:
             raise PluginError(f"plugin module {module!r} cannot be imported: {exc} (is it on PYTHONPATH "
                               "or installed, in every process that runs trials?)") from exc
+        except Exception as exc:        # e.g. it registers a name another module registered
+            raise PluginError(f"plugin module {module!r} failed as it was imported: {type(exc).__name__}: "
+                              f"{exc}") from exc
         _loaded.add(module)
         log.debug("plugin %s imported", module)
 

@@ -58,6 +58,19 @@ def test_a_plugin_that_cannot_be_imported_is_refused_naming_it():
         config_from_mapping({"plugins": ["json", "no_such_plugin_here"]}, "cond.yaml")
 
 
+def test_a_plugin_may_not_register_a_name_again(tmp_path, monkeypatch):
+    (tmp_path / "shadowing_plugin.py").write_text(
+        "from harness.construal import ConstrualMethod\n"
+        "from harness.registry import CONSTRUAL_METHODS\n"
+        "CONSTRUAL_METHODS.register(ConstrualMethod('none', None, lambda p: (0.0,), label='x', colour='red'))\n",
+        encoding="utf-8")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    with pytest.raises(ConfigError, match=r"cond.yaml: plugins\[0\]: plugin module 'shadowing_plugin' failed as it "
+                                          r"was imported: ValueError: construal method 'none' is registered already"):
+        config_from_mapping({"plugins": ["shadowing_plugin"]}, "cond.yaml")
+    assert CONSTRUAL_METHODS.get("none").label == "none"
+
+
 def test_the_default_grid_is_the_builtin_entries_whatever_a_plugin_registers(monkeypatch, tmp_path):
     monkeypatch.syspath_prepend(str(PLUGINS))
     cfg = load_config(toy_config(tmp_path))
