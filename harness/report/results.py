@@ -24,8 +24,6 @@ from harness.world import DataError
 
 log = logging.getLogger(__name__)
 
-CONSTRUALS = ("none", "direct", "similarity", "clustering")
-MAPS = ("low", "medium", "high")
 RESULTS = ("success", "failure")
 
 #: Trial-row fields the report reads, with the types a row must give them.
@@ -40,7 +38,9 @@ ROW_FIELDS: dict[str, tuple[type, ...]] = {
 }
 #: Fields a row may lack (rows of older stores): the trial's game-traffic record, relative to its store.
 OPTIONAL_FIELDS: dict[str, tuple[type, ...]] = {"record": (str, type(None))}
-CHOICES = {"construal": CONSTRUALS, "map": MAPS, "result": RESULTS}
+#: Fields with a closed set of values (a construal or map may be any name, a plugin's too: the report
+#: orders and labels them from the registries, :mod:`harness.report.axes`).
+CHOICES = {"result": RESULTS}
 
 
 class ResultsError(DataError):
