@@ -12,7 +12,7 @@ import statistics
 import time
 
 from harness.config import Config
-from harness.world import load_world
+from clt_world import load_world
 
 
 def main() -> None:

@@ -15,9 +15,9 @@ import os
 import statistics
 
 from harness.config import Config
-from harness.world import MAP_SETS, load_world
-from harness.world.authors_astar import AuthorsPathFinder
-from harness.world.maze import Cell, Maze
+from clt_world import MAP_SETS, load_world
+from clt_world.authors_astar import AuthorsPathFinder
+from clt_world.maze import Cell, Maze
 
 
 def length(maze: Maze, cells: list[Cell]) -> float:

@@ -32,7 +32,7 @@ from harness.construal import construe, initial_beliefs  # noqa: E402
 from harness.construal.beliefs import Facts  # noqa: E402
 from harness.experiment.trial import MapContext, level_values, planner_settings  # noqa: E402
 from harness.planning import Level, expansion_depths, plan_session  # noqa: E402
-from harness.world import load_world  # noqa: E402
+from clt_world import load_world  # noqa: E402
 
 METHODS = ("none", "direct", "similarity", "clustering")
 SEEDS = (0, 1, 2)

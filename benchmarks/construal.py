@@ -24,7 +24,7 @@ from harness.config import Config, with_overrides
 from harness.construal import METHODS, ConstrualParams, Facts, construe, initial_beliefs, revise
 from harness.construal.direct import level_table
 from harness.knowledge.build import build_knowledge
-from harness.world import load_world
+from clt_world import load_world
 
 
 def median_ms(fn, repeat: int) -> float:

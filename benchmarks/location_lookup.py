@@ -25,7 +25,7 @@ from harness.agent.sightings import SightingLog
 from harness.config import load_config, with_set
 from harness.experiment.trial import MapContext, TrialSpec, run_trial
 from harness.malmo.backends import MockServer
-from harness.world import MAP_SETS, World, load_world
+from clt_world import MAP_SETS, World, load_world
 
 STEP = 0.25
 

@@ -18,7 +18,7 @@ from collections import Counter
 from lxml import etree
 
 from harness.config import Config, MissionConfig
-from harness.world import load_world
+from clt_world import load_world
 from mission_xml import build_mission
 
 MODES = {"built": MissionConfig(), "file": MissionConfig(world="file", world_file="saves/small_town")}

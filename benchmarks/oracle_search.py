@@ -30,7 +30,7 @@ from harness.agent.plan_run import PlanVisit, run_plan
 from harness.agent.session import client_for, mission_factory, navigator, search_ticks
 from harness.config import load_config, with_overrides
 from harness.malmo.backends import MockServer
-from harness.world import load_world
+from clt_world import load_world
 
 MODES = ("continuous", "teleport")
 PHASES = ("build", "start", "walk/search", "exit")

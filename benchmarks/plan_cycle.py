@@ -21,7 +21,7 @@ from harness.construal import construe, initial_beliefs
 from harness.construal.beliefs import Facts
 from harness.experiment.trial import MapContext, level_values, planner_settings
 from harness.planning import Level, plan_session
-from harness.world import load_world
+from clt_world import load_world
 
 METHODS = ("none", "direct", "similarity", "clustering")
 

@@ -18,7 +18,7 @@ from harness.agent.plan_run import PlanVisit, run_plan
 from harness.agent.session import client_for, mission_factory, navigator, search_ticks
 from harness.config import Config, load_config, with_overrides
 from harness.malmo.backends import mock_servers
-from harness.world import World, load_world
+from clt_world import World, load_world
 
 
 def benchmark_plan(world: World, cfg: Config, seed: int) -> list[PlanVisit]:

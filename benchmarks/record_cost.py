@@ -27,7 +27,7 @@ from harness.malmo.backends import mock_servers
 from harness.experiment.recording import RecordingObserver, finish_record, open_trial_record
 from harness.experiment.trial import MapContext, TrialSpec, run_trial
 from harness.malmo.record import Recorder, read_record
-from harness.world import load_world
+from clt_world import load_world
 from plan_run import benchmark_plan
 
 

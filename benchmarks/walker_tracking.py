@@ -23,7 +23,7 @@ from harness.agent.body import Body
 from harness.agent.session import client_for, mission_factory, navigator
 from harness.config import load_config, with_overrides
 from harness.malmo.backends import MockServer
-from harness.world import load_world
+from clt_world import load_world
 
 
 def off_track(p: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> tuple[float, float]:

@@ -4,7 +4,7 @@ the trained policy's return next to the untrained one's.
     pip install -e '.[sb3]'        # on this project's machines first: pip install torch==2.13.0 (the CPU build)
     python examples/ppo_town.py [--timesteps 8192] [--envs 1] [--task cake] [--map low] [--trial-seed 0]
 
-The task: reach where the task item lies (``data/gym_town.yaml``: +5, +10, +20 on first coming within
+The task: reach where the task item lies (``clt_world/data/gym_town.yaml``: +5, +10, +20 on first coming within
 32, 16 and 8 blocks of it, +100 at it, which ends the episode; 60 s of game time). The policy sees
 FullStats (position, yaw...) and picks one of three commands per step: walk straight on, or walk
 turning left or right; each step is 5 game ticks (0.25 s). Every episode is the same trial seed's

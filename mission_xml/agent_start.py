@@ -4,7 +4,7 @@ A trial's first mission starts where the authors' ``get_Placement`` put it: ``ra
 then x = randint(xmin, xmax) + 0.5 and z = randint(zmin, zmax) + 0.5 over the town's extent (the
 ``map`` row of map.xlsx); every later mission starts where the previous one ended. Either way the
 point is snapped to the nearest free maze cell, as the authors' ``nearest_pos`` did (with the
-harness's own :meth:`~harness.world.Maze.snap`).
+harness's own :meth:`~clt_world.Maze.snap`).
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 import random
 
-from harness.world import World
+from clt_world import World
 from mission_xml.datafiles import whole_number
 
 

@@ -24,8 +24,8 @@ import random
 from functools import lru_cache
 from typing import NamedTuple
 
-from harness.world import MAP_SETS, Item, Location, Rect, World
-from harness.world.malmo_types import rejected_types
+from clt_world import MAP_SETS, Item, Location, Rect, World
+from clt_world.malmo_types import rejected_types
 from mission_xml.datafiles import whole_number
 from mission_xml.geometry import INTERIOR_MARGIN
 from mission_xml.skips import hazard_types

@@ -12,17 +12,17 @@ from functools import lru_cache
 
 from lxml import etree
 
-from harness.config import ConfigError, MissionConfig
-from harness.world import World
+from clt_world import World
+from clt_world.mission_terms import GROUND_Y
 from mission_xml.agent_start import agent_start, start_position
 from mission_xml.drawing import draw_cuboid, draw_placed
 from mission_xml.handlers import agent_section, mod_settings, server_initial_conditions, server_quits
 from mission_xml.palette import load_palette
 from mission_xml.placement import item_placements
+from mission_xml.settings import MissionSettings, MissionSettingsError
 from mission_xml.terrain import authors_terrain
 from mission_xml.town_drawing import town_cuboids
 from mission_xml.validate import validate_mission
-from mission_xml.geometry import GROUND_Y
 from mission_xml.xmltree import MALMO_NS, child, decimal_text, tag
 
 log = logging.getLogger(__name__)
@@ -36,7 +36,7 @@ def mission_summary(task: str, map_name: str, seed: int, plan: int | None = None
     return text if plan is None else f"{text}, plan {plan}"
 
 
-def build_mission(world: World, cfg: MissionConfig, *, map_name: str, seed: int,
+def build_mission(world: World, cfg: MissionSettings, *, map_name: str, seed: int,
                   agent_at: tuple[float, float] | None = None, summary: str = "", look_around: bool = False) -> str:
     """The mission XML for one plan run on ``map_name`` with the trial's ``seed``.
 
@@ -55,7 +55,7 @@ def build_mission(world: World, cfg: MissionConfig, *, map_name: str, seed: int,
     return template.fill(summary, x, z)
 
 
-def write_mission(world: World, cfg: MissionConfig, *, map_name: str, seed: int, x: float, z: float,
+def write_mission(world: World, cfg: MissionSettings, *, map_name: str, seed: int, x: float, z: float,
                   summary: str, validate: bool = True, look_around: bool = False) -> str:
     """The whole document written from scratch (no cached part), agent at (x, z)."""
     mission = etree.Element(tag("Mission"), nsmap={None: MALMO_NS})
@@ -91,7 +91,7 @@ _X, _Z = 987654.25, -987654.75    # stand-ins for the agent's x and z (no other 
 
 
 @lru_cache(maxsize=16)
-def _template(world: World, cfg: MissionConfig, map_name: str, seed: int, look_around: bool) -> _Template:
+def _template(world: World, cfg: MissionSettings, map_name: str, seed: int, look_around: bool) -> _Template:
     """Write the document once with stand-ins, validated with real values in their place (a
     decimal and a string put where a decimal and a string stood keep it valid)."""
     start = agent_start(world, seed)
@@ -116,7 +116,7 @@ def _text_content(text: str) -> str:
     return etree.tostring(el, encoding="unicode")[3:-4]
 
 
-def _world(handlers: etree._Element, world: World, cfg: MissionConfig, map_name: str) -> etree._Element:
+def _world(handlers: etree._Element, world: World, cfg: MissionSettings, map_name: str) -> etree._Element:
     """The world generator and the DrawingDecorator with its scenery: the built town (or none
     on a saved map), then the authors' terrain edits where ``mission.terrain`` asks for them
     (items are added after, as their document drew them)."""
@@ -126,7 +126,7 @@ def _world(handlers: etree._Element, world: World, cfg: MissionConfig, map_name:
         scenery = list(town_cuboids(world, map_name))
     else:
         if not cfg.world_file:
-            raise ConfigError("mission.world_file: must name the saved town map (FileWorldGenerator src) "
+            raise MissionSettingsError("mission.world_file: must name the saved town map (FileWorldGenerator src) "
                               "when mission.world is 'file'")
         child(handlers, "FileWorldGenerator", src=cfg.world_file, forceReset="true")
         scenery = []

@@ -1,13 +1,13 @@
 """Numbers from the data files and map.xlsx, as the mission layer reads them.
 
-(The project's YAML data files are read with :func:`harness.world.files.load_data`.)
+(The project's YAML data files are read with :func:`clt_world.files.load_data`.)
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from harness.world import DataError
+from clt_world import DataError
 
 
 def whole_number(value: Any, where: str) -> int:

@@ -1,12 +1,12 @@
-"""The nine exit markers (``data/exit_markers.yaml``): where each plan run's mission ends."""
+"""The nine exit markers (``clt_world/data/exit_markers.yaml``): where each plan run's mission ends."""
 
 from __future__ import annotations
 
 from functools import lru_cache
 from typing import NamedTuple
 
-from harness.world import DataError
-from harness.world.files import load_data
+from clt_world import DataError
+from clt_world.files import load_data
 
 EXITS_FILE = "exit_markers.yaml"
 

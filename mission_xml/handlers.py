@@ -12,10 +12,10 @@ from __future__ import annotations
 
 from lxml import etree
 
-from harness.config import MissionConfig
+from clt_world.mission_terms import (BLOCK_LOOK, BLOCK_OBS, BLOCK_OBS_MAX, BLOCK_OBS_MIN, GROUND_Y, ITEM_LOOK, ITEM_OBS,
+                                     ITEM_OBS_RANGE, LOOK_AROUND, LOOK_UP)
 from mission_xml.exits import exit_markers
-from mission_xml.geometry import (BLOCK_LOOK, BLOCK_OBS_MAX, BLOCK_OBS_MIN, GROUND_Y, ITEM_LOOK, ITEM_OBS_RANGE,
-                                  LOOK_AROUND, LOOK_UP)
+from mission_xml.settings import MissionSettings
 from mission_xml.xmltree import child, decimal_text
 
 AGENT_NAME = "Agent"
@@ -23,7 +23,7 @@ TURN_SPEED_DEGS = 480  # the authors' turnSpeedDegs (their rotate() assumes 480 
 START_TIME = 6000      # noon
 
 
-def mod_settings(mission: etree._Element, cfg: MissionConfig) -> None:
+def mod_settings(mission: etree._Element, cfg: MissionSettings) -> None:
     child(child(mission, "ModSettings"), "MsPerTick", str(cfg.ms_per_tick))
 
 
@@ -37,14 +37,14 @@ def server_initial_conditions(server: etree._Element) -> None:
     child(conditions, "AllowSpawning", "false")
 
 
-def server_quits(handlers: etree._Element, cfg: MissionConfig) -> None:
+def server_quits(handlers: etree._Element, cfg: MissionSettings) -> None:
     child(handlers, "ServerQuitFromTimeUp", timeLimitMs=str(cfg.time_limit_ms))
     child(handlers, "ServerQuitWhenAnyAgentFinishes")
 
 
-def agent_section(mission: etree._Element, cfg: MissionConfig, x: float, z: float, look_around: bool = False) -> None:
+def agent_section(mission: etree._Element, cfg: MissionSettings, x: float, z: float, look_around: bool = False) -> None:
     """The agent: Creative, its observations and commands, the exit markers; ``look_around``
-    adds the teleporting agent's wider ranges (``mission_xml.geometry.LOOK_AROUND``)."""
+    adds the teleporting agent's wider ranges (``clt_world.mission_terms.LOOK_AROUND``)."""
     section = child(mission, "AgentSection", mode="Creative")
     child(section, "Name", AGENT_NAME)
     start = child(section, "AgentStart")
@@ -54,11 +54,11 @@ def agent_section(mission: etree._Element, cfg: MissionConfig, x: float, z: floa
     child(handlers, "ObservationFromFullStats")
     nearby = child(handlers, "ObservationFromNearbyEntities")
     xr, yr, zr = ITEM_OBS_RANGE
-    child(nearby, "Range", name="item_obs", xrange=str(xr), yrange=str(yr), zrange=str(zr))
+    child(nearby, "Range", name=ITEM_OBS, xrange=str(xr), yrange=str(yr), zrange=str(zr))
     if look_around:
         child(nearby, "Range", name=ITEM_LOOK, xrange=str(LOOK_AROUND), yrange=str(LOOK_UP), zrange=str(LOOK_AROUND))
     grids = child(handlers, "ObservationFromGrid")
-    grid = child(grids, "Grid", name="block_obs")
+    grid = child(grids, "Grid", name=BLOCK_OBS)
     child(grid, "min", **dict(zip("xyz", map(str, BLOCK_OBS_MIN))))
     child(grid, "max", **dict(zip("xyz", map(str, BLOCK_OBS_MAX))))
     if look_around:

@@ -1,4 +1,4 @@
-"""The blocks the ``built`` town is made of (``data/town_palette.yaml``): ground, walls, floors.
+"""The blocks the ``built`` town is made of (``clt_world/data/town_palette.yaml``): ground, walls, floors.
 
 The agent's ``block_obs`` counts every block it sees as a sighting of that Malmo type's items,
 so the visible scenery must not use any truth.xlsx type; the palette file says which blocks
@@ -14,9 +14,9 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-from harness.world import DataError
-from harness.world.files import load_data
-from mission_xml.geometry import FLOOR_Y
+from clt_world import DataError
+from clt_world.files import load_data
+from clt_world.mission_terms import FLOOR_Y
 
 PALETTE_FILE = "town_palette.yaml"
 

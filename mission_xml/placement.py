@@ -6,7 +6,7 @@ rectangle 3 blocks in from its edges. The columns come from a shuffle of the loc
 with ``random.Random`` keyed by (map, seed), so every plan run of a trial sees the same world.
 Locations are crowded (the low map's house gets 154 blocks and 273 items for 108 interior
 columns), so the blocks are laid out to keep the location walkable and everything visible:
-- a block that is a full solid cube (:mod:`harness.world.blocks`) is set into the floor
+- a block that is a full solid cube (:mod:`clt_world.blocks`) is set into the floor
   (y = 3, one per column): ``block_obs`` reaches one block below the agent's feet, so it is seen,
   and the agent walks over it;
 - the other blocks (flowers, fences, slabs, chests...) and full cubes beyond one per column stand
@@ -49,11 +49,12 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import Literal
 
-from harness.world import MAP_SETS, DataError, Item, Location, World
+from clt_world import MAP_SETS, DataError, Item, Location, World
 from mission_xml.authors_placement import ColumnDraw, authors_draws, their_draws
 from mission_xml.datafiles import whole_number
-from harness.world.blocks import collision_top, is_full_cube
-from mission_xml.geometry import FLOOR_Y, GROUND_Y, INTERIOR_MARGIN, TOP_VISIBLE_Y
+from clt_world.blocks import collision_top, is_full_cube
+from clt_world.mission_terms import FLOOR_Y, GROUND_Y
+from mission_xml.geometry import INTERIOR_MARGIN, TOP_VISIBLE_Y
 from mission_xml.skips import skipped_items
 
 PlacementMode = Literal["every_item", "one_per_type", "authors_exact"]

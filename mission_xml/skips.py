@@ -1,7 +1,7 @@
 """Which items of truth.xlsx a mission does not draw, and why.
 
-Two reasons: Malmo's schema rejects the item's type (``harness.world.malmo_types.rejected_types``:
-today only ``end_crystal``), or the type traps, kills or wrecks (``data/mission_hazards.yaml``:
+Two reasons: Malmo's schema rejects the item's type (``clt_world.malmo_types.rejected_types``:
+today only ``end_crystal``), or the type traps, kills or wrecks (``clt_world/data/mission_hazards.yaml``:
 water, lava, cobweb, the shulker boxes, ...). Every mission of every map skips the same items.
 """
 
@@ -10,9 +10,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 
-from harness.world import DataError, ItemTable
-from harness.world.malmo_types import rejected_types
-from harness.world.files import load_data
+from clt_world import DataError, ItemTable
+from clt_world.malmo_types import rejected_types
+from clt_world.files import load_data
 
 HAZARDS_FILE = "mission_hazards.yaml"
 

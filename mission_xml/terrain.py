@@ -1,4 +1,4 @@
-"""The authors' terrain edits on their saved town (``data/authors_terrain.yaml``), drawn with
+"""The authors' terrain edits on their saved town (``clt_world/data/authors_terrain.yaml``), drawn with
 ``mission.terrain: authors`` (the default in ``mission.world: file`` missions, on top of the
 user's copy of that map; ``configs/paper.yaml`` draws them over the built town too), first in the
 DrawingDecorator, before the items, where their document drew them.
@@ -14,8 +14,8 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-from harness.world import DataError, World
-from harness.world.files import load_data
+from clt_world import DataError, World
+from clt_world.files import load_data
 from mission_xml.drawing import Cuboid
 
 TERRAIN_FILE = "authors_terrain.yaml"

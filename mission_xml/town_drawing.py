@@ -1,7 +1,7 @@
 """The ``built`` town (``mission.world: built``): the authors' town drawn from their published
 data alone, so any Malmo client can run the experiment without their world save.
 
-How it is drawn (blocks from ``data/town_palette.yaml``, none of them an item's type):
+How it is drawn (blocks from ``clt_world/data/town_palette.yaml``, none of them an item's type):
 1. The ground: a ``FlatWorldGenerator`` whose top layer, at y = 3, is the street block; the
    agent walks at y = 4.
 2. The walls: maze.xlsx's 50 x 50 cells cover the town's extent (x -7..229, z 587..797, so a
@@ -23,10 +23,10 @@ from functools import lru_cache
 
 import numpy as np
 
-from harness.world import World
+from clt_world import World
 from mission_xml.datafiles import whole_number
 from mission_xml.drawing import Cuboid
-from mission_xml.geometry import FLOOR_Y, GROUND_Y
+from clt_world.mission_terms import FLOOR_Y, GROUND_Y
 from mission_xml.palette import load_palette
 
 

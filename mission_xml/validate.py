@@ -12,8 +12,8 @@ from pathlib import Path
 
 from lxml import etree
 
-from harness.world.files import DataError
-from harness.world.malmo_types import schema_dir as find_schema_dir
+from clt_world.files import DataError
+from clt_world.malmo_types import schema_dir as find_schema_dir
 from mission_xml.xmltree import tag
 
 

@@ -6,7 +6,8 @@ from decimal import Decimal
 
 from lxml import etree
 
-MALMO_NS = "http://ProjectMalmo.microsoft.com"
+
+from clt_world.mission_terms import MALMO_NS
 
 
 def tag(name: str) -> str:

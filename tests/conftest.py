@@ -23,7 +23,7 @@ def clt_dir() -> Path:
 
 @pytest.fixture(scope="session")
 def world(clt_dir):
-    from harness.world import load_world
+    from clt_world import load_world
 
     return load_world(clt_dir)
 

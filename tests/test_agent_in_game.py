@@ -146,7 +146,7 @@ def test_plan_fails_at_the_first_item_not_found(world, mock):
 
 
 def test_a_plan_with_a_location_off_the_map_is_refused_before_any_mission(world):
-    from harness.world.town import NotOnMap
+    from clt_world.town import NotOnMap
 
     cfg = config("teleport")
     with socket.socket() as s:

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from harness.world.astar import PathFinder, Unreachable
-from harness.world.maze import Maze
-from harness.world.town import Rect
+from clt_world.astar import PathFinder, Unreachable
+from clt_world.maze import Maze
+from clt_world.town import Rect
 
 
 def maze_from(rows: list[str], cell: tuple[float, float] = (1.0, 1.0)) -> Maze:

@@ -11,10 +11,10 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from harness.agent.navigation import NavigationSettings, Navigator
-from harness.world.astar import PathFinder
-from harness.world.authors_astar import AuthorsPathFinder
-from harness.world.maze import Maze
-from harness.world.town import Rect
+from clt_world.astar import PathFinder
+from clt_world.authors_astar import AuthorsPathFinder
+from clt_world.maze import Maze
+from clt_world.town import Rect
 
 
 class Node:
@@ -180,10 +180,11 @@ def test_the_navigator_walks_their_waypoints(world):
 
 
 def fresh_block_map(nav: Navigator):
+    from clt_world.mission_terms import BLOCK_OBS_MAX, BLOCK_OBS_MIN
     from harness.agent.local_map import BlockMap
 
     prior, x0, z0, zone = nav._prior
-    return BlockMap(prior, x0, z0, zone, 4.0)
+    return BlockMap(prior, x0, z0, zone, 4.0, BLOCK_OBS_MIN, BLOCK_OBS_MAX)
 
 
 def test_every_leg_heads_for_each_of_their_waypoints(world):

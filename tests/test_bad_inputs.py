@@ -23,12 +23,12 @@ from harness import PROJECT_ROOT
 from harness.commands.errors import EXIT_DATA, EXIT_NO_GAME, EXIT_USAGE
 from harness.experiment.store import ResultStore
 from harness.malmo.record import Recorder
-from harness.world.malmo_types import schema_dir
+from clt_world.malmo_types import schema_dir
 from results_store import trial_row
 
 CLT = (sys.executable, "-m", "harness")
 MOCK = (sys.executable, "-m", "mock_minecraft")
-MAP_MODULE = (sys.executable, "-m", "harness.report.mission_map")
+MAP_MODULE = (sys.executable, "-m", "harness.commands.map")
 DISTANCES = (sys.executable, "benchmarks/paper_distances.py")
 DEMO = "configs/demo.yaml"
 WALK = ("walk", "--config", DEMO, "--map", "low", "--to", "house")

@@ -5,7 +5,10 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
+from clt_world.mission_terms import BLOCK_OBS_MAX, BLOCK_OBS_MIN
 from harness.agent.local_map import BlockMap, standable
+
+GRID = (BLOCK_OBS_MIN, BLOCK_OBS_MAX)   # the missions' block_obs, as the generator writes it
 
 
 def grid_with(obstacles: dict[tuple[int, int, int], str], floor: str = "double_stone_slab") -> list[str]:
@@ -21,7 +24,7 @@ def grid_with(obstacles: dict[tuple[int, int, int], str], floor: str = "double_s
 def test_standable_reads_feet_and_head_levels():
     g = grid_with({(1, 0, 0): "stone", (2, 1, 0): "stone", (-1, 0, 0): "carpet", (0, 0, 2): "fence",
                    (0, 0, -2): "red_flower"})
-    free = standable(g)
+    free = standable(g, *GRID)
     assert free.shape == (7, 7)
     assert not free[3, 4]          # a block at the feet
     assert not free[3, 5]          # a block at head height
@@ -36,7 +39,7 @@ def open_map(blocked: set[tuple[int, int]] = frozenset(), size: int = 20) -> Blo
     prior = np.ones((size, size), dtype=bool)
     for x, z in blocked:
         prior[z, x] = False
-    return BlockMap(prior, 0, 0, np.zeros_like(prior), ground_y=4.0)
+    return BlockMap(prior, 0, 0, np.zeros_like(prior), 4.0, *GRID)
 
 
 def columns(points, start):

@@ -10,10 +10,10 @@ import pytest
 from mission_xml_parse import NS, drawn_items, find, parse
 
 from harness import PROJECT_ROOT
-from harness.config import ConfigError, MissionConfig
-from harness.world.malmo_types import SchemaPathError, schema_dir
-from mission_xml import (GROUND_Y, MissionInvalid, agent_start, build_mission, exit_markers, item_placements,
-                         validate_mission)
+from harness.config import MissionConfig
+from clt_world.malmo_types import SchemaPathError, schema_dir
+from mission_xml import (GROUND_Y, MissionInvalid, MissionSettingsError, agent_start, build_mission, exit_markers,
+                         item_placements, validate_mission)
 from mission_xml.palette import load_palette
 from mission_xml.terrain import authors_terrain
 from mission_xml.town_drawing import town_cuboids
@@ -218,7 +218,7 @@ def test_the_two_world_modes(world, missions):
 
 
 def test_file_mode_needs_the_world_file(world):
-    with pytest.raises(ConfigError, match=r"mission\.world_file: must name the saved town map"):
+    with pytest.raises(MissionSettingsError, match=r"mission\.world_file: must name the saved town map"):
         build_mission(world, MissionConfig(world="file"), map_name="low", seed=0)
 
 

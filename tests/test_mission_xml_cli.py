@@ -10,7 +10,7 @@ from mission_xml_parse import find, parse
 
 from harness import PROJECT_ROOT
 from harness.cli import main
-from harness.world.malmo_types import schema_dir
+from clt_world.malmo_types import schema_dir
 from mission_xml import validate_mission
 
 DEMO = PROJECT_ROOT / "configs" / "demo.yaml"

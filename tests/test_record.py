@@ -221,7 +221,7 @@ from test_record import findable, run_plans
 from harness.config import load_config
 from harness.malmo.backends import Address
 from harness.malmo.record import Recorder
-from harness.world import load_world
+from clt_world import load_world
 cfg = load_config({str(PROJECT_ROOT / 'configs' / 'demo.yaml')!r})
 world = load_world(cfg.clt_dir)
 rec = Recorder({str(path)!r}, trial="crash")

@@ -9,7 +9,7 @@ import sqlite3
 import pytest
 
 from harness.experiment.store import FILE_NAME, ResultStore, trial_key
-from harness.world.files import DataError
+from clt_world.files import DataError
 from results_store import trial_row
 
 A, B = "a" * 64, "b" * 64

@@ -20,7 +20,7 @@ from harness.agent.session import client_for, mission_factory, navigator, search
 from harness.config import config_from_mapping, load_config
 from harness.malmo.backends import MockServer
 from harness import PROJECT_ROOT
-from mission_xml.geometry import GROUND_Y
+from clt_world.mission_terms import GROUND_Y
 from mission_xml.placement import interior_columns
 
 MOTIONS = ("continuous", "teleport")

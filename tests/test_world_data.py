@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from harness.world import DataError, load_world
-from harness.world.files import check_files, data_file
-from harness.world.items import load_items
-from harness.world.malmo_types import rejected_types
+from clt_world import DataError, load_world
+from clt_world.files import check_files, data_file
+from clt_world.items import load_items
+from clt_world.malmo_types import rejected_types
 
 
 def test_counts(world):
@@ -94,7 +94,7 @@ def test_directory_without_sha256sums_uses_the_projects_digests(clt_copy):
 def test_unverified_garbage_is_still_a_clear_error(clt_copy):
     (clt_copy / "map.xlsx").write_bytes(b"garbage")
     with pytest.raises(DataError, match=r"map\.xlsx: not a readable xlsx workbook"):
-        from harness.world.town import load_town
+        from clt_world.town import load_town
         load_town(clt_copy, verify=False)
 
 

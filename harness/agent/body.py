@@ -83,6 +83,9 @@ class Body:
         self.watchers: list[Callable[[Observation], None]] = []
         #: The mission's ServerQuitFromTimeUp in ticks: teleport hops charged past it end the mission.
         self.time_limit_ticks = time_limit_ticks
+        #: The mission's observation grids and ranges, read from the XML the client started it with:
+        #: the extents the agent works with (harness.malmo.mission_ranges).
+        self.ranges = client.ranges
         #: The navigator's block-level knowledge of this mission (harness.agent.local_map.BlockMap).
         self.block_map = None
         #: Teleporting: the walker this body stands in for (harness.agent.motion.Teleporting)

@@ -23,15 +23,13 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from harness.world.blocks import collision_top
-from harness.world.maze import Maze
-from harness.world.town import Rect
-from mission_xml.geometry import BLOCK_OBS_MAX, BLOCK_OBS_MIN
+from clt_world.blocks import collision_top
+from clt_world.maze import Maze
+from clt_world.town import Rect
 
 STEP_HEIGHT = 0.6       # a player walks up this much without jumping
 BODY_HALF_WIDTH = 0.3   # the player's box is 0.6 wide
 HALF_WIDTH = 0.4        # what planned pieces keep clear: the body with room for steering
-GRID_MIN, GRID_MAX = BLOCK_OBS_MIN, BLOCK_OBS_MAX   # the missions' block_obs grid
 _SQRT2 = math.sqrt(2.0)
 _STEPS = ((1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0),
           (1, 1, _SQRT2), (1, -1, _SQRT2), (-1, 1, _SQRT2), (-1, -1, _SQRT2))
@@ -55,8 +53,7 @@ _FEET_OK = _BlockTest(lambda top: top <= STEP_HEIGHT)   # walked over, or steppe
 _HEAD_OK = _BlockTest(lambda top: top == 0.0)           # nothing to bump into
 
 
-def standable_bytes(grid: Sequence[str], gmin: tuple[int, int, int] = GRID_MIN,
-                    gmax: tuple[int, int, int] = GRID_MAX) -> bytes:
+def standable_bytes(grid: Sequence[str], gmin: tuple[int, int, int], gmax: tuple[int, int, int]) -> bytes:
     """One byte per column of the grid, [dz][dx] row-major: 1 where the agent can stand at its
     feet level (bytes, not an array: this runs on every observation)."""
     nx, ny, nz = (gmax[i] - gmin[i] + 1 for i in range(3))
@@ -83,8 +80,7 @@ def _standable_cached(grid: tuple[str, ...], gmin: tuple[int, int, int], gmax: t
     return free
 
 
-def standable(grid: Sequence[str], gmin: tuple[int, int, int] = GRID_MIN,
-              gmax: tuple[int, int, int] = GRID_MAX) -> np.ndarray:
+def standable(grid: Sequence[str], gmin: tuple[int, int, int], gmax: tuple[int, int, int]) -> np.ndarray:
     """Boolean [dz, dx] over the grid's columns: True where the agent can stand at its feet level."""
     nx, nz = gmax[0] - gmin[0] + 1, gmax[2] - gmin[2] + 1
     return np.frombuffer(standable_bytes(grid, gmin, gmax), dtype=np.uint8).reshape(nz, nx).astype(bool)
@@ -141,7 +137,7 @@ class BlockMap:
     """One mission's knowledge of the block columns: open, blocked, or not yet seen (the prior)."""
 
     def __init__(self, prior: np.ndarray, x0: int, z0: int, exit_zone: np.ndarray, ground_y: float,
-                 gmin: tuple[int, int, int] = GRID_MIN, gmax: tuple[int, int, int] = GRID_MAX):
+                 gmin: tuple[int, int, int], gmax: tuple[int, int, int]):
         self.nz, self.nx = prior.shape
         self.x0, self.z0 = x0, z0
         self.ground_y = math.floor(ground_y)

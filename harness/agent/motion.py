@@ -32,7 +32,7 @@ from harness.agent.controller import Command
 from harness.agent.local_map import BlockMap
 from harness.agent.views import LookAround
 from harness.agent.walker_model import WalkerModel
-from harness.world.blocks import collision_boxes
+from clt_world.blocks import collision_boxes
 
 Point = tuple[float, float]
 
@@ -95,7 +95,7 @@ class Teleporting:
         self.start_ticks, self.start_cm = body.ticks, body.stats.distance_cm
         x, z = body.position
         self.model = WalkerModel.at(x, z, body.yaw, turn_speed_degs)
-        self.look = LookAround(body.obs)
+        self.look = LookAround(body.obs, body.ranges)
         self.at_body = True            # the body stands where the model is
         self._shown: tuple | None = None
         self._exit_check_at = 0
@@ -181,9 +181,9 @@ class Teleporting:
             return
         m = self.model
         box = (m.x0, m.x1, m.z0, m.z1)
-        until = (lambda obs: not LookAround(obs).within_pickup(*box)) if picking_up else None
+        until = (lambda obs: not LookAround(obs, self.body.ranges).within_pickup(*box)) if picking_up else None
         self.body.jump(m.x, self.ground_y, m.z, m.reported_yaw, self.ticks, self.start_cm + m.walked_cm, until)
-        self.look = LookAround(self.body.obs)
+        self.look = LookAround(self.body.obs, self.body.ranges)
         self.at_body = True
         self._shown = None
 

@@ -18,7 +18,7 @@ in ``tp`` hops, so it sees, stops, and spends game time and distance as walking 
 walker stalls anyway (pushing into a column its map says is open), that column is marked blocked
 and it backs off and re-plans.
 
-Under the authors' A* (``astar: authors``, :mod:`harness.world.authors_astar`) the coarse route
+Under the authors' A* (``astar: authors``, :mod:`clt_world.authors_astar`) the coarse route
 is theirs and every leg, inside a location as well, heads for each of its waypoints in turn (as
 their agent walked), each piece still checked on the block map as above.
 
@@ -40,9 +40,10 @@ from harness.agent.body import WALK_BLOCKS_PER_TICK, Body
 from harness.agent.controller import STOP, ControlGains, steer
 from harness.agent.local_map import HALF_WIDTH, BlockMap, near_exits, open_columns
 from harness.agent.motion import Teleporting, Walking
-from harness.world import PathFinder, World
-from harness.world.authors_astar import AuthorsPathFinder
-from harness.world.maze import Maze
+from clt_world import PathFinder, World
+from clt_world.mission_terms import BLOCK_OBS
+from clt_world.authors_astar import AuthorsPathFinder
+from clt_world.maze import Maze
 
 log = logging.getLogger(__name__)
 
@@ -61,7 +62,7 @@ class NavigationSettings:
     max_recoveries: int = 6             # per leg, then the leg is abandoned
     ground_y: float = 4.0               # feet height for tp
     exit_margin: float = 0.5            # blocks kept between the agent and an exit's tolerance
-    grid_name: str = "block_obs"        # the mission's ObservationFromGrid, read to find detours
+    grid_name: str = BLOCK_OBS          # the mission's ObservationFromGrid, read to find detours
     gains: ControlGains = ControlGains()
 
 
@@ -124,8 +125,8 @@ class Navigator:
         """The mission's block map, kept on its body and fed every observation from now on."""
         if body.block_map is None:
             prior, x0, z0, zone = self._prior
-            bmap = BlockMap(prior, x0, z0, zone, self.settings.ground_y)
             grid = self.settings.grid_name
+            bmap = BlockMap(prior, x0, z0, zone, self.settings.ground_y, *body.ranges.grid(grid, "the navigator"))
 
             def watch(obs) -> None:
                 bmap.observe(obs.x, obs.y, obs.z, obs.grids.get(grid))

@@ -22,7 +22,7 @@ from harness.agent.route import listed_route, shortest_route
 from harness.agent.search import SearchResult, search_location
 from harness.agent.sightings import SightingLog
 from harness.malmo.client import MalmoEnvClient
-from harness.world import World
+from clt_world import World
 
 log = logging.getLogger(__name__)
 
@@ -73,7 +73,7 @@ def run_plan(client: MalmoEnvClient, world: World, nav: Navigator, *, map_name: 
              route_mode: str = "listed", search_ticks: int = 1200, identification: str = "narrowed",
              location_lookup: str = "map", keep_path: bool = False) -> PlanRunResult:
     """Run ``plan`` in a new mission built by ``mission_for(agent_position)``; every location of the
-    plan must be on ``map_name`` (:class:`~harness.world.town.NotOnMap` before any mission starts).
+    plan must be on ``map_name`` (:class:`~clt_world.town.NotOnMap` before any mission starts).
 
     ``identification``: how what is seen is matched to display names and ``location_lookup``: which
     location it is filed under (both: see :class:`SightingLog`);

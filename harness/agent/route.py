@@ -1,6 +1,6 @@
 """The order in which a plan's locations are visited.
 
-- ``listed``: the authors' fixed clockwise order around the town (``data/route_order.yaml``),
+- ``listed``: the authors' fixed clockwise order around the town (``clt_world/data/route_order.yaml``),
   filtered to the plan's locations and rotated to start at the entrance nearest to the agent
   (straight-line distance, as their code measured it).
 - ``shortest``: the order that minimises the walking distance (A* on the maze) from the agent
@@ -17,7 +17,7 @@ import math
 from collections.abc import Callable, Sequence
 from functools import lru_cache
 
-from harness.world.files import load_data
+from clt_world.files import load_data
 
 EXACT_LIMIT = 10
 ROUTE_FILE = "route_order.yaml"

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from harness.agent.body import Body
 from harness.agent.navigation import Navigator
 from harness.agent.sightings import SightingLog
-from harness.world.town import Location
+from clt_world.town import Location
 
 logger = logging.getLogger(__name__)
 

@@ -12,16 +12,16 @@ from harness.agent.navigation import NavigationSettings, Navigator, Point
 from harness.config import Config
 from harness.malmo.backends import Address
 from harness.malmo.client import MalmoEnvClient
-from harness.world import World
+from clt_world import World
+from clt_world.mission_terms import GROUND_Y
 
 
 def navigation_settings(cfg: Config) -> NavigationSettings:
-    import mission_xml
     from mission_xml.handlers import TURN_SPEED_DEGS
 
     return NavigationSettings(
         motion=cfg.agent.motion, astar=cfg.agent.astar, waypoint_tolerance=cfg.agent.waypoint_tolerance,
-        leg_ticks=search_ticks(cfg), ground_y=float(mission_xml.GROUND_Y),
+        leg_ticks=search_ticks(cfg), ground_y=float(GROUND_Y),
         gains=ControlGains(turn_speed_degs=float(TURN_SPEED_DEGS)))
 
 

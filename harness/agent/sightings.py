@@ -30,8 +30,9 @@ from bisect import bisect_left
 from collections import defaultdict
 
 from harness.malmo.observation import Observation
-from harness.world.items import ItemTable
-from harness.world.town import Location, Town
+from clt_world.items import ItemTable
+from clt_world.mission_terms import BLOCK_OBS, ITEM_OBS
+from clt_world.town import Location, Town
 
 
 IDENTIFICATIONS = ("narrowed", "type")
@@ -39,8 +40,8 @@ LOOKUPS = ("map", "authors")
 
 
 class SightingLog:
-    def __init__(self, items: ItemTable, town: Town, map_name: str, range_name: str = "item_obs",
-                 grid_name: str = "block_obs", margin: float = 3.0, identification: str = "narrowed",
+    def __init__(self, items: ItemTable, town: Town, map_name: str, range_name: str = ITEM_OBS,
+                 grid_name: str = BLOCK_OBS, margin: float = 3.0, identification: str = "narrowed",
                  lookup: str = "map"):
         if identification not in IDENTIFICATIONS:
             raise ValueError(f"identification {identification!r} is not one of {', '.join(IDENTIFICATIONS)}")

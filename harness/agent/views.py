@@ -1,5 +1,6 @@
 """What the walker would see standing at a point near the body: its ``item_obs`` and ``block_obs``,
 cut from the wider ``item_look`` and ``block_look`` ranges of a teleporting agent's mission.
+All four extents are the mission's own (:class:`~harness.malmo.mission_ranges.MissionRanges`).
 
 A teleporting agent walks each stretch in its walker's model before it jumps the body there
 (:mod:`harness.agent.navigation`); at every tick of the stretch it is shown this view of the model's
@@ -12,10 +13,9 @@ from __future__ import annotations
 
 import math
 
+from clt_world.mission_terms import BLOCK_LOOK, BLOCK_OBS, ITEM_LOOK, ITEM_OBS
+from harness.malmo.mission_ranges import MissingRange, MissionRanges
 from harness.malmo.observation import Observation
-from mission_xml.geometry import BLOCK_LOOK, BLOCK_OBS_MAX, BLOCK_OBS_MIN, ITEM_LOOK, ITEM_OBS_RANGE, LOOK_AROUND
-
-RANGE_NAME, GRID_NAME = "item_obs", "block_obs"
 
 #: Vanilla's pickup: an item whose box (0.25 wide and tall) meets the player's box (0.6 x 1.8 x
 #: 0.6) grown by 1.0 sideways and 0.5 up and down (``../shared/minecraft/PHYSICS.md``).
@@ -23,28 +23,49 @@ PICKUP_REACH, PICKUP_REACH_Y = 1.0, 0.5
 ITEM_HALF_WIDTH, ITEM_HEIGHT, BODY_HEIGHT = 0.125, 0.25, 1.8
 
 
-class MissingLookAround(ValueError):
-    """The mission a teleporting agent runs has no look-around ranges."""
+class MissingLookAround(MissingRange):
+    """The mission a teleporting agent runs has no look-around ranges, or ones it cannot cut from."""
+
+
+_TELEPORT = "teleport motion (missions built for it carry the look-around)"
+
+
+def look_extents(ranges: MissionRanges) -> tuple[int, tuple[int, int, int], tuple[int, int, int], tuple[float, ...]]:
+    """(half-width of the look-around, the walker's block_obs corners, the walker's item_obs
+    half-widths) from the mission's ranges; the look-around must be a square around the body, as
+    deep as ``block_obs``."""
+    try:
+        ranges.entity_range(ITEM_LOOK, _TELEPORT)
+        (lx0, ly0, lz0), (lx1, ly1, lz1) = ranges.grid(BLOCK_LOOK, _TELEPORT)
+        gmin, gmax = ranges.grid(BLOCK_OBS, "the walker's view")
+        item = ranges.entity_range(ITEM_OBS, "the walker's view")
+    except MissingRange as exc:
+        raise MissingLookAround(str(exc)) from None
+    if not (-lx0 == lx1 == -lz0 == lz1 >= 0) or (ly0, ly1) != (gmin[1], gmax[1]):
+        raise MissingLookAround(f"the mission's Grid {BLOCK_LOOK!r} ({lx0}, {ly0}, {lz0})..({lx1}, {ly1}, {lz1}) "
+                                f"should be a square around the agent, y {gmin[1]}..{gmax[1]} as {BLOCK_OBS!r}'s")
+    return lx1, gmin, gmax, item
 
 
 class LookAround:
     """One observation's wider ranges, and the views of the walker they hold."""
 
-    def __init__(self, obs: Observation, half: int = LOOK_AROUND):
+    def __init__(self, obs: Observation, ranges: MissionRanges):
+        half, self.gmin, self.gmax, self.item_range = look_extents(ranges)
         grid = obs.grids.get(BLOCK_LOOK)
         size = 2 * half + 1
-        layers = BLOCK_OBS_MAX[1] - BLOCK_OBS_MIN[1] + 1
+        layers = self.gmax[1] - self.gmin[1] + 1
         if grid is None or obs.x is None or obs.z is None or obs.y is None or len(grid) != size * size * layers:
-            raise MissingLookAround(f"teleport motion needs the mission's {ITEM_LOOK!r} range and {BLOCK_LOOK!r} "
-                                    f"grid of {size} x {layers} x {size} blocks (missions built for teleport "
-                                    "motion carry them)")
+            raise MissingLookAround(f"teleport motion needs the observation's {BLOCK_LOOK!r} grid of {size} x "
+                                    f"{layers} x {size} blocks and the agent's position (missions built for "
+                                    "teleport motion carry them)")
         self.grid, self.size, self.half = grid, size, half
         self.x, self.z = obs.x, obs.z
         self.fx, self.fy, self.fz = math.floor(obs.x), math.floor(obs.y), math.floor(obs.z)
         self.items = obs.entities.get(ITEM_LOOK, ())
         #: nothing in the look-around moves: what it shows stays true while the walker walks on
         self.settled = not any(e.moving for e in self.items)
-        ry = ITEM_OBS_RANGE[1]
+        ry = self.item_range[1]
         #: (index, x, z) of the items at the body's height, where item_obs can show them
         self._level = tuple((k, e.x, e.z) for k, e in enumerate(self.items) if abs(e.y - obs.y) < ry)
         self._since: tuple[float, float, float, tuple[int, ...]] | None = None   # (x, z, margin, in range)
@@ -54,7 +75,7 @@ class LookAround:
                                 if e.y + ITEM_HEIGHT > y0 and e.y < y1)
         self._clear_since: tuple[float, float, float] | None = None
         #: how far (in x and in z) from the body a view can be cut: its grid and item ranges fit
-        self.reach = half - max(BLOCK_OBS_MAX[0], BLOCK_OBS_MAX[2], *ITEM_OBS_RANGE[::2]) - 1
+        self.reach = half - max(self.gmax[0], self.gmax[2], *self.item_range[::2]) - 1
 
     def covers(self, x: float, z: float, slack: float = 0.0) -> bool:
         """Whether the walker's view at (x, z), and at any point within ``slack`` of it, is in here."""
@@ -67,7 +88,7 @@ class LookAround:
         since = self._since
         if since is not None and abs(x - since[0]) < since[2] and abs(z - since[1]) < since[2]:
             return since[3]
-        rx, _, rz = ITEM_OBS_RANGE
+        rx, _, rz = self.item_range
         inside, margin = [], math.inf
         for k, ex, ez in self._level:
             dx, dz = abs(ex - x), abs(ez - z)
@@ -101,17 +122,18 @@ class LookAround:
     def view(self, x: float, y: float, z: float, yaw: float, total_time: int) -> Observation:
         """The walker's observation standing at (x, y, z), facing ``yaw``, at ``total_time``."""
         items = tuple(self.items[k] for k in self.in_range(x, y, z))
-        gx, gz = math.floor(x) + BLOCK_OBS_MIN[0] - (self.fx - self.half), math.floor(z) + BLOCK_OBS_MIN[2] - (self.fz - self.half)
-        width = BLOCK_OBS_MAX[0] - BLOCK_OBS_MIN[0] + 1
-        rows = BLOCK_OBS_MAX[2] - BLOCK_OBS_MIN[2] + 1
+        gmin, gmax = self.gmin, self.gmax
+        gx, gz = math.floor(x) + gmin[0] - (self.fx - self.half), math.floor(z) + gmin[2] - (self.fz - self.half)
+        width = gmax[0] - gmin[0] + 1
+        rows = gmax[2] - gmin[2] + 1
         if math.floor(y) != self.fy:
             raise ValueError(f"a view at y = {y} from a look-around at y = {self.fy}: the walker walks where the body stands")
         grid: list[str] = []
         size = self.size
-        for layer in range(BLOCK_OBS_MAX[1] - BLOCK_OBS_MIN[1] + 1):
+        for layer in range(gmax[1] - gmin[1] + 1):
             base = layer * size * size
             for row in range(gz, gz + rows):
                 start = base + row * size + gx
                 grid.extend(self.grid[start:start + width])
         return Observation(x=x, y=y, z=z, yaw=yaw, total_time=total_time,
-                           entities={RANGE_NAME: items}, grids={GRID_NAME: tuple(grid)})
+                           entities={ITEM_OBS: items}, grids={BLOCK_OBS: tuple(grid)})

@@ -9,8 +9,8 @@ import os
 from pathlib import Path
 
 from harness.config import Config, ConfigError, load_config, with_overrides
-from harness.world import Location, World
-from harness.world.town import NotOnMap
+from clt_world import Location, World
+from clt_world.town import NotOnMap
 
 log = logging.getLogger("harness.commands")
 

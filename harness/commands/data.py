@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import NoReturn
 
 from harness.config import Config, ConfigError, load_config
-from harness.world.files import DataError
+from clt_world.files import DataError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -33,9 +33,9 @@ def data_dir(args: argparse.Namespace) -> Path:
 
 
 def run_check(args: argparse.Namespace) -> int:
-    from harness.world import load_world
-    from harness.world.files import check_files, expected_digests
-    from harness.world.malmo_types import rejected_types
+    from clt_world import load_world
+    from clt_world.files import check_files, expected_digests
+    from clt_world.malmo_types import rejected_types
 
     directory = data_dir(args).resolve()
     problems: list[str] = []

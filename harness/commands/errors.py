@@ -82,11 +82,12 @@ class UsageError(CommandError):
 #: specific class of an exception's MRO that is listed here decides.
 _KNOWN: dict[str, int] = {
     "harness.config:ConfigError": EXIT_USAGE,
-    "harness.world.files:DataError": EXIT_DATA,
+    "clt_world.files:DataError": EXIT_DATA,
     "harness.experiment.store:StoreInUse": EXIT_USAGE,
-    "harness.world.malmo_types:SchemaPathError": EXIT_USAGE,
-    "harness.world.astar:Unreachable": EXIT_DATA,
+    "clt_world.malmo_types:SchemaPathError": EXIT_USAGE,
+    "clt_world.astar:Unreachable": EXIT_DATA,
     "mission_xml.validate:MissionInvalid": EXIT_DATA,
+    "mission_xml.settings:MissionSettingsError": EXIT_USAGE,
     "harness.knowledge.vectors:VectorSourceError": EXIT_DATA,
     "harness.knowledge.dump:DumpError": EXIT_DATA,
     "harness.knowledge.download:DownloadError": EXIT_DATA,

@@ -1,6 +1,6 @@
 """``clt map``: draw a mission, seen from above, with the map's locations labelled.
 
-The same program is ``python -m harness.report.mission_map``; both report bad input the one
+The same program is ``python -m harness.commands.map``; both report bad input the one
 way every command does (:mod:`harness.commands.errors`).
 """
 
@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from harness.world import MAP_SETS
+from clt_world import MAP_SETS
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -34,7 +34,7 @@ def run(args: argparse.Namespace) -> int:
     from harness.commands.arguments import writable
     from harness.config import Config, ConfigError, load_config
     from harness.report.mission_map import render, top_view
-    from harness.world import load_world
+    from clt_world import load_world
     from mission_xml import MissionInvalid, build_mission, validate_mission
 
     cfg = load_config(args.config) if args.config else Config()
@@ -70,11 +70,15 @@ def run(args: argparse.Namespace) -> int:
 
 
 def standalone(argv: list[str] | None = None) -> int:
-    """``python -m harness.report.mission_map``: this command on its own."""
+    """``python -m harness.commands.map``: this command on its own."""
     from harness.commands.errors import OneLineParser, add_log_level, run_main
     from harness.report import mission_map
 
-    parser = OneLineParser(prog="python -m harness.report.mission_map", description=mission_map.__doc__.splitlines()[0])
+    parser = OneLineParser(prog="python -m harness.commands.map", description=mission_map.__doc__.splitlines()[0])
     add_arguments(parser)
     add_log_level(parser)
     return run_main("mission_map", parser, argv, run)
+
+
+if __name__ == "__main__":
+    raise SystemExit(standalone())

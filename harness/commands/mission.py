@@ -8,7 +8,7 @@ from pathlib import Path
 
 from harness.commands.arguments import add_set_option, say_if_moved, town_point
 from harness.config import Config, ConfigError, load_config, unknown_item, with_set
-from harness.world import MAP_SETS
+from clt_world import MAP_SETS
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -38,7 +38,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.validate:
         return _validate(args.validate)
-    from harness.world import load_world
+    from clt_world import load_world
     from mission_xml import build_mission, mission_summary
     from mission_xml.agent_start import start_position
 

@@ -33,7 +33,7 @@ def run(args: argparse.Namespace) -> int:
     for line in timeline(record, args.run):
         print(line)
     if args.png:
-        from harness.world import load_world
+        from clt_world import load_world
 
         cfg = load_config(args.config) if args.config else Config()
         plot_record(load_world(cfg.clt_dir, cfg.data.verify_checksums), record, args.png, args.run)

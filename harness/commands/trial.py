@@ -80,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
     from harness.commands.arguments import checked_task, configured, writable
     from harness.experiment.trial import MapContext, TrialSpec, run_trial
     from harness.malmo.backends import services
-    from harness.world import load_world
+    from clt_world import load_world
 
     cfg = configured(args)
     for flag, path in (("--png", args.png), ("--record", args.record)):

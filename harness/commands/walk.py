@@ -33,7 +33,7 @@ def run(args: argparse.Namespace) -> int:
     from harness.commands.arguments import configured
     from harness.config import ConfigError
     from harness.malmo.backends import services
-    from harness.world import load_world
+    from clt_world import load_world
 
     cfg = configured(args)
     if args.png:

@@ -34,10 +34,9 @@ from dataclasses import dataclass, field
 from lxml import etree
 
 from harness.config import BackendConfig
-from harness.world.blocks import collision_top
-from harness.world.town import Location, Town
-from mission_xml.geometry import FLOOR_Y, GROUND_Y
-from mission_xml.xmltree import MALMO_NS
+from clt_world.blocks import collision_top
+from clt_world.town import Location, Town
+from clt_world.mission_terms import FLOOR_Y, GROUND_Y, MALMO_NS
 
 log = logging.getLogger(__name__)
 

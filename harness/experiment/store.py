@@ -14,7 +14,7 @@ over (and their WAL folded in) when a sweep next opens them.
 One writer per store: a sweep holds an exclusive lock on ``results.sqlite.lock`` beside the store
 while it has it open, and a second one is refused with the first one's pid. Readers (the report)
 may read while it writes. A file that is empty, not SQLite, not a store of this harness, or
-damaged is refused with one :class:`~harness.world.files.DataError` naming it; it is never
+damaged is refused with one :class:`~clt_world.files.DataError` naming it; it is never
 re-created or written over.
 """
 
@@ -29,7 +29,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from harness.world.files import DataError
+from clt_world.files import DataError
 
 FILE_NAME = "results.sqlite"
 LOCK_SUFFIX = ".lock"

@@ -38,7 +38,7 @@ from harness.experiment.store import ResultStore, trial_key
 from harness.experiment.trial import TrialSpec
 from harness.malmo.client import MalmoUnavailable
 from harness.processes import CLEANUP_GRACE_S, exit_on_signals, handlers_kept, watch_parent
-from harness.world import load_world
+from clt_world import load_world
 
 log = logging.getLogger(__name__)
 

@@ -27,7 +27,8 @@ from types import MappingProxyType
 from typing import Protocol
 
 import mission_xml
-from harness import PROJECT_ROOT, __version__
+from clt_world.paths import source_checkout
+from harness import __version__
 from harness.agent.navigation import Navigator, Point
 from harness.agent.plan_run import PlanRunResult, PlanVisit, run_plan
 from harness.agent.session import mission_factory, navigator, search_ticks
@@ -37,7 +38,7 @@ from harness.experiment.learning import TrialMemory
 from harness.experiment.row import RunEntry, TrialRow
 from harness.malmo.client import MalmoEnvClient
 from harness.planning import Level, Plan, PlannerSettings, PlanningSession, Recipes, ScoreRule, plan_session
-from harness.world import World
+from clt_world import World
 
 log = logging.getLogger(__name__)
 
@@ -245,8 +246,11 @@ def _now() -> str:
 @lru_cache(maxsize=1)
 def code_version() -> str:
     """The package version and, in a git checkout, ``git describe`` of the code that ran."""
+    checkout = source_checkout()
+    if checkout is None:        # installed: no repository of ours to describe
+        return __version__
     try:
-        described = subprocess.run(["git", "describe", "--always", "--dirty", "--tags"], cwd=PROJECT_ROOT,
+        described = subprocess.run(["git", "describe", "--always", "--dirty", "--tags"], cwd=checkout,
                                    capture_output=True, text=True, timeout=5, check=True).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         return __version__

@@ -23,7 +23,7 @@ from harness.experiment.trial import MapContext, TrialSpec, run_trial
 from harness.malmo.backends import Address, MockServer, mock_args, parse_address
 from harness.malmo.client import MalmoEnvClient, MalmoUnavailable, MissionError
 from harness.malmo.protocol import ProtocolError
-from harness.world import load_world
+from clt_world import load_world
 
 log = logging.getLogger(__name__)
 

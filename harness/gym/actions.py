@@ -1,6 +1,6 @@
 """The action space of a mission, and each action as the command lines one Step sends.
 
-The mapping (``data/gym_spaces.yaml``):
+The mapping (``clt_world/data/gym_spaces.yaml``):
 
 - ContinuousMovementCommands -> a ``Box`` in [-1, 1], one coordinate per verb the mission lets
   through (move, strafe, pitch, turn as values; jump, crouch, attack, use on while > 0);

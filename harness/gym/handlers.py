@@ -14,7 +14,7 @@ from typing import Any
 from lxml import etree
 
 from harness.malmo.client import NS, mission_element
-from harness.world.files import load_data
+from clt_world.files import load_data
 
 SPACES_FILE = "gym_spaces.yaml"
 #: Malmo's quit producers count game ticks of 50 ms, whatever MsPerTick is (REFERENCE.md section 6).
@@ -90,7 +90,7 @@ class MissionHandlers:
 
 @lru_cache(maxsize=1)
 def spaces_data() -> dict[str, Any]:
-    """``data/gym_spaces.yaml``: the verbs, the continuous and discrete commands, the stats keys."""
+    """``clt_world/data/gym_spaces.yaml``: the verbs, the continuous and discrete commands, the stats keys."""
     data, _path = load_data(SPACES_FILE, ("verbs", "continuous", "discrete", "full_stats", "inventory_slots",
                                           "max_stack", "seeds"))
     return data

@@ -5,7 +5,7 @@ A ``Dict`` with one entry per producer the mission has:
 
 - ``pov``: the VideoProducer's frame, ``uint8`` height x width x 3 (x 4 with ``want_depth``),
   rows top-down (Malmo sends them bottom-up);
-- ``stats``: ObservationFromFullStats as a ``float32`` vector, in ``data/gym_spaces.yaml``'s order
+- ``stats``: ObservationFromFullStats as a ``float32`` vector, in ``clt_world/data/gym_spaces.yaml``'s order
   and within its ranges;
 - one entry per ObservationFromGrid ``Grid``, under its name: block ids (``int16``), shaped
   (y, z, x) as Malmo lists the cells;

@@ -16,7 +16,7 @@ from typing import Any
 
 import gymnasium as gym
 
-from harness import PROJECT_ROOT
+from clt_world.paths import beside_checkout
 
 #: id -> the example mission's file name in MALMO_MISSIONS_PATH
 MALMO_EXAMPLES = {
@@ -29,8 +29,12 @@ TOWN_IDS = {
 
 
 def malmo_missions_dir() -> Path:
+    """Malmo's example missions: ``MALMO_MISSIONS_PATH``, else (in a source checkout) ``../shared/malmo/missions``."""
     env = os.environ.get("MALMO_MISSIONS_PATH")
-    return Path(env).expanduser() if env else PROJECT_ROOT.parent / "shared" / "malmo" / "missions"
+    found = Path(env).expanduser() if env else beside_checkout("malmo", "missions")
+    if found is None:
+        raise FileNotFoundError("Malmo's example missions: set MALMO_MISSIONS_PATH to the folder that holds them")
+    return found
 
 
 def malmo_example(file_name: str, **env_kwargs: Any):

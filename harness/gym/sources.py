@@ -2,7 +2,7 @@
 writes one per seed (the town with a task, ``harness.gym.town``).
 
 ``reset(seed=s)`` hands ``s`` to the source. A fixed document pins the randomness Malmo takes from
-the mission (``data/gym_spaces.yaml``'s ``seeds``: world generators' blank seeds, decorators'
+the mission (``clt_world/data/gym_spaces.yaml``'s ``seeds``: world generators' blank seeds, decorators'
 ``random`` seeds) to ``s`` and says which it pinned; everything else Malmo does at random (mobs,
 vanilla's item physics, a real client's timing) no mission can seed. ``reset()`` without a seed
 leaves a fixed document as it is (a real client keeps its world where the mission lets it); a

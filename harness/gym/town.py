@@ -1,7 +1,7 @@
 """The CLT town with a task, as a mission source: each episode's mission is the one a trial's first
 plan run gets (``mission_xml.build_mission`` for the episode's map and seed: the same items in the
 same places, the agent at the trial's start), with Malmo reward and quit producers for reaching
-where the task item lies (``data/gym_town.yaml``). ``reset(seed=s)`` is the trial seed ``s``; an
+where the task item lies (``clt_world/data/gym_town.yaml``). ``reset(seed=s)`` is the trial seed ``s``; an
 unseeded reset draws one from the env's generator.
 """
 
@@ -19,8 +19,8 @@ import mission_xml
 from harness.config import Config, ConfigError, load_config, unknown_item, with_overrides
 from harness.gym.sources import MissionDocument
 from harness.malmo.client import NS, mission_element
-from harness.world import World, load_world
-from harness.world.files import load_data
+from clt_world import World, load_world
+from clt_world.files import load_data
 from mission_xml.build import XML_DECLARATION
 from mission_xml.placement import Placed
 from mission_xml.xmltree import decimal_text

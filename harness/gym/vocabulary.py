@@ -1,5 +1,5 @@
 """Block, item and entity names as numbers, so grids, inventories and entity lists fit fixed-shape
-integer arrays: Minecraft 1.11.2's own numeric ids (minecraft-data), as ``data/gym_spaces.yaml``
+integer arrays: Minecraft 1.11.2's own numeric ids (minecraft-data), as ``clt_world/data/gym_spaces.yaml``
 describes.
 """
 

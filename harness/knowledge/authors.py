@@ -17,8 +17,8 @@ from functools import lru_cache
 from pathlib import Path
 
 from harness.construal import Beliefs
-from harness.world.files import DataError, data_file, header_rows
-from harness.world.town import MAP_SETS
+from clt_world.files import DataError, data_file, header_rows
+from clt_world.town import MAP_SETS
 
 HOPS = (0, 1, 2)
 _COLUMNS = ("id_item", "id_block", "id_uri",

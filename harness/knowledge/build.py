@@ -24,8 +24,8 @@ from harness.knowledge.uri import known_concept
 from harness.knowledge.vectors import (
     GLOVE_LABEL, MINI_H5_LABEL, VectorSourceError, WordVectors, combined_checksum, glove_files, load_glove,
     load_mini_h5, load_numberbatch_text, needed_terms, text_label)
-from harness.world import World
-from harness.world.files import sha256_of
+from clt_world import World
+from clt_world.files import sha256_of
 
 log = logging.getLogger(__name__)
 

@@ -4,7 +4,7 @@ The file is streamed to ``<dest>.part``; an interrupted download keeps that part
 next run resumes it with an HTTP Range request (or starts again when the server ignores it).
 Only a verified file is renamed to ``dest``: the whole gzip stream must decompress (its CRC
 checks), the first line must be a word2vec ``count dim`` header, and where
-``data/downloads.sha256`` records a digest for the file name, the SHA-256 must match. A file
+``clt_world/data/downloads.sha256`` records a digest for the file name, the SHA-256 must match. A file
 that fails verification is deleted, so a partial or corrupt file is never left under ``dest``.
 """
 
@@ -18,14 +18,14 @@ from pathlib import Path
 
 import requests
 
-from harness import PROJECT_ROOT
 from harness.knowledge.vectors import VectorSourceError, check_word2vec_header
-from harness.world.files import parse_sums, sha256_of
+from clt_world.files import parse_sums, sha256_of
+from clt_world.paths import PROJECT_DATA
 
 log = logging.getLogger(__name__)
 
 NUMBERBATCH_URL = "https://conceptnet.s3.amazonaws.com/downloads/2019/numberbatch/numberbatch-en-19.08.txt.gz"
-KNOWN_DIGESTS = PROJECT_ROOT / "data" / "downloads.sha256"
+KNOWN_DIGESTS = PROJECT_DATA / "downloads.sha256"
 CHUNK = 1 << 20          # bytes per read when verifying
 NET_CHUNK = 1 << 16      # bytes per network read: what an interruption can lose
 

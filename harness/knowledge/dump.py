@@ -16,7 +16,7 @@ from itertools import islice
 from pathlib import Path
 
 from harness.knowledge.store import RELATIONS, Edge, RelationStore
-from harness.world.files import sha256_of
+from clt_world.files import sha256_of
 
 log = logging.getLogger(__name__)
 BATCH = 10_000

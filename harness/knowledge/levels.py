@@ -26,7 +26,7 @@ import networkx as nx
 
 from harness.config import Config
 from harness.construal import Beliefs
-from harness.world import World
+from clt_world import World
 
 log = logging.getLogger(__name__)
 

@@ -26,7 +26,7 @@ from typing import Literal
 import numpy as np
 
 from harness.knowledge.uri import PREFIX, replace_numbers, term_of
-from harness.world.files import sha256_of
+from clt_world.files import sha256_of
 
 log = logging.getLogger(__name__)
 

@@ -27,6 +27,8 @@ from typing import TYPE_CHECKING
 from lxml import etree
 from tenacity import RetryError, Retrying, retry_if_exception, stop_after_delay, wait_exponential
 
+from clt_world.mission_terms import MALMO_NS
+from harness.malmo.mission_ranges import MissionRanges, mission_ranges
 from harness.malmo.observation import Observation, parse_observation
 from harness.malmo.protocol import MALMO_VERSION, Connection, ConnectionRefused, ProtocolError, StepReply
 
@@ -34,7 +36,7 @@ if TYPE_CHECKING:
     from harness.malmo.record import Recorder
 
 log = logging.getLogger(__name__)
-NS = "http://ProjectMalmo.microsoft.com"
+NS = MALMO_NS
 _CONNECTION_FIELDS = ("ClientIPAddress", "ClientMissionControlPort", "ClientCommandsPort", "AgentIPAddress",
                       "AgentMissionControlPort", "AgentVideoPort", "AgentDepthPort", "AgentLuminancePort",
                       "AgentObservationsPort", "AgentRewardsPort", "AgentColourMapPort")
@@ -116,6 +118,8 @@ class MalmoEnvClient:
         self.recorder: Recorder | None = None
         #: The running mission's ServerQuitFromTimeUp in game ticks (None: it has none).
         self.time_limit_ticks: int | None = None
+        #: The running mission's observation grids and entity ranges, as its XML asks for them.
+        self.ranges = MissionRanges({}, {})
 
     @property
     def address(self) -> str:
@@ -153,6 +157,7 @@ class MalmoEnvClient:
         mission = mission_element(mission_xml)
         self._names = producer_names(mission)
         self.time_limit_ticks = _time_limit_ticks(mission)
+        self.ranges = mission_ranges(mission)
         document = mission_init_document(mission_xml, self.experiment_uid, mission=mission)
         deadline = time.monotonic() + self.start_timeout
         while True:

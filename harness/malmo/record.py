@@ -41,7 +41,7 @@ from pathlib import Path
 from typing import Any
 
 from harness import __version__
-from harness.world.files import DataError
+from clt_world.files import DataError
 
 log = logging.getLogger(__name__)
 FORMAT = "clt-record"

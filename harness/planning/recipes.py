@@ -12,7 +12,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from types import MappingProxyType
 
-from harness.world.items import ItemTable
+from clt_world.items import ItemTable
 
 
 @dataclass(frozen=True)

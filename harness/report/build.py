@@ -98,7 +98,7 @@ def build_report(directories: Sequence[Path], out: Path, *, compare_paper: bool 
     sections = [
         table_section("table2", "Table 2: by task item", "Distance* and its standard deviation over successful "
                       "trials only, in the paper's unit (mean distance_cm / 1e4). Survey agreement is the paper's "
-                      f"(data/paper_results.yaml). {INTERVAL_NOTE}", "Task Item",
+                      f"(clt_world/data/paper_results.yaml). {INTERVAL_NOTE}", "Task Item",
                       each(lambda r: tables.by_task(r, paper.task_order, paper.survey_agreement)), TABLE2,
                       compared.tasks if compared else None, paper.task_order, task_display(paper)),
         table_section("table3", "Table 3: by map complexity", f"Distance* over successful trials only. {INTERVAL_NOTE}",
@@ -173,7 +173,7 @@ def failed_trial_pictures(rows: pd.DataFrame, out: Path) -> list[tuple[str, str 
     from harness.config import Config
     from harness.malmo.record import RecordError, read_record
     from harness.report.record_view import plot_record
-    from harness.world import load_world
+    from clt_world import load_world
 
     failed = rows[(rows["result"] == "failure") & rows["record"].notna()]
     found: list[tuple[str, str | None]] = []
@@ -243,7 +243,7 @@ def census_sections(rows: pd.DataFrame, sources: Sequence[Source], paper: PaperR
     seen, beside its success rate; and per map the census totals."""
     from harness.config import Config
     from harness.report.visibility import census_totals, condition_censuses, task_visibility
-    from harness.world import load_world
+    from clt_world import load_world
 
     world = load_world(Config().clt_dir)
     censuses = condition_censuses(rows, sources, world)
@@ -309,7 +309,7 @@ def ttest_section(per_condition: Mapping[str, pd.DataFrame], paper: PaperResults
             "A large p says these trials do not tell the two methods apart, not that they are alike.")
     if paper is not None:
         note += (" The paper prints |t|, so Δ compares |t|. Its df are not Welch's: all six equal n_a + n_b - 2 "
-                 "for one set of group sizes (data/paper_results.yaml).")
+                 "for one set of group sizes (clt_world/data/paper_results.yaml).")
     return Section("ttests", "Welch t-tests of success between construal methods", note, "a vs b", numeric, cells)
 
 

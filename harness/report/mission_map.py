@@ -7,7 +7,7 @@ Malmo will build, not what the builder meant to write; with a census
 world hides on blocks or removes, and where pushed items end:
 
     clt map --map high [--seed 0] [--config C] [--xml FILE] [--no-census] [-o PNG]
-    python -m harness.report.mission_map ...   (the same)
+    python -m harness.commands.map ...   (the same)
 """
 
 from __future__ import annotations
@@ -19,14 +19,13 @@ import numpy as np
 from lxml import etree
 
 from harness.experiment.census import Census
-from harness.world import Location, Rect
-from mission_xml.geometry import FLOOR_Y
-from mission_xml.xmltree import MALMO_NS
+from clt_world import Location, Rect
+from clt_world.mission_terms import FLOOR_Y, MALMO_NS
 
 NS = {"m": MALMO_NS}
 TOP_Y = 15  # the picture looks down from here
 
-#: Colours of the built town's scenery (data/town_palette.yaml); other types get a cycle.
+#: Colours of the built town's scenery (clt_world/data/town_palette.yaml); other types get a cycle.
 SCENERY_COLOURS = {
     "double_stone_slab": "#c8c8c8", "double_stone_slab:cobblestone": "#8a8a8a",
     "double_stone_slab:stone_brick": "#a9a49b", "double_stone_slab2": "#a8432a",
@@ -157,14 +156,3 @@ def _mark_fates(ax, census: Census) -> None:
         xs, zs = np.array(points).T
         ax.scatter(xs, zs, s=size, c=face, edgecolors=edge, marker=marker, linewidths=0.8,
                    label=f"{label} ({len(ended)})")
-
-
-def main(argv: list[str] | None = None) -> int:
-    """The ``clt map`` command (:mod:`harness.commands.map`), run on its own."""
-    from harness.commands.map import standalone
-
-    return standalone(argv)
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -1,4 +1,4 @@
-"""The paper's published numbers (``data/paper_results.yaml``), in the shapes our tables have.
+"""The paper's published numbers (``clt_world/data/paper_results.yaml``), in the shapes our tables have.
 
 So that comparing is column by column: the same index (truth.xlsx task names, map and
 construal names) and the same column names as :mod:`harness.report.tables` and
@@ -16,8 +16,8 @@ import numpy as np
 import pandas as pd
 
 from harness.report.results import CONSTRUALS, MAPS
-from harness.world import DataError
-from harness.world.files import load_data
+from clt_world import DataError
+from clt_world.files import load_data
 
 PAPER_FILE = "paper_results.yaml"
 

@@ -6,7 +6,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from harness.world import World
+from clt_world import World
 
 Point = tuple[float, float]
 

@@ -12,7 +12,8 @@ from pathlib import Path
 from typing import Any
 
 from harness.malmo.record import Mission, Note, Record, Run
-from harness.world import World
+from clt_world import World
+from clt_world.mission_terms import ITEM_OBS
 
 RUN_COLOURS = ("tab:red", "tab:purple", "tab:orange", "tab:cyan", "tab:brown", "tab:pink", "tab:olive",
                "tab:green", "tab:blue", "tab:gray")
@@ -122,7 +123,7 @@ def _path(mission: Mission) -> list[tuple[float, float]]:
     return out
 
 
-def _items_seen(mission: Mission, range_name: str = "item_obs") -> dict[str, tuple[float, float, str]]:
+def _items_seen(mission: Mission, range_name: str = ITEM_OBS) -> dict[str, tuple[float, float, str]]:
     """Dropped items the agent saw, by entity id: (x, z, name)."""
     seen: dict[str, tuple[float, float, str]] = {}
     for obs in [mission.first, *(s.obs for s in mission.steps)]:

@@ -20,7 +20,7 @@ import pandas as pd
 
 from harness.config import ConfigError
 from harness.experiment.store import open_readonly
-from harness.world import DataError
+from clt_world import DataError
 
 log = logging.getLogger(__name__)
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from harness.world import World
+from clt_world import World
 
 SEARCHED = "tab:orange"
 

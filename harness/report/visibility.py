@@ -24,7 +24,7 @@ import pandas as pd
 from harness.experiment.census import Census, take_census
 from harness.planning.recipes import Recipes
 from harness.report.results import MAPS, Source
-from harness.world import World
+from clt_world import World
 
 log = logging.getLogger(__name__)
 

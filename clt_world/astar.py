@@ -4,7 +4,7 @@ Costs are world distances (a step east or west costs the cell width 4.72, north 
 cell height 4.2), with the Manhattan distance in blocks as the heuristic, which is admissible
 and consistent, so the paths are optimal. Unlike the authors' A* (unit steps, a squared-distance
 heuristic that is not admissible, and a silent partial path when it gives up: kept, for their
-routes, in :mod:`harness.world.authors_astar`), an unreachable goal is an error, raised before
+routes, in :mod:`clt_world.authors_astar`), an unreachable goal is an error, raised before
 any search when the two cells lie in different components.
 
 The neighbour table and the connected components are computed once per maze; a query is then a
@@ -19,7 +19,7 @@ from functools import cached_property
 
 import numpy as np
 
-from harness.world.maze import Cell, Maze
+from clt_world.maze import Cell, Maze
 
 
 class Unreachable(ValueError):

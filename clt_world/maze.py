@@ -12,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.world.files import DataError, data_file, read_sheet
-from harness.world.town import Rect
+from clt_world.files import DataError, data_file, read_sheet
+from clt_world.town import Rect
 
 Cell = tuple[int, int]  # (row, col) = (z index, x index)
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 
-from harness.world.files import DataError, data_file, header_rows
+from clt_world.files import DataError, data_file, header_rows
 
 MAP_SETS = {"low": 0, "medium": 1, "high": 2}
 _COLUMNS = ("set", "loc", "xmin", "xmax", "zmin", "zmax", "xent", "zent", "xmid", "zmid")

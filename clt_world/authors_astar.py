@@ -26,7 +26,7 @@ import heapq
 import math
 from collections import defaultdict
 
-from harness.world.maze import Cell, Maze
+from clt_world.maze import Cell, Maze
 
 Point = tuple[float, float]
 
@@ -55,7 +55,7 @@ class _Entry:
 
 
 class AuthorsPathFinder:
-    """The authors' routes, with the interface of :class:`~harness.world.astar.PathFinder`."""
+    """The authors' routes, with the interface of :class:`~clt_world.astar.PathFinder`."""
 
     def __init__(self, maze: Maze):
         self.maze = maze

@@ -13,12 +13,13 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
-from harness import PROJECT_ROOT
-from harness.world.files import DataError
-from harness.world.items import ItemTable
+from clt_world.files import DataError
+from clt_world.items import ItemTable
+from clt_world.paths import beside_checkout
 
 _XS = "{http://www.w3.org/2001/XMLSchema}"
-_DEFAULT_SCHEMAS = PROJECT_ROOT.parent / "shared" / "malmo" / "Schemas"
+#: A source checkout's fallback: Malmo's schemas in ``../shared`` (None when installed).
+_DEFAULT_SCHEMAS = beside_checkout("malmo", "Schemas")
 
 
 class SchemaPathError(DataError):
@@ -26,7 +27,8 @@ class SchemaPathError(DataError):
 
 
 def schema_dir(explicit: str | os.PathLike[str] | None = None) -> Path:
-    """Malmo's Schemas folder: ``explicit``, else ``MALMO_XSD_PATH``, else ``../shared/malmo/Schemas``.
+    """Malmo's Schemas folder: ``explicit``, else ``MALMO_XSD_PATH``, else (in a source checkout)
+    ``../shared/malmo/Schemas``.
 
     A folder the caller or the user named is used or refused, never passed over for the default.
     """
@@ -36,8 +38,11 @@ def schema_dir(explicit: str | os.PathLike[str] | None = None) -> Path:
         what = f"schema folder {str(named)!r}" if explicit is not None else f"MALMO_XSD_PATH={str(named)!r}"
         if not (named / "Mission.xsd").is_file():
             raise SchemaPathError(f"{what}: no Mission.xsd there; point it at Malmo's Schemas folder "
-                                  f"(e.g. Malmo/Schemas), or unset it to use {_DEFAULT_SCHEMAS}")
+                                  "(e.g. Malmo/Schemas)" + (f", or unset it to use {_DEFAULT_SCHEMAS}"
+                                                            if _DEFAULT_SCHEMAS is not None else ""))
         return named.resolve()
+    if _DEFAULT_SCHEMAS is None:
+        raise DataError("Malmo's schemas (Mission.xsd): set MALMO_XSD_PATH to Malmo's Schemas folder")
     if (_DEFAULT_SCHEMAS / "Mission.xsd").is_file():
         return _DEFAULT_SCHEMAS.resolve()
     raise DataError(f"Malmo's schemas (Mission.xsd) not found in {_DEFAULT_SCHEMAS}; set MALMO_XSD_PATH to "

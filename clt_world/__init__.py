@@ -10,11 +10,11 @@ from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from pathlib import Path
 
-from harness.world.astar import PathFinder, Unreachable
-from harness.world.files import DataError
-from harness.world.items import Item, ItemTable, load_items
-from harness.world.maze import Maze, load_maze
-from harness.world.town import MAP_SETS, Location, Rect, Town, load_town
+from clt_world.astar import PathFinder, Unreachable
+from clt_world.files import DataError
+from clt_world.items import Item, ItemTable, load_items
+from clt_world.maze import Maze, load_maze
+from clt_world.town import MAP_SETS, Location, Rect, Town, load_town
 
 __all__ = ["World", "load_world", "DataError", "Unreachable", "Item", "ItemTable", "Location", "Maze",
            "PathFinder", "Rect", "Town", "MAP_SETS"]

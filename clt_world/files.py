@@ -3,7 +3,7 @@
 The four files (``truth.xlsx``, ``map.xlsx``, ``maze.xlsx``, ``conceptnet.xlsx``) are read
 as their authors published them, from any directory. Before a file is used its SHA-256 is
 compared with the ``SHA256SUMS`` beside it (or, when the directory has none, with the digests
-the project records in ``data/clt-planning.sha256``), so a corrupted or edited copy is refused
+the project records in ``clt_world/data/clt-planning.sha256``), so a corrupted or edited copy is refused
 with its name, not silently used.
 """
 
@@ -17,11 +17,9 @@ from typing import Any
 
 import yaml
 
-from harness import PROJECT_ROOT
+from clt_world.paths import PROJECT_DATA
 
 DATA_FILES = ("truth.xlsx", "map.xlsx", "maze.xlsx", "conceptnet.xlsx")
-#: The project's own data files (palette, hazards, exits, item variants, route order...).
-PROJECT_DATA = PROJECT_ROOT / "data"
 KNOWN_DIGESTS = PROJECT_DATA / "clt-planning.sha256"
 
 
@@ -145,8 +143,8 @@ def header_rows(path: Path, required: tuple[str, ...], sheet: int = 0) -> list[d
 
 
 def load_data(name: str, required: tuple[str, ...] = ()) -> tuple[dict[str, Any], Path]:
-    """The mapping in the project's ``data/<name>`` (and its path), with ``required`` top-level
-    keys checked; every problem is a :class:`DataError` naming the file."""
+    """The mapping in the project's data file ``<name>`` (in :data:`~clt_world.paths.PROJECT_DATA`)
+    and its path, with ``required`` top-level keys checked; every problem is a :class:`DataError` naming the file."""
     path = PROJECT_DATA / name
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))

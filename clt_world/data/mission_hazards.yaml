@@ -1,6 +1,6 @@
 # Malmo types that a mission never draws, because in the game they trap the agent, kill it, or
 # wreck the town around them (or, for air, because drawing it draws nothing). Items of truth.xlsx with one of these types are left out of every
-# mission (as are the types Malmo's schema rejects; see harness.world.malmo_types).
+# mission (as are the types Malmo's schema rejects; see clt_world.malmo_types).
 #
 # `authors: true` marks the authors' own problemList (models/malmo.py, get_missionXML: "problematic
 # items (agent gets stuck)"). Their get_DrawBlock skipped those without drawing a position, so the

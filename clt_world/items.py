@@ -15,7 +15,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Literal
 
-from harness.world.files import DataError, data_file, header_rows, load_data
+from clt_world.files import DataError, data_file, header_rows, load_data
 
 METHODS = ("craft", "smelt", "brew", "drop", "spawn", "gather", "empty")
 VARIANTS_FILE = "item_variants.yaml"
@@ -112,7 +112,7 @@ def _count(value: object, where: str) -> int:
 
 
 def load_variants() -> tuple[dict[str, str], dict[str, str], Path]:
-    """The project's table of display-name colours and variants (``data/item_variants.yaml``)."""
+    """The project's table of display-name colours and variants (``clt_world/data/item_variants.yaml``)."""
     data, path = load_data(VARIANTS_FILE, ("colour", "variant"))
     return dict(data["colour"] or {}), dict(data["variant"] or {}), path
 
