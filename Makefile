@@ -11,7 +11,7 @@ SHARED ?= $(abspath ../shared)
 export CLT_DATA       ?= $(SHARED)/clt-planning
 export MALMO_XSD_PATH ?= $(SHARED)/malmo/Schemas
 
-.PHONY: setup test demo sweep sweep-mock report bench mutate clean
+.PHONY: setup test test-install demo sweep sweep-mock report bench mutate clean
 
 setup: $(VENV)
 
@@ -23,6 +23,11 @@ $(VENV): pyproject.toml
 
 test: $(VENV)
 	$(PY) -m pytest -q
+
+# `pip install .` (not editable) into a fresh virtualenv, then clt run from outside the checkout
+# (tests/test_install.py, marked slow: plain `make test` leaves it out).
+test-install: $(VENV)
+	$(PY) -m pytest -q -m slow tests/test_install.py
 
 # The demo (configs/paper_demo.yaml: the paper's grid at one seed) on mock servers the harness
 # starts itself, then its report.

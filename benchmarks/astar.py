@@ -11,8 +11,8 @@ import random
 import statistics
 import time
 
-from harness.config import Config
 from clt_world import load_world
+from harness.config import Config
 
 
 def main() -> None:

@@ -14,10 +14,10 @@ import argparse
 import os
 import statistics
 
-from harness.config import Config
 from clt_world import MAP_SETS, load_world
 from clt_world.authors_astar import AuthorsPathFinder
 from clt_world.maze import Cell, Maze
+from harness.config import Config
 
 
 def length(maze: Maze, cells: list[Cell]) -> float:

@@ -20,11 +20,11 @@ import tempfile
 import time
 from pathlib import Path
 
+from clt_world import load_world
 from harness.config import Config, with_overrides
 from harness.construal import METHODS, ConstrualParams, Facts, construe, initial_beliefs, revise
 from harness.construal.direct import level_table
 from harness.knowledge.build import build_knowledge
-from clt_world import load_world
 
 
 def median_ms(fn, repeat: int) -> float:

@@ -17,13 +17,13 @@ import time
 from pathlib import Path
 
 import mission_xml
+from clt_world import World, load_world
 from harness import PROJECT_ROOT
 from harness.agent.body import Body
 from harness.agent.plan_run import PlanVisit, run_plan
 from harness.agent.session import client_for, mission_factory, navigator, search_ticks
 from harness.config import Config, load_config, with_overrides
 from harness.malmo.backends import mock_args, mock_servers
-from clt_world import World, load_world
 
 
 def free(cfg: Config, ms_per_tick: int, jitter: float) -> Config:

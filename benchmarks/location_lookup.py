@@ -18,6 +18,7 @@ from collections import Counter
 
 import numpy as np
 
+from clt_world import MAP_SETS, World, load_world
 from harness import PROJECT_ROOT
 from harness.agent import plan_run
 from harness.agent.session import client_for
@@ -25,7 +26,6 @@ from harness.agent.sightings import SightingLog
 from harness.config import load_config, with_set
 from harness.experiment.trial import MapContext, TrialSpec, run_trial
 from harness.malmo.backends import MockServer
-from clt_world import MAP_SETS, World, load_world
 
 STEP = 0.25
 

@@ -17,8 +17,8 @@ from collections import Counter
 
 from lxml import etree
 
-from harness.config import Config, MissionConfig
 from clt_world import load_world
+from harness.config import Config, MissionConfig
 from mission_xml import build_mission
 
 MODES = {"built": MissionConfig(), "file": MissionConfig(world="file", world_file="saves/small_town")}

@@ -25,12 +25,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import mission_xml
+from clt_world import load_world
 from harness import PROJECT_ROOT
 from harness.agent.plan_run import PlanVisit, run_plan
 from harness.agent.session import client_for, mission_factory, navigator, search_ticks
 from harness.config import load_config, with_overrides
 from harness.malmo.backends import MockServer
-from clt_world import load_world
 
 MODES = ("continuous", "teleport")
 PHASES = ("build", "start", "walk/search", "exit")

@@ -15,13 +15,13 @@ import statistics
 import time
 from pathlib import Path
 
+from clt_world import load_world
 from harness import PROJECT_ROOT
 from harness.config import load_config, with_overrides
 from harness.construal import construe, initial_beliefs
 from harness.construal.beliefs import Facts
 from harness.experiment.trial import MapContext, level_values, planner_settings
 from harness.planning import Level, plan_session
-from clt_world import load_world
 
 METHODS = ("none", "direct", "similarity", "clustering")
 

@@ -18,12 +18,12 @@ import random
 import statistics
 from pathlib import Path
 
+from clt_world import load_world
 from harness import PROJECT_ROOT
 from harness.agent.body import Body
 from harness.agent.session import client_for, mission_factory, navigator
 from harness.config import load_config, with_overrides
 from harness.malmo.backends import MockServer
-from clt_world import load_world
 
 
 def off_track(p: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> tuple[float, float]:

@@ -323,7 +323,7 @@ def load_config(path: str | os.PathLike[str], overrides: Sequence[str] = ()) -> 
     p, base_dir = locate_config(Path(path))
     if not p.exists():
         raise ConfigError(f"{p}: no such config file (or built-in condition: {', '.join(builtin_config_names())})")
-    data = _read_with_extends(p, ())
+    data = _read_with_extends(p, (), base_dir)
     data.setdefault("name", p.stem)
     for item in overrides:
         _merge(data, parse_override(item))
@@ -355,14 +355,15 @@ def _read_yaml(p: Path) -> dict[str, Any]:
     return data
 
 
-def _read_with_extends(p: Path, chain: tuple[Path, ...]) -> dict[str, Any]:
-    """A file's data merged over the file it extends (relative paths made absolute per file)."""
+def _read_with_extends(p: Path, chain: tuple[Path, ...], paths_from: Path | None = None) -> dict[str, Any]:
+    """A file's data merged over the file it extends (relative paths made absolute per file, or
+    from ``paths_from``)."""
     here = p.resolve()
     if here in chain:
         loop = " -> ".join(str(c) for c in (*chain, here))
         raise ConfigError(f"{p}: extends: the files extend each other in a loop: {loop}")
     data = _read_yaml(p)
-    _absolute_paths(data, Config, here.parent)
+    _absolute_paths(data, Config, paths_from or here.parent)
     parent = data.pop("extends", None)
     if parent is None:
         return data
@@ -373,7 +374,7 @@ def _read_with_extends(p: Path, chain: tuple[Path, ...]) -> dict[str, Any]:
         parent_path = here.parent / parent_path
     if not parent_path.is_file():
         raise ConfigError(f"{p}: extends: {parent!r}: no such config file ({parent_path})")
-    base = _read_with_extends(parent_path, (*chain, here))
+    base = _read_with_extends(parent_path, (*chain, here), paths_from)
     base.pop("name", None)
     _merge(base, data)
     return base

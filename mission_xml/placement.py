@@ -50,10 +50,10 @@ from functools import lru_cache
 from typing import Literal
 
 from clt_world import MAP_SETS, DataError, Item, Location, World
-from mission_xml.authors_placement import ColumnDraw, authors_draws, their_draws
-from mission_xml.datafiles import whole_number
 from clt_world.blocks import collision_top, is_full_cube
 from clt_world.mission_terms import FLOOR_Y, GROUND_Y
+from mission_xml.authors_placement import ColumnDraw, authors_draws, their_draws
+from mission_xml.datafiles import whole_number
 from mission_xml.geometry import INTERIOR_MARGIN, TOP_VISIBLE_Y
 from mission_xml.skips import skipped_items
 

@@ -11,8 +11,8 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 from clt_world import DataError, ItemTable
-from clt_world.malmo_types import rejected_types
 from clt_world.files import load_data
+from clt_world.malmo_types import rejected_types
 
 HAZARDS_FILE = "mission_hazards.yaml"
 

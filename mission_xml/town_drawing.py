@@ -24,9 +24,9 @@ from functools import lru_cache
 import numpy as np
 
 from clt_world import World
+from clt_world.mission_terms import FLOOR_Y, GROUND_Y
 from mission_xml.datafiles import whole_number
 from mission_xml.drawing import Cuboid
-from clt_world.mission_terms import FLOOR_Y, GROUND_Y
 from mission_xml.palette import load_palette
 
 

@@ -12,12 +12,12 @@ import json
 import threading
 from dataclasses import dataclass
 from functools import cached_property
-from pathlib import Path
+from importlib import resources
 
 import minecraft_data
 
 MINECRAFT_VERSION = "1.11.2"
-OVERRIDES_FILE = Path(__file__).with_name("data") / "block_overrides.json"
+OVERRIDES_FILE = resources.files("mock_minecraft") / "data" / "block_overrides.json"
 
 Box = tuple[float, float, float, float, float, float]
 FULL_CUBE: Box = (0.0, 0.0, 0.0, 1.0, 1.0, 1.0)

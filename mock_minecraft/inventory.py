@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from functools import lru_cache
-from pathlib import Path
+from importlib import resources
 
 import minecraft_data
 
@@ -20,7 +20,7 @@ from mock_minecraft.jsonfmt import json_string
 SLOTS = 41
 MAIN_SLOTS = 36
 HOTBAR = 9
-SUBTYPES_FILE = Path(__file__).with_name("data") / "item_subtypes.json"
+SUBTYPES_FILE = resources.files("mock_minecraft") / "data" / "item_subtypes.json"
 
 
 @lru_cache(maxsize=None)

@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from harness.agent.navigation import NavigationSettings, Navigator
 from clt_world.astar import PathFinder
 from clt_world.authors_astar import AuthorsPathFinder
 from clt_world.maze import Maze
 from clt_world.town import Rect
+from harness.agent.navigation import NavigationSettings, Navigator
 
 
 class Node:

@@ -13,8 +13,8 @@ import pytest
 from lxml import etree
 from mission_xml_parse import cuboids, drawn_items, parse
 
-from harness.config import MissionConfig
 from clt_world.malmo_types import schema_dir
+from harness.config import MissionConfig
 from mission_xml import build_mission
 from mission_xml.terrain import authors_terrain
 

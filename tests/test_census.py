@@ -7,10 +7,10 @@ from __future__ import annotations
 import pytest
 from lxml import etree
 
+from clt_world.blocks import collision_top
 from harness.config import MissionConfig
 from harness.experiment.census import FATES, MARGIN, census_lines, take_census
 from harness.report.mission_map import render, top_view
-from clt_world.blocks import collision_top
 from mission_xml import build_mission
 from mission_xml.xmltree import MALMO_NS
 

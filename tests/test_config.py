@@ -190,3 +190,19 @@ def test_the_demo_is_the_papers_condition_at_one_seed_on_the_mock():
                for key in values if demo[section][key] != values[key]}
     assert differs == {"grid.seeds", "agent.motion", "backend.kind", "experiment.out", "experiment.workers"}
     assert demo["grid"]["seeds"] == [0] and demo["trial"]["max_plans"] == 20     # the first seed, not a chosen one
+
+
+def test_a_built_in_condition_is_found_by_name():
+    """``--config paper_demo``: the shipped condition (package data), the same as its file."""
+    by_path = load_config(PROJECT_ROOT / "configs" / "paper_demo.yaml")
+    for name in ("paper_demo", "paper_demo.yaml"):
+        assert load_config(name) == by_path
+    assert load_config("paper_demo").experiment.out == by_path.experiment.out
+
+
+def test_a_missing_config_lists_the_built_in_ones(tmp_path):
+    with pytest.raises(ConfigError, match=r"papr_demo: no such config file \(or built-in condition: demo, paper, "
+                                          r"paper_demo, "):
+        load_config("papr_demo")
+    with pytest.raises(ConfigError, match=r"no such config file"):
+        load_config(tmp_path / "paper_demo")        # a path is a path, never a built-in name

@@ -9,9 +9,9 @@ import shutil
 import pytest
 from mission_xml_parse import NS, drawn_items, find, parse
 
+from clt_world.malmo_types import SchemaPathError, schema_dir
 from harness import PROJECT_ROOT
 from harness.config import MissionConfig
-from clt_world.malmo_types import SchemaPathError, schema_dir
 from mission_xml import (GROUND_Y, MissionInvalid, MissionSettingsError, agent_start, build_mission, exit_markers,
                          item_placements, validate_mission)
 from mission_xml.palette import load_palette

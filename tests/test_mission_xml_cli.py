@@ -8,9 +8,9 @@ import sys
 import pytest
 from mission_xml_parse import find, parse
 
+from clt_world.malmo_types import schema_dir
 from harness import PROJECT_ROOT
 from harness.cli import main
-from clt_world.malmo_types import schema_dir
 from mission_xml import validate_mission
 
 DEMO = PROJECT_ROOT / "configs" / "demo.yaml"

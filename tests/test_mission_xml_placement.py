@@ -9,15 +9,15 @@ from collections import Counter
 import pytest
 from mission_xml_parse import drawn_items, parse
 
-from harness.config import MissionConfig
 from clt_world import DataError
+from clt_world.blocks import collision_top, is_full_cube
 from clt_world.malmo_types import enumeration, rejected_types
+from clt_world.mission_terms import FLOOR_Y, GROUND_Y
+from harness.config import MissionConfig
 from mission_xml import build_mission, item_placements, skipped_items
 from mission_xml.authors_placement import authors_draws
-from mission_xml.placement import interior_columns
-from clt_world.blocks import collision_top, is_full_cube
-from clt_world.mission_terms import FLOOR_Y, GROUND_Y
 from mission_xml.geometry import INTERIOR_MARGIN
+from mission_xml.placement import interior_columns
 from mission_xml.skips import hazards
 
 MAPS = ("low", "medium", "high")

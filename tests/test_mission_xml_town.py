@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from mission_xml_parse import cuboids, find, parse
 
+from clt_world.mission_terms import FLOOR_Y, GROUND_Y
 from harness.config import MissionConfig
 from mission_xml import build_mission, exit_markers
-from clt_world.mission_terms import FLOOR_Y, GROUND_Y
 from mission_xml.palette import load_palette
 from mission_xml.terrain import authors_terrain
 from mission_xml.town_drawing import merged_rectangles

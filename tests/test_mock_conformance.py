@@ -26,8 +26,8 @@ MALMO_MISSIONS = Path(__file__).resolve().parents[2] / "shared" / "malmo" / "mis
 
 def generated_mission(map_name: str, seed: int) -> str:
     """A plan run's mission exactly as mission_xml generates it."""
-    from harness.config import MissionConfig
     from clt_world import load_world
+    from harness.config import MissionConfig
     from mission_xml import build_mission
 
     world = load_world(os.environ["CLT_DATA"])   # conftest.py sets it (../shared by default)

@@ -12,15 +12,15 @@ import numpy as np
 import pytest
 
 import mission_xml
+from clt_world.mission_terms import GROUND_Y
+from harness import PROJECT_ROOT
 from harness.agent.body import Body
 from harness.agent.plan_run import PlanVisit, run_plan
 from harness.agent.search import search_location
-from harness.agent.sightings import SightingLog
 from harness.agent.session import client_for, mission_factory, navigator, search_ticks
+from harness.agent.sightings import SightingLog
 from harness.config import config_from_mapping, load_config
 from harness.malmo.backends import MockServer
-from harness import PROJECT_ROOT
-from clt_world.mission_terms import GROUND_Y
 from mission_xml.placement import interior_columns
 
 MOTIONS = ("continuous", "teleport")

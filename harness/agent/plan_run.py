@@ -16,13 +16,13 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
+from clt_world import World
 from harness.agent.body import Body, MissionOver
 from harness.agent.navigation import Navigator, Point
 from harness.agent.route import listed_route, shortest_route
 from harness.agent.search import SearchResult, search_location
 from harness.agent.sightings import SightingLog
 from harness.malmo.client import MalmoEnvClient
-from clt_world import World
 
 log = logging.getLogger(__name__)
 

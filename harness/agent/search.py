@@ -14,10 +14,10 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass
 
+from clt_world.town import Location
 from harness.agent.body import Body
 from harness.agent.navigation import Navigator
 from harness.agent.sightings import SightingLog
-from clt_world.town import Location
 
 logger = logging.getLogger(__name__)
 

@@ -7,13 +7,13 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from clt_world import World
+from clt_world.mission_terms import GROUND_Y
 from harness.agent.controller import ControlGains
 from harness.agent.navigation import NavigationSettings, Navigator, Point
 from harness.config import Config
 from harness.malmo.backends import Address
 from harness.malmo.client import MalmoEnvClient
-from clt_world import World
-from clt_world.mission_terms import GROUND_Y
 
 
 def navigation_settings(cfg: Config) -> NavigationSettings:

@@ -29,10 +29,10 @@ from __future__ import annotations
 from bisect import bisect_left
 from collections import defaultdict
 
-from harness.malmo.observation import Observation
 from clt_world.items import ItemTable
 from clt_world.mission_terms import BLOCK_OBS, ITEM_OBS
 from clt_world.town import Location, Town
+from harness.malmo.observation import Observation
 
 
 IDENTIFICATIONS = ("narrowed", "type")

@@ -8,9 +8,9 @@ import math
 import os
 from pathlib import Path
 
-from harness.config import Config, ConfigError, load_config, with_overrides
 from clt_world import Location, World
 from clt_world.town import NotOnMap
+from harness.config import Config, ConfigError, load_config, with_overrides
 
 log = logging.getLogger("harness.commands")
 

@@ -7,8 +7,8 @@ from collections import Counter
 from pathlib import Path
 from typing import NoReturn
 
-from harness.config import Config, ConfigError, load_config
 from clt_world.files import DataError
+from harness.config import Config, ConfigError, load_config
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -31,10 +31,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from clt_world import load_world
     from harness.commands.arguments import writable
     from harness.config import Config, ConfigError, load_config
     from harness.report.mission_map import render, top_view
-    from clt_world import load_world
     from mission_xml import MissionInvalid, build_mission, validate_mission
 
     cfg = load_config(args.config) if args.config else Config()

@@ -6,9 +6,9 @@ import argparse
 import sys
 from pathlib import Path
 
+from clt_world import MAP_SETS
 from harness.commands.arguments import add_set_option, say_if_moved, town_point
 from harness.config import Config, ConfigError, load_config, unknown_item, with_set
-from clt_world import MAP_SETS
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -28,12 +28,12 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     import mission_xml
+    from clt_world import load_world
     from harness.agent.body import Body, MissionOver
     from harness.agent.session import client_for, mission_factory, navigator
     from harness.commands.arguments import configured
     from harness.config import ConfigError
     from harness.malmo.backends import services
-    from clt_world import load_world
 
     cfg = configured(args)
     if args.png:

@@ -33,10 +33,10 @@ from dataclasses import dataclass, field
 
 from lxml import etree
 
-from harness.config import BackendConfig
 from clt_world.blocks import collision_top
-from clt_world.town import Location, Town
 from clt_world.mission_terms import FLOOR_Y, GROUND_Y, MALMO_NS
+from clt_world.town import Location, Town
+from harness.config import BackendConfig
 
 log = logging.getLogger(__name__)
 

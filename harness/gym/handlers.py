@@ -13,8 +13,8 @@ from typing import Any
 
 from lxml import etree
 
-from harness.malmo.client import NS, mission_element
 from clt_world.files import load_data
+from harness.malmo.client import NS, mission_element
 
 SPACES_FILE = "gym_spaces.yaml"
 #: Malmo's quit producers count game ticks of 50 ms, whatever MsPerTick is (REFERENCE.md section 6).

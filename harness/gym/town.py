@@ -16,11 +16,11 @@ import numpy as np
 from lxml import etree
 
 import mission_xml
+from clt_world import World, load_world
+from clt_world.files import load_data
 from harness.config import Config, ConfigError, load_config, unknown_item, with_overrides
 from harness.gym.sources import MissionDocument
 from harness.malmo.client import NS, mission_element
-from clt_world import World, load_world
-from clt_world.files import load_data
 from mission_xml.build import XML_DECLARATION
 from mission_xml.placement import Placed
 from mission_xml.xmltree import decimal_text

@@ -16,9 +16,9 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
-from harness.construal import Beliefs
 from clt_world.files import DataError, data_file, header_rows
 from clt_world.town import MAP_SETS
+from harness.construal import Beliefs
 
 HOPS = (0, 1, 2)
 _COLUMNS = ("id_item", "id_block", "id_uri",

@@ -18,9 +18,9 @@ from pathlib import Path
 
 import requests
 
-from harness.knowledge.vectors import VectorSourceError, check_word2vec_header
 from clt_world.files import parse_sums, sha256_of
 from clt_world.paths import PROJECT_DATA
+from harness.knowledge.vectors import VectorSourceError, check_word2vec_header
 
 log = logging.getLogger(__name__)
 

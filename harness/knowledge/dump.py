@@ -15,8 +15,8 @@ from collections.abc import Iterator
 from itertools import islice
 from pathlib import Path
 
-from harness.knowledge.store import RELATIONS, Edge, RelationStore
 from clt_world.files import sha256_of
+from harness.knowledge.store import RELATIONS, Edge, RelationStore
 
 log = logging.getLogger(__name__)
 BATCH = 10_000

@@ -24,9 +24,9 @@ from typing import Protocol
 
 import networkx as nx
 
+from clt_world import World
 from harness.config import Config
 from harness.construal import Beliefs
-from clt_world import World
 
 log = logging.getLogger(__name__)
 

@@ -25,8 +25,8 @@ from typing import Literal
 
 import numpy as np
 
-from harness.knowledge.uri import PREFIX, replace_numbers, term_of
 from clt_world.files import sha256_of
+from harness.knowledge.uri import PREFIX, replace_numbers, term_of
 
 log = logging.getLogger(__name__)
 

@@ -40,8 +40,8 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
-from harness import __version__
 from clt_world.files import DataError
+from harness import __version__
 
 log = logging.getLogger(__name__)
 FORMAT = "clt-record"

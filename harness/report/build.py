@@ -170,10 +170,10 @@ MAX_FAILED_PICTURES = 200
 def failed_trial_pictures(rows: pd.DataFrame, out: Path) -> list[tuple[str, str | None]]:
     """Each failed trial that has a record: (what it was, its picture relative to ``out``, drawn from
     the record alone by :mod:`harness.report.record_view`), at most :data:`MAX_FAILED_PICTURES` drawn."""
+    from clt_world import load_world
     from harness.config import Config
     from harness.malmo.record import RecordError, read_record
     from harness.report.record_view import plot_record
-    from clt_world import load_world
 
     failed = rows[(rows["result"] == "failure") & rows["record"].notna()]
     found: list[tuple[str, str | None]] = []
@@ -241,9 +241,9 @@ def table_section(key: str, title: str, note: str, index_title: str, per_conditi
 def census_sections(rows: pd.DataFrame, sources: Sequence[Source], paper: PaperResults) -> list[Section]:
     """Per task and map, the share of seeds in which the task can be seen or made from what is
     seen, beside its success rate; and per map the census totals."""
+    from clt_world import load_world
     from harness.config import Config
     from harness.report.visibility import census_totals, condition_censuses, task_visibility
-    from clt_world import load_world
 
     world = load_world(Config().clt_dir)
     censuses = condition_censuses(rows, sources, world)

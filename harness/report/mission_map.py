@@ -18,9 +18,9 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
-from harness.experiment.census import Census
 from clt_world import Location, Rect
 from clt_world.mission_terms import FLOOR_Y, MALMO_NS
+from harness.experiment.census import Census
 
 NS = {"m": MALMO_NS}
 TOP_Y = 15  # the picture looks down from here

@@ -15,9 +15,9 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from harness.report.results import CONSTRUALS, MAPS
 from clt_world import DataError
 from clt_world.files import load_data
+from harness.report.results import CONSTRUALS, MAPS
 
 PAPER_FILE = "paper_results.yaml"
 

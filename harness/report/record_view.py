@@ -11,9 +11,9 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from harness.malmo.record import Mission, Note, Record, Run
 from clt_world import World
 from clt_world.mission_terms import ITEM_OBS
+from harness.malmo.record import Mission, Note, Record, Run
 
 RUN_COLOURS = ("tab:red", "tab:purple", "tab:orange", "tab:cyan", "tab:brown", "tab:pink", "tab:olive",
                "tab:green", "tab:blue", "tab:gray")

@@ -21,10 +21,10 @@ from collections.abc import Iterable, Mapping
 
 import pandas as pd
 
+from clt_world import World
 from harness.experiment.census import Census, take_census
 from harness.planning.recipes import Recipes
 from harness.report.results import MAPS, Source
-from clt_world import World
 
 log = logging.getLogger(__name__)
 

@@ -27,7 +27,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 WORK = ROOT / ".mutation"
 GROUPS = Path(__file__).with_name("groups.toml")
-LINKED = ("harness", "mission_xml", "mock_minecraft", "tests", "configs", "data")
+LINKED = ("harness", "clt_world", "mission_xml", "mock_minecraft", "tests", "configs")
 KILLED = {"killed", "timeout", "caught by type check", "segfault"}
 
 
@@ -39,7 +39,7 @@ def group_config(group: dict) -> str:
         f"only_mutate = {json.dumps(group['mutate'])}",
         f"pytest_add_cli_args_test_selection = {json.dumps(group['tests'])}",
         'pytest_add_cli_args = ["-p", "no:cacheprovider", "-q"]',
-        'also_copy = ["configs", "data", "mission_xml", "mock_minecraft"]',
+        'also_copy = ["configs", "clt_world", "mission_xml", "mock_minecraft"]',
         "use_git_change_detection = false",
         ""])
 
