@@ -1,7 +1,9 @@
 """The static game: items and recipes, the town map, the navigation maze and A* over it.
 
 ``load_world(dir)`` reads the authors' published files (verified against their SHA-256) into
-immutable objects that the rest of the harness shares.
+immutable objects. The package is neutral ground: the mission generator (``mission_xml``) and the
+harness both import it, and it imports neither; so do the terms they share
+(:mod:`clt_world.mission_terms`) and the project's data files (:mod:`clt_world.paths`).
 """
 
 from __future__ import annotations
