@@ -11,8 +11,8 @@ import random
 import statistics
 import time
 
+from clt_world import load_world
 from harness.config import Config
-from harness.world import load_world
 
 
 def main() -> None:

@@ -14,7 +14,7 @@ from pathlib import Path
 from harness.agent.local_map import BlockMap
 from harness.agent.session import navigator
 from harness.config import Config
-from harness.world import World
+from clt_world import World
 
 GOLDEN = Path(__file__).parent / "data" / "astar_paths.json.gz"
 
@@ -70,7 +70,7 @@ def answers(world: World) -> dict:
 
 
 if __name__ == "__main__":
-    from harness.world import load_world
+    from clt_world import load_world
 
     GOLDEN.parent.mkdir(exist_ok=True)
     with gzip.open(GOLDEN, "wt", encoding="utf-8") as f:

@@ -1,4 +1,4 @@
-"""One A* (harness.world.astar.astar) under the coarse maze's PathFinder and the block map's
+"""One A* (clt_world.astar.astar) under the coarse maze's PathFinder and the block map's
 BlockMap.path: every path they return is the one they returned before sharing it, ties included
 (tests/data/astar_paths.json.gz, written by tests/astar_cases.py from the earlier code)."""
 
@@ -8,7 +8,7 @@ import gzip
 import json
 
 from astar_cases import GOLDEN, answers
-from harness.world.astar import astar
+from clt_world.astar import astar
 
 
 def test_maze_and_block_map_paths_are_those_of_before(world):

@@ -8,10 +8,10 @@ import math
 import os
 from pathlib import Path
 
+from clt_world import Location, World
+from clt_world.town import NotOnMap
 from harness.config import Config, ConfigError, load_config, with_overrides
 from harness.registry import MOTIONS, Registry
-from harness.world import Location, World
-from harness.world.town import NotOnMap
 
 log = logging.getLogger("harness.commands")
 

@@ -38,7 +38,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.validate:
         return _validate(args.validate)
-    from harness.world import load_world
+    from clt_world import load_world
     from mission_xml import build_mission, mission_summary
     from mission_xml.agent_start import start_position
 

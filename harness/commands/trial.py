@@ -79,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
     from harness.commands.arguments import checked_task, configured, registered, writable
     from harness.experiment.trial import MapContext, TrialSpec, run_trial
     from harness.malmo.backends import services
-    from harness.world import load_world
+    from clt_world import load_world
 
     cfg = configured(args)
     registered(CONSTRUAL_METHODS, args.construal, "--construal")

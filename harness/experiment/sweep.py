@@ -35,8 +35,8 @@ from harness.experiment.recording import keep_record
 from harness.experiment.scheduler import schedule
 from harness.experiment.store import ResultStore, trial_key
 from harness.experiment.trial import TrialSpec
+from clt_world import load_world
 from harness.experiment.worker import TrialResult
-from harness.world import load_world
 
 log = logging.getLogger(__name__)
 

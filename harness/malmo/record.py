@@ -40,8 +40,8 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
+from clt_world.files import DataError
 from harness import __version__
-from harness.world.files import DataError
 
 log = logging.getLogger(__name__)
 FORMAT = "clt-record"

@@ -111,7 +111,7 @@ def build_report(directories: Sequence[Path], out: Path, *, compare_paper: bool 
     sections = [
         table_section("table2", "Table 2: by task item", "Distance* and its standard deviation over successful "
                       "trials only, in the paper's unit (mean distance_cm / 1e4). Survey agreement is the paper's "
-                      f"(data/paper_results.yaml). {INTERVAL_NOTE}", "Task Item",
+                      f"(clt_world/data/paper_results.yaml). {INTERVAL_NOTE}", "Task Item",
                       each(lambda r: tables.by_task(r, paper.task_order, paper.survey_agreement)), TABLE2,
                       compared.tasks if compared else None, paper.task_order, task_display(paper)),
         table_section("table3", "Table 3: by map complexity", f"Distance* over successful trials only. {INTERVAL_NOTE}",
@@ -184,10 +184,10 @@ MAX_FAILED_PICTURES = 200
 def failed_trial_pictures(rows: pd.DataFrame, out: Path) -> list[tuple[str, str | None]]:
     """Each failed trial that has a record: (what it was, its picture relative to ``out``, drawn from
     the record alone by :mod:`harness.report.record_view`), at most :data:`MAX_FAILED_PICTURES` drawn."""
+    from clt_world import load_world
     from harness.config import Config
     from harness.malmo.record import RecordError, read_record
     from harness.report.record_view import plot_record
-    from harness.world import load_world
 
     failed = rows[(rows["result"] == "failure") & rows["record"].notna()]
     found: list[tuple[str, str | None]] = []
@@ -268,9 +268,9 @@ def table_section(key: str, title: str, note: str, index_title: str, per_conditi
 def census_sections(rows: pd.DataFrame, sources: Sequence[Source], paper: PaperResults) -> list[Section]:
     """Per task and map, the share of seeds in which the task can be seen or made from what is
     seen, beside its success rate; and per map the census totals."""
+    from clt_world import load_world
     from harness.config import Config
     from harness.report.visibility import census_totals, condition_censuses, task_visibility
-    from harness.world import load_world
 
     world = load_world(Config().clt_dir)
     censuses = condition_censuses(rows, sources, world)
@@ -336,7 +336,7 @@ def ttest_section(per_condition: Mapping[str, pd.DataFrame], paper: PaperResults
             "A large p says these trials do not tell the two methods apart, not that they are alike.")
     if paper is not None:
         note += (" The paper prints |t|, so Δ compares |t|. Its df are not Welch's: all six equal n_a + n_b - 2 "
-                 "for one set of group sizes (data/paper_results.yaml).")
+                 "for one set of group sizes (clt_world/data/paper_results.yaml).")
     return Section("ttests", "Welch t-tests of success between construal methods", note, "a vs b", numeric, cells)
 
 

@@ -6,8 +6,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from clt_world import World
 from harness.registry import MAPS
-from harness.world import World
 
 Point = tuple[float, float]
 

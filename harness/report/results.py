@@ -18,9 +18,9 @@ from pathlib import Path
 import pandas as pd
 
 from harness.config import ConfigError
+from clt_world import DataError
 from harness.experiment.store import FILE_NAME as STORE_NAME
 from harness.experiment.store import ResultStore, store_file
-from harness.world import DataError
 
 log = logging.getLogger(__name__)
 

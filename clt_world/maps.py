@@ -11,7 +11,10 @@ from __future__ import annotations
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 
-from harness.registry import MAPS
+from clt_world.registry import Registry
+
+#: The map complexities, registered below (and by plugins).
+MAPS: Registry = Registry("map complexity", home="clt_world.maps")
 
 
 @dataclass(frozen=True)
