@@ -15,6 +15,7 @@ from harness.agent.local_map import BlockMap
 from harness.agent.session import navigator
 from harness.config import Config
 from clt_world import World
+from clt_world.mission_terms import BLOCK_OBS_MAX, BLOCK_OBS_MIN
 
 GOLDEN = Path(__file__).parent / "data" / "astar_paths.json.gz"
 
@@ -37,7 +38,7 @@ def block_map(world: World, seed: int = 2, blocked_share: float = 0.04) -> Block
     """The mission's block map prior with a share of its open columns blocked at random."""
     nav = navigator(world, Config())
     prior, x0, z0, zone = nav._prior
-    bmap = BlockMap(prior, x0, z0, zone, 4.0)
+    bmap = BlockMap(prior, x0, z0, zone, 4.0, BLOCK_OBS_MIN, BLOCK_OBS_MAX)   # the generated missions' grid
     draws = random.Random(seed)
     for i in range(len(bmap.open)):
         if bmap.open[i] and draws.random() < blocked_share:
