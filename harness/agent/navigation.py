@@ -41,9 +41,9 @@ from harness.agent.controller import STOP, ControlGains, steer
 from harness.agent.local_map import HALF_WIDTH, BlockMap, near_exits, open_columns
 from harness.agent.motion import Teleporting, Walking
 from clt_world import PathFinder, World
-from clt_world.mission_terms import BLOCK_OBS
 from clt_world.authors_astar import AuthorsPathFinder
 from clt_world.maze import Maze
+from clt_world.mission_terms import BLOCK_OBS
 
 log = logging.getLogger(__name__)
 
