@@ -36,13 +36,13 @@ from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from harness.agent.body import WALK_BLOCKS_PER_TICK, Body
-from harness.agent.controller import STOP, ControlGains, steer
-from harness.agent.local_map import HALF_WIDTH, BlockMap, near_exits, open_columns
 from clt_world import PathFinder, World
 from clt_world.authors_astar import AuthorsPathFinder
 from clt_world.maze import Maze
 from clt_world.mission_terms import BLOCK_OBS
+from harness.agent.body import WALK_BLOCKS_PER_TICK, Body
+from harness.agent.controller import STOP, ControlGains, steer
+from harness.agent.local_map import HALF_WIDTH, BlockMap, near_exits, open_columns
 from harness.agent.motion import Motion
 from harness.registry import MOTIONS
 
