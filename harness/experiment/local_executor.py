@@ -20,8 +20,6 @@ from harness.experiment.scheduler import Event, WorkerLost
 from harness.experiment.trial import TrialSpec
 from harness.processes import CLEANUP_GRACE_S, exit_on_signals, watch_parent
 
-log = logging.getLogger(__name__)
-
 #: Seconds a worker told to end may take to stop its mock server before it is killed.
 STOP_GRACE_S = 10.0
 

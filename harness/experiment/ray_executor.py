@@ -10,17 +10,14 @@ import the harness: on a cluster, install it on every node (as on this machine: 
 
 from __future__ import annotations
 
-import logging
 import os
-from pathlib import Path
+import time
 
 from harness.config import Config, ConfigError
 from harness.experiment.scheduler import Event, WorkerLost
 from harness.experiment.trial import TrialSpec
 from harness.experiment.worker import TrialResult, TrialWorker, WorkerOut
 from harness.processes import handlers_kept
-
-log = logging.getLogger(__name__)
 
 #: Ray's switch between a node reachable from other machines (Linux's default: every server binds
 #: all interfaces) and a single-machine node (loopback only); read when ray is imported.
@@ -74,7 +71,8 @@ class RayExecutor:
         self.running[self.actors[wid].run.remote(spec)] = wid
 
     def collect(self, timeout: float) -> list[tuple[int, Event]]:
-        if not self.running:
+        if not self.running:              # (the scheduler gives trials before it collects: not while it runs)
+            time.sleep(timeout)
             return []
         ready, _ = self.ray.wait(list(self.running), num_returns=1, timeout=timeout)
         if ready:                         # and whatever else is ready by now
