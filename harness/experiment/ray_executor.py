@@ -71,7 +71,7 @@ class RayExecutor:
         self.running[self.actors[wid].run.remote(spec)] = wid
 
     def collect(self, timeout: float) -> list[tuple[int, Event]]:
-        if not self.running:              # (the scheduler gives trials before it collects: not while it runs)
+        if not self.running:              # nothing given out: wait as a collect would
             time.sleep(timeout)
             return []
         ready, _ = self.ray.wait(list(self.running), num_returns=1, timeout=timeout)
