@@ -15,6 +15,7 @@ import logging
 import math
 import time
 from collections import Counter, deque
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from mock_minecraft.blocks import BlockRegistry

@@ -9,7 +9,6 @@ from collections import Counter
 import pytest
 from mission_xml_parse import drawn_items, parse
 
-from clt_world import DataError
 from clt_world.blocks import collision_top, is_full_cube
 from clt_world.malmo_types import enumeration, rejected_types
 from clt_world.mission_terms import FLOOR_Y, GROUND_Y

@@ -3,7 +3,6 @@ replaced, the Ray executor agreeing with the local one."""
 
 from __future__ import annotations
 
-import json
 import os
 import re
 import signal
