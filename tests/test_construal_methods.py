@@ -45,10 +45,19 @@ def test_a_method_has_a_level_per_value_unless_it_counts_its_levels_itself():
 
 def test_the_authors_loop_runs_their_abstractions_in_order_then_the_methods_without_one(registered):
     """Their iAbs 0, 1, 2 are direct, similarity and clustering; none has no iAbs and comes after,
-    then other methods without one in registration order; one with a code takes its place by it."""
-    assert authors_loop_order() == {"direct": 0, "similarity": 1, "clustering": 2, "none": 3}
+    then other methods without one in registration order; one with a code takes its place by it.
+    (Compared by place among the names, as a plugin another test imported may be registered too.)"""
+    def ranked() -> list[str]:
+        order = authors_loop_order()
+        assert sorted(order.values()) == list(range(len(order)))       # places 0..n-1, each once
+        return sorted(order, key=order.get)
+
+    builtins = ("direct", "similarity", "clustering", "none")
+    assert [n for n in ranked() if n in builtins] == list(builtins)
+    assert ranked()[:4] == list(builtins)
     registered(_entry("late"))
     registered(_entry("later"))
     registered(_entry("between", abstraction=1))
-    assert authors_loop_order() == {"direct": 0, "similarity": 1, "between": 2, "clustering": 3, "none": 4,
-                                    "late": 5, "later": 6}
+    order = ranked()
+    assert order[:5] == ["direct", "similarity", "between", "clustering", "none"]
+    assert order.index("none") < order.index("late") < order.index("later")
