@@ -173,3 +173,31 @@ def test_an_unknown_identification_is_refused_by_name(world):
 
     with pytest.raises(ValueError, match=r"^identification 'colour' is not one of narrowed, type$"):
         SightingLog(world.items, world.town, "low", identification="colour")
+
+
+def test_the_version_moves_with_each_new_sighting_only(world):
+    """A search asks every tick whether its items are found, and works it out anew only when the
+    log's version has moved: it must move with every new (item, location), and only then."""
+    log = SightingLog(world.items, world.town, "low")
+    house = world.town.location("house").middle
+    apple = Entity("apple", house[0] + 1, 4.0, house[1])
+    log(obs(*house))
+    assert log.version == 0
+    log(obs(*house, items=[apple]))
+    assert log.version == 1 and log.has_seen("apple", "house")
+    log(obs(*house, items=[apple]))                  # the same sighting again
+    assert log.version == 1
+    log(obs(*house, blocks=["stained_glass"]))       # 16 names at once
+    assert log.version == 17
+
+
+def test_a_grid_seen_again_names_the_same_blocks(world):
+    """The names of the last grid's blocks are kept; a different grid, equal or not, is read anew."""
+    log = SightingLog(world.items, world.town, "low")
+    lake, house = world.town.location("lake").middle, world.town.location("house").middle
+    log(obs(*lake, blocks=["stained_glass", "air"]))
+    log(obs(*house, blocks=["stained_glass", "air"]))            # an equal grid, elsewhere
+    assert log.has_seen("orange stained glass", "house")
+    log(obs(*house, blocks=["air", "air"]))
+    log(obs(*lake, blocks=["bookshelf", "air"]))
+    assert log.has_seen("bookshelf", "lake") and not log.has_seen("bookshelf", "house")

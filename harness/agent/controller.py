@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 
 def heading_to(x: float, z: float, tx: float, tz: float) -> float:
@@ -42,8 +43,8 @@ class ControlGains:
     min_move: float = 0.25           # do not crawl slower than this near the target
 
 
-@dataclass(frozen=True)
-class Command:
+class Command(NamedTuple):
+    """One tick's ``turn`` and ``move`` (a tuple: one is made every tick)."""
     turn: float
     move: float
 

@@ -146,6 +146,7 @@ class Teleporting:
         self._shown: tuple | None = None
         self._exit_check_at = 0
         self._footprints: dict[tuple[int, int], tuple] = {}      # column -> what is in the way there
+        self._clear_regions: dict[tuple[int, int, int, int], bool] = {}   # columns x0, x1, z0, z1 -> none in the way
         self._footprints_of = (-1, -1)            # the block map's versions they were read at
 
     @classmethod
@@ -182,7 +183,7 @@ class Teleporting:
         if not self.look.covers(m.x, m.z, TICK_REACH):
             self.finish()
         m.command(turn, move)
-        m.tick(self._in_the_way)
+        m.tick(self._in_the_way, self._clear)
         self.at_body = False
         limit = self.body.time_limit_ticks
         if self.reaches_exit() or (limit is not None and self.ticks >= limit):
@@ -233,14 +234,31 @@ class Teleporting:
         self.at_body = True
         self._shown = None
 
-    def _in_the_way(self, x: int, z: int) -> tuple[tuple[float, float, float, float], ...]:
-        """What stops the walker in column (x, z): the boxes of the blocks seen at its feet (those
-        too high to step onto) and at head height; a column not seen yet, whole if blocked."""
+    def _clear(self, x0: int, x1: int, z0: int, z1: int) -> bool:
+        """Whether nothing stops the walker in columns x0..x1 by z0..z1 (a region's answer is kept
+        while the block map stays the same: the walker sweeps the same few columns for ticks)."""
+        self._check_versions()
+        key = (x0, x1, z0, z1)
+        found = self._clear_regions.get(key)
+        if found is None:
+            found = self._clear_regions[key] = not any(
+                self._in_the_way(x, z) for x in range(x0, x1 + 1) for z in range(z0, z1 + 1))
+        return found
+
+    def _check_versions(self) -> None:
+        """Forget what is in the way where once the block map has changed."""
         bmap = self.bmap
         versions = (bmap.version, bmap.blocks_version)
         if versions != self._footprints_of:
             self._footprints.clear()
+            self._clear_regions.clear()
             self._footprints_of = versions
+
+    def _in_the_way(self, x: int, z: int) -> tuple[tuple[float, float, float, float], ...]:
+        """What stops the walker in column (x, z): the boxes of the blocks seen at its feet (those
+        too high to step onto) and at head height; a column not seen yet, whole if blocked."""
+        self._check_versions()
+        bmap = self.bmap
         found = self._footprints.get((x, z))
         if found is None:
             i = bmap.index(x + 0.5, z + 0.5)

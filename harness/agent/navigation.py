@@ -67,6 +67,38 @@ class NavigationSettings:
     gains: ControlGains = ControlGains()
 
 
+class MoveHistory:
+    """A leg's last ``window`` ticks of (ticks, x, z, commanded move), for telling a stall: the
+    walker has been commanded forward all that while (a turn in place is not a stall) and has
+    moved less than ``distance``. It counts the slow commands it holds, so a tick's check does
+    not look at every entry."""
+
+    SLOW = 0.3           # a commanded move below this is turning in place
+
+    def __init__(self, window: int, distance: float):
+        self.window, self.distance = window, distance
+        self.entries: deque[tuple[int, float, float, float]] = deque()
+        self.slow = 0
+
+    def add(self, ticks: int, x: float, z: float, move: float) -> None:
+        self.entries.append((ticks, x, z, move))
+        self.slow += move < self.SLOW
+
+    def clear(self) -> None:
+        self.entries.clear()
+        self.slow = 0
+
+    def stalled(self, now: int) -> bool:
+        entries = self.entries
+        while len(entries) > 1 and now - entries[1][0] >= self.window:
+            self.slow -= entries.popleft()[3] < self.SLOW
+        if not entries or now - entries[0][0] < self.window or self.slow:
+            return False
+        _, x0, z0, _ = entries[0]
+        _, x1, z1, _ = entries[-1]
+        return math.hypot(x1 - x0, z1 - z0) < self.distance
+
+
 @dataclass(frozen=True)
 class LegResult:
     outcome: str      # reached | stopped | timeout | stuck | unreachable
@@ -232,7 +264,7 @@ class Navigator:
         start_ticks = walk.ticks
         route, ok = self.route(bmap, walk.position, target, avoid_exits)
         version, i, recoveries = bmap.version, 0, 0
-        history: deque[tuple[int, float, float, float]] = deque()  # (ticks, x, z, commanded move)
+        history = MoveHistory(s.stall_ticks, s.stall_distance)
         while True:
             elapsed = walk.ticks - start_ticks
             if stop_when is not None and stop_when():
@@ -259,7 +291,7 @@ class Navigator:
             if not final and (d < 0.5 or (d < s.pass_tolerance and bmap.clear((x, z), route[i + 1], avoid_exits))):
                 i += 1
                 continue
-            if self._stalled(history, walk.ticks):
+            if history.stalled(walk.ticks):
                 recoveries += 1
                 if recoveries > s.max_recoveries:
                     walk.act(STOP)
@@ -270,20 +302,8 @@ class Navigator:
                 version, i = bmap.version, 0
                 continue
             cmd = steer(x, z, walk.yaw, tx, tz, final, s.gains, walk.tick_gap)
-            history.append((walk.ticks, x, z, cmd.move))
+            history.add(walk.ticks, x, z, cmd.move)
             walk.act(cmd)
-
-    def _stalled(self, history: deque, now: int) -> bool:
-        s = self.settings
-        while len(history) > 1 and now - history[1][0] >= s.stall_ticks:
-            history.popleft()
-        if not history or now - history[0][0] < s.stall_ticks:
-            return False
-        if min(h[3] for h in history) < 0.3:   # turning in place is not a stall
-            return False
-        t0, x0, z0, _ = history[0]
-        x1, z1 = history[-1][1], history[-1][2]
-        return math.hypot(x1 - x0, z1 - z0) < s.stall_distance
 
     def _recover(self, walk: Motion, bmap: BlockMap, goal: Point) -> None:
         """The walker pushes against something its map says is open: the column its front

@@ -42,8 +42,12 @@ class SearchResult:
 
 def search_location(nav: Navigator, body: Body, log: SightingLog, location: Location,
                     items: tuple[str, ...], search_ticks: int, edge_offset: float = 5.0) -> SearchResult:
-    def all_found() -> bool:
-        return all(log.has_seen(item, location.name) for item in items)
+    found: list = [None, False]     # (the log's version, whether all were found then)
+
+    def all_found() -> bool:      # asked every tick; the answer changes only with a new sighting
+        if found[0] != log.version:
+            found[:] = [log.version, all(log.has_seen(item, location.name) for item in items)]
+        return found[1]
 
     start = body.ticks
     since = log.observations

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 from bisect import bisect_left
 from collections import defaultdict
+from collections.abc import Sequence
 
 from clt_world.items import ItemTable
 from clt_world.mission_terms import BLOCK_OBS, ITEM_OBS
@@ -56,6 +57,10 @@ class SightingLog:
         self.first_seen: dict[tuple[str, str], int] = {}     # (name, location) -> observation number
         self._inside: dict[str, list[int]] = defaultdict(list)   # location -> observation numbers there
         self._type_names: dict[tuple[str, str | None, str | None], tuple[str, ...]] = {}
+        #: bumped at every new (name, location) sighting: what was found can only change then
+        self.version = 0
+        self._last_grid: Sequence[str] = ()           # the last grid, and the names its blocks may be
+        self._last_grid_names: frozenset[str] = frozenset()
 
     def _names(self, malmo_type: str, colour: str | None = None, variation: str | None = None) -> tuple[str, ...]:
         if self.by_type_only:
@@ -71,10 +76,19 @@ class SightingLog:
         names: set[str] = set()
         for e in obs.items_in(self.range_name):
             names.update(self._names(e.name, e.colour, e.variation))
-        for block in set(obs.grids.get(self.grid_name, ())):
-            if block:
-                names.update(self._names(block))
+        names.update(self._names_on(obs.grids.get(self.grid_name, ())))
         return names
+
+    def _names_on(self, grid: Sequence[str]) -> frozenset[str]:
+        """The names a grid's blocks may be. The last grid's are kept: a walker sees the same
+        grid for several ticks running."""
+        if grid is not self._last_grid and grid != self._last_grid:
+            names: set[str] = set()
+            for block in set(grid):
+                if block:
+                    names.update(self._names(block))
+            self._last_grid, self._last_grid_names = grid, frozenset(names)
+        return self._last_grid_names
 
     def location_of(self, x: float, z: float) -> Location | None:
         """The location a sighting made at (x, z) is filed under (see the module docstring)."""
@@ -94,6 +108,7 @@ class SightingLog:
             if loc.name not in self.seen[name]:
                 self.seen[name].add(loc.name)
                 self.first_seen[(name, loc.name)] = n
+                self.version += 1
 
     def first_inside(self, location: str, since: int) -> int | None:
         """The number of the first observation made inside ``location`` after observation ``since``."""

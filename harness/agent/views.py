@@ -12,6 +12,7 @@ position, x fastest, then z, then y, as Malmo lists them. Pure: observations in,
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 from clt_world.mission_terms import BLOCK_LOOK, BLOCK_OBS, ITEM_LOOK, ITEM_OBS
 from harness.malmo.mission_ranges import MissingRange, MissionRanges
@@ -20,7 +21,7 @@ from harness.malmo.observation import Observation
 #: Vanilla's pickup: an item whose box (0.25 wide and tall) meets the player's box (0.6 x 1.8 x
 #: 0.6) grown by 1.0 sideways and 0.5 up and down (``../shared/minecraft/PHYSICS.md``).
 PICKUP_REACH, PICKUP_REACH_Y = 1.0, 0.5
-ITEM_HALF_WIDTH, ITEM_HEIGHT, BODY_HEIGHT = 0.125, 0.25, 1.8
+ITEM_HALF_WIDTH, ITEM_HEIGHT, BODY_HEIGHT, BODY_HALF_WIDTH = 0.125, 0.25, 1.8, 0.3
 
 
 class MissingLookAround(MissingRange):
@@ -30,12 +31,24 @@ class MissingLookAround(MissingRange):
 _TELEPORT = "teleport motion (missions built for it carry the look-around)"
 
 
-def look_extents(ranges: MissionRanges) -> tuple[int, tuple[int, int, int], tuple[int, int, int], tuple[float, ...]]:
-    """(half-width of the look-around, the walker's block_obs corners, the walker's item_obs
-    half-widths) from the mission's ranges; the look-around must be a square around the body, as
-    deep as ``block_obs``."""
+class LookExtents(NamedTuple):
+    """A teleporting mission's look-around and the walker's view, as its ranges give them."""
+    half: int                          # the look-around grid's half-width (a square around the body)
+    gmin: tuple[int, int, int]         # the walker's block_obs corners
+    gmax: tuple[int, int, int]
+    item_range: tuple[float, ...]      # the walker's item_obs half-widths
+    #: how far (in x and in z) from the body a view can be cut: its grid window lies in the
+    #: look-around's while the floored positions differ by at most ``half - gmax``; its items,
+    #: strictly within range of the walker, are strictly within the look's; and the items the
+    #: walker's box could pick up are among the look's
+    reach: float
+
+
+def look_extents(ranges: MissionRanges) -> LookExtents:
+    """The look-around's and the walker's extents from the mission's ranges; the look-around must
+    be a square around the body, as deep as ``block_obs``."""
     try:
-        ranges.entity_range(ITEM_LOOK, _TELEPORT)
+        look = ranges.entity_range(ITEM_LOOK, _TELEPORT)
         (lx0, ly0, lz0), (lx1, ly1, lz1) = ranges.grid(BLOCK_LOOK, _TELEPORT)
         gmin, gmax = ranges.grid(BLOCK_OBS, "the walker's view")
         item = ranges.entity_range(ITEM_OBS, "the walker's view")
@@ -44,14 +57,19 @@ def look_extents(ranges: MissionRanges) -> tuple[int, tuple[int, int, int], tupl
     if not (-lx0 == lx1 == -lz0 == lz1 >= 0) or (ly0, ly1) != (gmin[1], gmax[1]):
         raise MissingLookAround(f"the mission's Grid {BLOCK_LOOK!r} ({lx0}, {ly0}, {lz0})..({lx1}, {ly1}, {lz1}) "
                                 f"should be a square around the agent, y {gmin[1]}..{gmax[1]} as {BLOCK_OBS!r}'s")
-    return lx1, gmin, gmax, item
+    reach = min(lx1 - max(-gmin[0], gmax[0], -gmin[2], gmax[2]),
+                look[0] - item[0], look[2] - item[2],
+                min(look[0], look[2]) - (BODY_HALF_WIDTH + PICKUP_REACH + ITEM_HALF_WIDTH))
+    return LookExtents(lx1, gmin, gmax, item, reach)
 
 
 class LookAround:
     """One observation's wider ranges, and the views of the walker they hold."""
 
     def __init__(self, obs: Observation, ranges: MissionRanges):
-        half, self.gmin, self.gmax, self.item_range = look_extents(ranges)
+        extents = look_extents(ranges)
+        half, self.gmin, self.gmax, self.item_range = extents.half, extents.gmin, extents.gmax, extents.item_range
+        self.reach = extents.reach
         grid = obs.grids.get(BLOCK_LOOK)
         size = 2 * half + 1
         layers = self.gmax[1] - self.gmin[1] + 1
@@ -74,8 +92,8 @@ class LookAround:
         self._reachable = tuple((e.x, e.z) for e in obs.items_in(ITEM_LOOK)          # not the agent itself
                                 if e.y + ITEM_HEIGHT > y0 and e.y < y1)
         self._clear_since: tuple[float, float, float] | None = None
-        #: how far (in x and in z) from the body a view can be cut: its grid and item ranges fit
-        self.reach = half - max(self.gmax[0], self.gmax[2], *self.item_range[::2]) - 1
+        self._cut_at: tuple[int, int] | None = None        # the last view's grid window, and where
+        self._cut: tuple[str, ...] = ()
 
     def covers(self, x: float, z: float, slack: float = 0.0) -> bool:
         """Whether the walker's view at (x, z), and at any point within ``slack`` of it, is in here."""
@@ -124,10 +142,18 @@ class LookAround:
         items = tuple(self.items[k] for k in self.in_range(x, y, z))
         gmin, gmax = self.gmin, self.gmax
         gx, gz = math.floor(x) + gmin[0] - (self.fx - self.half), math.floor(z) + gmin[2] - (self.fz - self.half)
-        width = gmax[0] - gmin[0] + 1
-        rows = gmax[2] - gmin[2] + 1
         if math.floor(y) != self.fy:
             raise ValueError(f"a view at y = {y} from a look-around at y = {self.fy}: the walker walks where the body stands")
+        if (gx, gz) != self._cut_at:      # a walker stays in a column for several views
+            self._cut_at, self._cut = (gx, gz), self._grid_window(gx, gz)
+        return Observation(x=x, y=y, z=z, yaw=yaw, total_time=total_time,
+                           entities={ITEM_OBS: items}, grids={BLOCK_OBS: self._cut})
+
+    def _grid_window(self, gx: int, gz: int) -> tuple[str, ...]:
+        """The walker's ``block_obs`` grid, whose corner is at (gx, gz) of the look-around's."""
+        gmin, gmax = self.gmin, self.gmax
+        width = gmax[0] - gmin[0] + 1
+        rows = gmax[2] - gmin[2] + 1
         grid: list[str] = []
         size = self.size
         for layer in range(gmax[1] - gmin[1] + 1):
@@ -135,5 +161,4 @@ class LookAround:
             for row in range(gz, gz + rows):
                 start = base + row * size + gx
                 grid.extend(self.grid[start:start + width])
-        return Observation(x=x, y=y, z=z, yaw=yaw, total_time=total_time,
-                           entities={ITEM_OBS: items}, grids={BLOCK_OBS: tuple(grid)})
+        return tuple(grid)

@@ -44,6 +44,8 @@ STILL = 0.003                          # motion below this is zeroed at the star
 
 #: The obstacles in the block column (floor x, floor z), as (x0, z0, x1, z1) in world coordinates.
 Footprints = Callable[[int, int], "tuple[tuple[float, float, float, float], ...]"]
+#: Whether columns x0..x1 by z0..z1 (floors, inclusive) hold no obstacles.
+ClearColumns = Callable[[int, int, int, int], bool]
 
 
 def as_printed(value: float) -> float:
@@ -112,8 +114,10 @@ class WalkerModel:
             if value != self.target:
                 self.target, self.since_change = value, 0
 
-    def tick(self, blocked: Footprints | None = None) -> None:
-        """One client tick: the input ramps and turns the body, it accelerates, moves, slows."""
+    def tick(self, blocked: Footprints | None = None, clear: ClearColumns | None = None) -> None:
+        """One client tick: the input ramps and turns the body, it accelerates, moves, slows.
+        ``clear``, if given, says whether columns are free of obstacles, for a whole region at once:
+        where every column the move sweeps is, the move is not clipped (it would not be)."""
         self.since_change += 1
         k = self.since_change
         self.velocity = f32(self.velocity + (self.target - self.velocity) * (k / INERTIA_TICKS)) \
@@ -131,6 +135,10 @@ class WalkerModel:
             self.mx += -push * math.sin(rad)
             self.mz += push * math.cos(rad)
         x, z = self.x, self.z
+        if blocked is not None and clear is not None and clear(
+                math.floor(min(self.x0, self.x0 + self.mx)), math.floor(max(self.x1, self.x1 + self.mx)),
+                math.floor(min(self.z0, self.z0 + self.mz)), math.floor(max(self.z1, self.z1 + self.mz))):
+            blocked = None      # the columns both clips would look at (x, then z from the moved box)
         self._move(blocked)
         dx, dz = self.x - x, self.z - z
         self.walked_cm += int(math.sqrt(dx * dx + dz * dz) * 100.0 + 0.5)
