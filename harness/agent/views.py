@@ -140,7 +140,7 @@ class LookAround:
     def view(self, x: float, y: float, z: float, yaw: float, total_time: int) -> Observation:
         """The walker's observation standing at (x, y, z), facing ``yaw``, at ``total_time``."""
         items = tuple(self.items[k] for k in self.in_range(x, y, z))
-        gmin, gmax = self.gmin, self.gmax
+        gmin = self.gmin
         gx, gz = math.floor(x) + gmin[0] - (self.fx - self.half), math.floor(z) + gmin[2] - (self.fz - self.half)
         if math.floor(y) != self.fy:
             raise ValueError(f"a view at y = {y} from a look-around at y = {self.fy}: the walker walks where the body stands")
