@@ -184,6 +184,7 @@ def test_a_teleport_search_is_the_walk_fast_forwarded(world, mock):
     assert (hopped.points_visited, hopped.unreachable, hopped.reason) == \
         (walked.points_visited, walked.unreachable, walked.reason)
     assert (hopper.ticks, hopper.stats.distance_cm) == (walker.ticks, walker.stats.distance_cm)
+    assert hopper.stats.path_blocks == walker.stats.path_blocks > 10          # the walker's path, summed alike
     assert hopper.position == pytest.approx(walker.position, abs=1e-3)      # tp writes 3 decimals
     moved = [t for t in views if t > 0]
     assert len(moved) > 100 and all(views[t] == steps[t] for t in moved)     # to the last bit

@@ -134,8 +134,9 @@ class Body:
 
     def act(self, commands: Sequence[str], dispatch: bool = True) -> Observation:
         """Send one step's commands; return the newest observation. Raises MissionOver when done.
-        ``dispatch`` False keeps a fresh observation from the sightings and the block map (a
-        teleporting body's look-around: what it shows them is its walker's views)."""
+        ``dispatch`` False keeps a fresh observation from the sightings and the block map, and its
+        move out of the path walked (a teleporting body's look-around: what it shows them is its
+        walker's views, and the path is its walker's, which the walker counts)."""
         if self.done:
             raise MissionOver("the mission has ended")
         before = self.obs
@@ -148,7 +149,7 @@ class Body:
             obs = result.observation
             if obs.total_time is not None and before.total_time is not None:
                 self.tick_gap = max(1, obs.total_time - before.total_time)
-            if before.has_position and obs.has_position:
+            if dispatch and before.has_position and obs.has_position:
                 self.stats.path_blocks += math.hypot(obs.x - before.x, obs.z - before.z)  # type: ignore[operator]
             self.obs = obs
             self._account(obs)

@@ -183,7 +183,9 @@ class Teleporting:
         if not self.look.covers(m.x, m.z, TICK_REACH):
             self.finish()
         m.command(turn, move)
+        x, z = m.x, m.z
         m.tick(self._in_the_way, self._clear)
+        self.body.stats.path_blocks += math.hypot(m.x - x, m.z - z)    # the path walked, as walking counts it
         self.at_body = False
         limit = self.body.time_limit_ticks
         if self.reaches_exit() or (limit is not None and self.ticks >= limit):

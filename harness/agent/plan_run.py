@@ -46,7 +46,7 @@ class PlanRunResult:
     end_reason: str                                # exited | time_up | quit
     ticks: int                                     # game ticks of the mission
     distance_cm: int                               # Minecraft's DistanceTravelled over the mission
-    path_blocks: float                             # length of the observed path (counts teleports)
+    path_blocks: float                             # length of the path walked (teleporting: the walker's)
     steps: int
     wall_s: float
     server_s: float                                # of wall_s, waiting on the MalmoEnv server
