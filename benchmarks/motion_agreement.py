@@ -3,8 +3,9 @@
 Each mode's trials go into a results store of its own under ``--out`` (``continuous/`` and
 ``teleport/``), so an interrupted run resumes and a finished one is only read again. Prints the
 wall time of each sweep, success per mode overall and per map (and per construal), how many
-trials agree on success and how many on their whole outcome (ticks, distance, plan runs and
-observations too), and, with ``--list``, the trials that disagree on success.
+trials agree on success, how many on their whole outcome (ticks, distance, plan runs and
+observations too) and how many on their whole row (each plan run's path, end and finds too), and,
+with ``--list``, the trials that disagree on success.
 
     python benchmarks/motion_agreement.py [--config configs/paper.yaml] [--seeds 0 1] [--maps low medium high]
                                           [--tasks ...] [--workers 2] [--out /tmp/motion-agreement] [--list]
@@ -29,6 +30,10 @@ from harness.experiment.sweep import run_sweep
 MODES = ("teleport", "continuous")      # the quick one first
 #: The row fields a trial's outcome is compared on, beyond success (wall-clock fields left out).
 OUTCOME = ("result", "ticks", "distance_cm", "plan_runs", "observations")
+#: The row fields whole rows are compared without: the motion itself (and the condition's hash and
+#: trial id it enters), the code version and the wall clock's.
+NOT_COMPARED = frozenset({"motion", "config_hash", "trial_id", "code_version", "record", "start_time", "end_time",
+                          "plan_time_s", "run_time_s", "total_time_s"})
 
 
 def main() -> int:
@@ -51,6 +56,7 @@ def main() -> int:
     base = with_overrides(load_config(args.config, args.overrides), backend={"kind": "mock"}, grid=grid)
     results: dict[str, dict[tuple, bool]] = {}
     outcomes: dict[str, dict[tuple, tuple]] = {}
+    whole: dict[str, dict[tuple, dict]] = {}
     for mode in MODES:
         cfg = with_overrides(base, agent={"motion": mode})
         out = args.out / mode
@@ -62,6 +68,7 @@ def main() -> int:
             rows = {(r["map"], r["seed"], r["task"], r["construal"]): r for r in store.rows(config_hash(cfg))}
         results[mode] = {k: r["result"] == "success" for k, r in rows.items()}
         outcomes[mode] = {k: tuple(r[f] for f in OUTCOME) for k, r in rows.items()}
+        whole[mode] = {k: {f: v for f, v in r.items() if f not in NOT_COMPARED} for k, r in rows.items()}
     keys = sorted(set(results["continuous"]) & set(results["teleport"]))
     if not keys:
         print("no trial finished in both modes", file=sys.stderr)
@@ -73,6 +80,9 @@ def main() -> int:
           f"teleport {sum(hop[k] for k in keys)} ({100 * sum(hop[k] for k in keys) / len(keys):.1f} %)")
     same = sum(outcomes["continuous"][k] == outcomes["teleport"][k] for k in keys)
     print(f"identical outcomes ({', '.join(OUTCOME)}): {same} of {len(keys)}")
+    same_rows = sum(whole["continuous"][k] == whole["teleport"][k] for k in keys)
+    print(f"identical rows (every field, each plan run's path, end and finds too, but the motion, "
+          f"the code version and the wall clock's): {same_rows} of {len(keys)}")
     for index, label in ((0, "map"), (3, "construal")):
         split: dict[str, list[tuple]] = defaultdict(list)
         for k in keys:
