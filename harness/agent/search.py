@@ -42,12 +42,13 @@ class SearchResult:
 
 def search_location(nav: Navigator, body: Body, log: SightingLog, location: Location,
                     items: tuple[str, ...], search_ticks: int, edge_offset: float = 5.0) -> SearchResult:
-    found: list = [None, False]     # (the log's version, whether all were found then)
+    found_at, found = -1, False     # the log's version when last worked out, and the answer then
 
-    def all_found() -> bool:      # asked every tick; the answer changes only with a new sighting
-        if found[0] != log.version:
-            found[:] = [log.version, all(log.has_seen(item, location.name) for item in items)]
-        return found[1]
+    def all_found() -> bool:        # asked every tick; the answer changes only with a new sighting
+        nonlocal found_at, found
+        if found_at != log.version:
+            found_at, found = log.version, all(log.has_seen(item, location.name) for item in items)
+        return found
 
     start = body.ticks
     since = log.observations

@@ -38,9 +38,9 @@ class LookExtents(NamedTuple):
     gmax: tuple[int, int, int]
     item_range: tuple[float, ...]      # the walker's item_obs half-widths
     #: how far (in x and in z) from the body a view can be cut: its grid window lies in the
-    #: look-around's while the floored positions differ by at most ``half - gmax``; its items,
-    #: strictly within range of the walker, are strictly within the look's; and the items the
-    #: walker's box could pick up are among the look's
+    #: look-around's while the floored positions differ by at most ``half`` less the view's widest
+    #: side (``max(-gmin, gmax)`` in x and z); its items, strictly within range of the walker, are
+    #: strictly within the look's; and the items the walker's box could pick up are among the look's
     reach: float
 
 
