@@ -57,6 +57,53 @@ def obstacles(feet: str, head: str) -> tuple[tuple[float, float, float, float], 
     return tuple(out)
 
 
+class WalkerObstacles:
+    """What stops a walking body, column by column, as the block map knows it; kept until the map
+    changes (the walker's model asks about the same few columns tick after tick)."""
+
+    def __init__(self, bmap: BlockMap):
+        self.bmap = bmap
+        self._footprints: dict[tuple[int, int], tuple] = {}      # column -> what is in the way there
+        self._clear_regions: dict[tuple[int, int, int, int], bool] = {}   # columns x0, x1, z0, z1 -> none in the way
+        self._read_at = (-1, -1)            # the block map's versions they were read at
+
+    def in_the_way(self, x: int, z: int) -> tuple[tuple[float, float, float, float], ...]:
+        """What stops the walker in column (x, z): the boxes of the blocks seen at its feet (those
+        too high to step onto) and at head height; a column not seen yet, whole if blocked."""
+        self._check_versions()
+        bmap = self.bmap
+        found = self._footprints.get((x, z))
+        if found is None:
+            i = bmap.index(x + 0.5, z + 0.5)
+            seen = None if i is None else bmap.blocks.get(i)
+            if seen is None:
+                found = () if i is not None and bmap.open[i] else ((x, z, x + 1.0, z + 1.0),)
+            else:
+                found = tuple((x + a, z + b, x + c, z + d) for a, b, c, d in obstacles(*seen))
+            self._footprints[(x, z)] = found
+        return found
+
+    def clear(self, x0: int, x1: int, z0: int, z1: int) -> bool:
+        """Whether nothing stops the walker in columns x0..x1 by z0..z1 (a region's answer is kept
+        while the block map stays the same: the walker sweeps the same few columns for ticks)."""
+        self._check_versions()
+        key = (x0, x1, z0, z1)
+        found = self._clear_regions.get(key)
+        if found is None:
+            found = self._clear_regions[key] = not any(
+                self.in_the_way(x, z) for x in range(x0, x1 + 1) for z in range(z0, z1 + 1))
+        return found
+
+    def _check_versions(self) -> None:
+        """Forget what is in the way where once the block map has changed."""
+        bmap = self.bmap
+        versions = (bmap.version, bmap.blocks_version)
+        if versions != self._read_at:
+            self._footprints.clear()
+            self._clear_regions.clear()
+            self._read_at = versions
+
+
 class Motion(Protocol):
     """How a body goes where the controller steers it, one command per tick."""
 
@@ -145,9 +192,7 @@ class Teleporting:
         self.at_body = True            # the body stands where the model is
         self._shown: tuple | None = None
         self._exit_check_at = 0
-        self._footprints: dict[tuple[int, int], tuple] = {}      # column -> what is in the way there
-        self._clear_regions: dict[tuple[int, int, int, int], bool] = {}   # columns x0, x1, z0, z1 -> none in the way
-        self._footprints_of = (-1, -1)            # the block map's versions they were read at
+        self.obstacles = WalkerObstacles(bmap)
 
     @classmethod
     def of(cls, body: Body, bmap: BlockMap, exits: Sequence[tuple[float, float, float]], ground_y: float,
@@ -184,7 +229,7 @@ class Teleporting:
             self.finish()
         m.command(turn, move)
         x, z = m.x, m.z
-        m.tick(self._in_the_way, self._clear)
+        m.tick(self.obstacles.in_the_way, self.obstacles.clear)
         self.body.stats.path_blocks += math.hypot(m.x - x, m.z - z)    # the path walked, as walking counts it
         self.at_body = False
         limit = self.body.time_limit_ticks
@@ -235,42 +280,6 @@ class Teleporting:
         self.look = LookAround(self.body.obs, self.body.ranges)
         self.at_body = True
         self._shown = None
-
-    def _clear(self, x0: int, x1: int, z0: int, z1: int) -> bool:
-        """Whether nothing stops the walker in columns x0..x1 by z0..z1 (a region's answer is kept
-        while the block map stays the same: the walker sweeps the same few columns for ticks)."""
-        self._check_versions()
-        key = (x0, x1, z0, z1)
-        found = self._clear_regions.get(key)
-        if found is None:
-            found = self._clear_regions[key] = not any(
-                self._in_the_way(x, z) for x in range(x0, x1 + 1) for z in range(z0, z1 + 1))
-        return found
-
-    def _check_versions(self) -> None:
-        """Forget what is in the way where once the block map has changed."""
-        bmap = self.bmap
-        versions = (bmap.version, bmap.blocks_version)
-        if versions != self._footprints_of:
-            self._footprints.clear()
-            self._clear_regions.clear()
-            self._footprints_of = versions
-
-    def _in_the_way(self, x: int, z: int) -> tuple[tuple[float, float, float, float], ...]:
-        """What stops the walker in column (x, z): the boxes of the blocks seen at its feet (those
-        too high to step onto) and at head height; a column not seen yet, whole if blocked."""
-        self._check_versions()
-        bmap = self.bmap
-        found = self._footprints.get((x, z))
-        if found is None:
-            i = bmap.index(x + 0.5, z + 0.5)
-            seen = None if i is None else bmap.blocks.get(i)
-            if seen is None:
-                found = () if i is not None and bmap.open[i] else ((x, z, x + 1.0, z + 1.0),)
-            else:
-                found = tuple((x + a, z + b, x + c, z + d) for a, b, c, d in obstacles(*seen))
-            self._footprints[(x, z)] = found
-        return found
 
 
 MOTIONS.register(MotionMode("continuous", Walking.of), builtin=True)
