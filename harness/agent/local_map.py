@@ -149,9 +149,11 @@ class BlockMap:
         self.safe = bytearray((prior.ravel() & ~zone).astype(np.uint8).tobytes())
         self._zone = bytes(zone.astype(np.uint8).tobytes())
         self.learned: set[int] = set()   # columns found blocked by walking into them
-        #: per column seen from the ground, the blocks at the feet and at head height, and a count
-        #: of their changes
-        self.blocks: dict[int, tuple[str, str]] = {}
+        #: per column seen from the ground, the blocks at the feet and at head height (None: not
+        #: seen), and a count of the grid rows that changed them (compared a row at a time, as
+        #: lists: a walker's window moves by a row or a column)
+        self.feet: list[str | None] = [None] * (self.nx * self.nz)
+        self.head: list[str | None] = [None] * (self.nx * self.nz)
         self.blocks_version = 0
         self.version = 0         # bumped whenever a column changes from what was assumed
         self._last: tuple[int, int, tuple[str, ...]] | None = None
@@ -185,24 +187,29 @@ class BlockMap:
         c0 = fx + self.gmin[0] - self.x0
         lo, hi = max(0, -c0), min(nx, self.nx - c0)      # the grid's columns that lie on the map
         layer = nx * nz
+        names = list(key[2])
         feet, head = -self.gmin[1] * layer, (1 - self.gmin[1]) * layer
-        blocks = self.blocks
         for dz in range(nz):
             r = fz + dz + self.gmin[2] - self.z0
             if not 0 <= r < self.nz or lo >= hi:
                 continue
             i0 = r * self.nx + c0
-            for k in range(lo, hi):
-                pair = (grid[feet + dz * nx + k], grid[head + dz * nx + k])
-                if blocks.get(i0 + k) != pair:
-                    blocks[i0 + k] = pair
-                    self.blocks_version += 1
-            new = free[dz * nx + lo:dz * nx + hi]
-            if self.open[i0 + lo:i0 + hi] == new:
+            a, b, g = i0 + lo, i0 + hi, dz * nx
+            at_feet, at_head = names[feet + g + lo:feet + g + hi], names[head + g + lo:head + g + hi]
+            if self.feet[a:b] != at_feet or self.head[a:b] != at_head:
+                self.blocks_version += 1
+                self.feet[a:b], self.head[a:b] = at_feet, at_head
+            new = free[g + lo:g + hi]
+            if self.open[a:b] == new:
                 continue
             for k in range(lo, hi):      # a change: column by column (learned blocks stay blocked)
                 if i0 + k not in self.learned:
                     self.set_column(i0 + k, bool(new[k - lo]))
+
+    def seen_blocks(self, i: int) -> tuple[str, str] | None:
+        """Column ``i``'s blocks at the feet and at head height, as last seen (None: never seen)."""
+        feet = self.feet[i]
+        return None if feet is None else (feet, self.head[i])
 
     def mark_blocked(self, x: float, z: float) -> None:
         """A column the agent found it could not walk into, whatever the grid said."""

@@ -75,7 +75,7 @@ class WalkerObstacles:
         found = self._footprints.get((x, z))
         if found is None:
             i = bmap.index(x + 0.5, z + 0.5)
-            seen = None if i is None else bmap.blocks.get(i)
+            seen = None if i is None else bmap.seen_blocks(i)
             if seen is None:
                 found = () if i is not None and bmap.open[i] else ((x, z, x + 1.0, z + 1.0),)
             else:
