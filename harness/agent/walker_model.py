@@ -58,11 +58,16 @@ def as_printed(value: float) -> float:
     return value
 
 
-@lru_cache(maxsize=65536)
 def command_value(value: float) -> float:
     """A ``turn``/``move`` value as the agent writes it (3 decimals) and Malmo reads it back,
-    clamped to [-1, 1]."""
-    return max(-1.0, min(1.0, f32(float(f"{value:.3f}"))))
+    clamped to [-1, 1]. ``round(value, 3)`` is the float those 3 decimals read back as (both
+    round the exact value the same way), and there are few of them: the rest is kept."""
+    return _read_back(round(value, 3))
+
+
+@lru_cache(maxsize=4096)
+def _read_back(printed: float) -> float:
+    return max(-1.0, min(1.0, f32(printed)))
 
 
 @dataclass
