@@ -15,7 +15,7 @@ from loopback import Loopback, Reply
 
 RNG = random.Random(0)
 ROWS = "".join(f"term{i} " + " ".join(f"{RNG.uniform(-1, 1):.6f}" for _ in range(8)) + "\n" for i in range(20000))
-FILE = gzip.compress(("20000 8\n" + ROWS).encode())   # several network chunks long
+FILE = gzip.compress(("20000 8\n" + ROWS).encode(), mtime=0)   # several network chunks long
 URL_PATH = "/downloads/numberbatch-en-19.08.txt.gz"
 
 
@@ -61,9 +61,9 @@ def test_interrupted_download_leaves_no_file_and_resumes(tmp_path, honour_range)
 
 @pytest.mark.parametrize("body, message", [
     (b"<html>not here</html>", "not a complete gzip word2vec file"),
-    (gzip.compress(b"boat 0.1 0.2\n"), "not a word2vec 'count dim' header"),
+    (gzip.compress(b"boat 0.1 0.2\n", mtime=0), "not a word2vec 'count dim' header"),
     (FILE[:-100], "not a complete gzip word2vec file"),
-])
+], ids=["an html page", "no count-dim header", "cut short"])
 def test_a_bad_file_is_deleted_not_kept(tmp_path, body, message):
     dest = tmp_path / "numberbatch-en-19.08.txt.gz"
     with Loopback(handler=ranged(body)) as server:
