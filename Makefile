@@ -21,10 +21,10 @@ $(VENV): pyproject.toml
 		|| { touch -t 197001010000 $(VENV); exit 1; }
 	touch $(VENV)
 
-# In two processes (pytest-xdist): the free clock's real-time walks and the sweeps' waits overlap
-# the rest. TEST_WORKERS=0 runs the suite in this one process.
+# In two processes (pytest-xdist; the tests that start Ray share one): the free clock's real-time
+# walks and the sweeps' waits overlap the rest. TEST_WORKERS=0 runs it in one process.
 test: $(VENV)
-	$(PY) -m pytest -q -n $(or $(TEST_WORKERS),2)
+	$(PY) -m pytest -q -n $(or $(TEST_WORKERS),2) --dist loadgroup
 
 # `pip install .` (not editable) into a fresh virtualenv, then clt run from outside the checkout
 # (tests/test_install.py, marked slow: plain `make test` leaves it out).

@@ -26,6 +26,7 @@ from harness.malmo.client import MalmoEnvClient, MalmoUnavailable
 from harness.processes import Interrupted, stop_signals
 from process_tree import alive, cmdline, is_loopback, listening, started  # noqa: F401 - started: a fixture
 from results_store import trial_row, write_store
+from test_sweep import RAY
 
 DEMO = PROJECT_ROOT / "configs" / "demo.yaml"
 #: Six quick teleport trials: enough that a sweep is still running when its first trial is stored.
@@ -291,6 +292,7 @@ def test_a_mock_listening_beyond_loopback_says_it_has_no_authentication():
     assert "WARNING" in said and "--host 0.0.0.0" in said and "no authentication" in said, said
 
 
+@RAY
 def test_a_local_ray_sweep_listens_on_loopback_only(tmp_path):
     cfg = load_config(condition(tmp_path, "grid: {maps: [low], tasks: [oak sign], construals: [none, direct], "
                                           "seeds: [0]}"))

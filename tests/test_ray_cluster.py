@@ -18,7 +18,7 @@ from harness.experiment.ray_executor import import_ray
 from harness.experiment.store import ResultStore
 from harness.experiment.sweep import grid, run_sweep
 from test_scheduler import kill_mid_sweep, parent_of
-from test_sweep import small, stored
+from test_sweep import RAY, small, stored
 
 NODE = {"num_cpus": 1, "node_ip_address": "127.0.0.1", "object_store_memory": 80 * 2**20}
 GRID = "grid: {maps: [low], tasks: [oak sign, lava], construals: [none, direct], seeds: [3]}"
@@ -27,6 +27,9 @@ GRID = "grid: {maps: [low], tasks: [oak sign, lava], construals: [none, direct],
 def clt(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "harness", "--log-level", "WARNING", *args], capture_output=True,
                           text=True, cwd=PROJECT_ROOT, timeout=300)
+
+
+pytestmark = RAY
 
 
 @pytest.fixture(scope="module")

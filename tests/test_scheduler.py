@@ -15,9 +15,9 @@ import pytest
 
 from harness.config import load_config
 from harness.experiment.sweep import run_sweep
-from test_sweep import mock_pids_under, small, stored
+from test_sweep import RAY, mock_pids_under, small, stored
 
-EXECUTORS = ["local", "ray"]
+EXECUTORS = ["local", pytest.param("ray", marks=RAY)]
 
 
 def parent_of(pid: int) -> int:

@@ -21,6 +21,10 @@ from harness.experiment.row import comparable
 from harness.experiment.store import ResultStore
 from harness.experiment.sweep import grid, run_sweep
 
+#: The tests that start Ray run one after another in one of make test's processes (pytest-xdist's
+#: loadgroup): a Ray cluster started while another one runs on the machine joins it.
+RAY = pytest.mark.xdist_group("ray")
+
 DEMO = PROJECT_ROOT / "configs" / "demo.yaml"
 
 
@@ -84,7 +88,7 @@ def test_kill_9_mid_sweep_then_resume_runs_every_trial_exactly_once(tmp_path, cl
     assert f"{total - len(before)} trial(s) run" in done.stdout and f"{len(before)} already stored" in done.stdout
 
 
-@pytest.mark.parametrize("executor", ["local", "ray"])
+@pytest.mark.parametrize("executor", ["local", pytest.param("ray", marks=RAY)])
 def test_a_trial_that_raises_is_stored_with_its_error_after_its_retries_and_run_again_by_the_next_sweep(
         tmp_path, executor):
     # the mock refuses a saved-world mission, so every trial fails to start its first mission
@@ -150,6 +154,7 @@ def test_a_killed_mock_is_replaced_and_the_sweep_completes(tmp_path):
     assert killed not in mock_pids_under(os.getpid())
 
 
+@RAY
 def test_the_ray_executor_gives_the_rows_of_the_local_one(tmp_path):
     cfg = load_config(small(tmp_path, "grid: {maps: [low], tasks: [oak sign], construals: [direct, clustering], seeds: [0]}"))
     local = run_sweep(cfg, tmp_path / "local", workers=1, executor="local")
