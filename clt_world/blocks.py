@@ -3,14 +3,18 @@
 block's collision box reaches.
 
 The mission builder sets full cubes into the floor so crowded locations stay walkable; the agent
-reads the blocks it sees to find its way around the ones in its path.
+reads the blocks it sees to find its way around the ones in its path, and to know how its body
+walks over them (their slipperiness, ``data/block_slipperiness.yaml``).
 """
 
 from __future__ import annotations
 
 from functools import lru_cache
 
+from clt_world.files import DataError, load_data
+
 _UNIT = [[0, 0, 0, 1, 1, 1]]
+SLIPPERINESS_FILE = "block_slipperiness.yaml"
 
 
 @lru_cache(maxsize=1)
@@ -47,3 +51,18 @@ def collision_top(malmo_type: str) -> float:
     A dropped item comes to rest on it, so one on a block lower than 1 is still seen from the
     ground (``item_obs`` spans less than one block up and down)."""
     return max((b[4] for b in collision_boxes(malmo_type)), default=0.0)
+
+
+@lru_cache(maxsize=1)
+def _slipperiness() -> tuple[float, dict[str, float]]:
+    data, path = load_data(SLIPPERINESS_FILE, ("default", "blocks"))
+    try:
+        return float(data["default"]), {str(k): float(v) for k, v in (data["blocks"] or {}).items()}
+    except (TypeError, ValueError, AttributeError) as exc:
+        raise DataError(f"{path}: default and blocks should be numbers ({exc})") from None
+
+
+def slipperiness(malmo_type: str | None) -> float:
+    """How slippery a block is to walk on (0.6 for most; ice 0.98, slime 0.8)."""
+    default, blocks = _slipperiness()
+    return blocks.get(malmo_type, default) if malmo_type else default

@@ -149,13 +149,18 @@ class BlockMap:
         self.safe = bytearray((prior.ravel() & ~zone).astype(np.uint8).tobytes())
         self._zone = bytes(zone.astype(np.uint8).tobytes())
         self.learned: set[int] = set()   # columns found blocked by walking into them
-        #: per column seen from the ground, the blocks at the feet and at head height (None: not
-        #: seen), and a count of the grid rows that changed them (compared a row at a time, as
-        #: lists: a walker's window moves by a row or a column)
+        #: per column seen from the ground, the blocks under the feet, at the feet and at head
+        #: height (None: not seen; under the feet, also when the grid does not reach down), and a
+        #: count of the grid rows that changed them (compared a row at a time, as lists: a
+        #: walker's window moves by a row or a column)
+        self.below: list[str | None] = [None] * (self.nx * self.nz)
         self.feet: list[str | None] = [None] * (self.nx * self.nz)
         self.head: list[str | None] = [None] * (self.nx * self.nz)
         self.blocks_version = 0
         self.version = 0         # bumped whenever a column changes from what was assumed
+        #: the columns each change touched, as ranges of indices [a, b), in order: so that what
+        #: was worked out from the map can be forgotten where it changed only
+        self.changes: list[tuple[int, int]] = []
         self._last: tuple[int, int, tuple[str, ...]] | None = None
 
     # -- knowledge -----------------------------------------------------------------------------
@@ -171,6 +176,7 @@ class BlockMap:
             self.open[i] = is_open
             self.safe[i] = is_open and not self._zone[i]
             self.version += 1
+            self.changes.append((i, i + 1))
 
     def observe(self, x: float | None, y: float | None, z: float | None, grid: Sequence[str] | None) -> None:
         """Take in one observation's ``block_obs`` (only from the ground: the grid is relative to
@@ -189,6 +195,7 @@ class BlockMap:
         layer = nx * nz
         names = list(key[2])
         feet, head = -self.gmin[1] * layer, (1 - self.gmin[1]) * layer
+        below = feet - layer if self.gmin[1] < 0 else None
         for dz in range(nz):
             r = fz + dz + self.gmin[2] - self.z0
             if not 0 <= r < self.nz or lo >= hi:
@@ -196,9 +203,11 @@ class BlockMap:
             i0 = r * self.nx + c0
             a, b, g = i0 + lo, i0 + hi, dz * nx
             at_feet, at_head = names[feet + g + lo:feet + g + hi], names[head + g + lo:head + g + hi]
-            if self.feet[a:b] != at_feet or self.head[a:b] != at_head:
+            under = names[below + g + lo:below + g + hi] if below is not None else self.below[a:b]
+            if self.feet[a:b] != at_feet or self.head[a:b] != at_head or self.below[a:b] != under:
                 self.blocks_version += 1
-                self.feet[a:b], self.head[a:b] = at_feet, at_head
+                self.changes.append((a, b))
+                self.below[a:b], self.feet[a:b], self.head[a:b] = under, at_feet, at_head
             new = free[g + lo:g + hi]
             if self.open[a:b] == new:
                 continue
@@ -206,10 +215,11 @@ class BlockMap:
                 if i0 + k not in self.learned:
                     self.set_column(i0 + k, bool(new[k - lo]))
 
-    def seen_blocks(self, i: int) -> tuple[str, str] | None:
-        """Column ``i``'s blocks at the feet and at head height, as last seen (None: never seen)."""
+    def seen_blocks(self, i: int) -> tuple[str | None, str, str] | None:
+        """Column ``i``'s blocks under the feet (None if the grid does not reach down), at the feet
+        and at head height, as last seen (None: never seen)."""
         feet = self.feet[i]
-        return None if feet is None else (feet, self.head[i])
+        return None if feet is None else (self.below[i], feet, self.head[i])
 
     def mark_blocked(self, x: float, z: float) -> None:
         """A column the agent found it could not walk into, whatever the grid said."""

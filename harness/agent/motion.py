@@ -10,8 +10,8 @@ whose :class:`MotionMode` entries say how to start one; the built-in two:
 - :class:`Teleporting` (``teleport``) gives each command to a model of the walking body
   (:mod:`harness.agent.walker_model`) and shows the sightings log and the block map the view the
   walker would have had at the model's position (:mod:`harness.agent.views`), cut from the body's
-  last look-around; when the model nears the edge of what that covers, the body jumps there
-  (``tp``) and looks around again. So it sees what walking would see, tick by tick, stops where the
+  last look-around; when the model nears the edge of what that covers (or steps down below the
+  layers it holds), the body jumps there (``tp``) and looks around again. So it sees what walking would see, tick by tick, stops where the
   walker would stop, and takes its time and distance: a teleport run is a walk, fast-forwarded.
 
 Teleporting, the model starts still where the mission put the body and keeps its speed and
@@ -35,73 +35,111 @@ from harness.agent.body import Body, wait_ticks
 from harness.agent.controller import Command
 from harness.agent.local_map import BlockMap
 from harness.agent.views import LookAround
-from harness.agent.walker_model import WalkerModel
-from clt_world.blocks import collision_boxes
+from harness.agent.walker_model import Box, WalkerModel
+from clt_world.blocks import collision_boxes, slipperiness
 from harness.registry import MOTIONS
 
 Point = tuple[float, float]
 
 #: How far the model may move in a tick, at most: a jump comes before it could leave the view.
 TICK_REACH = 0.35
-STEP_HEIGHT = 0.6          # what a walking body steps up onto
-BODY_HEIGHT = 1.8
+FULL_CUBE = (0.0, 0.0, 0.0, 1.0, 1.0, 1.0)
+WALL_HEIGHT = 4            # blocks from the floor: how high a column the map holds blocked stands
 
 
 @lru_cache(maxsize=4096)
-def obstacles(feet: str, head: str) -> tuple[tuple[float, float, float, float], ...]:
-    """The footprints (x0, z0, x1, z1 within the column) of what stops a walking body (0..1.8 up
-    from its feet) among a column's blocks at its feet and at head height: at the feet what
-    reaches higher than a step (0.6), at head height what reaches below its top (1.8)."""
-    out = [(b[0], b[2], b[3], b[5]) for b in collision_boxes(feet) if b[4] > STEP_HEIGHT] if feet else []
-    out += [(b[0], b[2], b[3], b[5]) for b in collision_boxes(head) if b[1] < BODY_HEIGHT - 1.0] if head else []
-    return tuple(out)
+def block_boxes(name: str | None, y: int) -> tuple[Box, ...]:
+    """A block's collision boxes at height ``y``, within its column (x and z from 0 to 1)."""
+    if not name:
+        return ()
+    return tuple((b[0], b[1] + y, b[2], b[3], b[4] + y, b[5]) for b in collision_boxes(name))
 
 
-class WalkerObstacles:
-    """What stops a walking body, column by column, as the block map knows it; kept until the map
-    changes (the walker's model asks about the same few columns tick after tick)."""
+class KnownBlocks:
+    """The walker's world (:class:`~harness.agent.walker_model.WalkerWorld`) as its block map
+    knows it: a seen column's blocks under the feet, at the feet and at head height, solid
+    ground below them and air above; a column not seen yet is floor if the map holds it open,
+    a wall if blocked (off the map too). The answers are kept, per column and per region of
+    columns, until the map changes there: the model asks about the same few columns tick after
+    tick, while the map changes a row of columns at a time."""
 
     def __init__(self, bmap: BlockMap):
         self.bmap = bmap
-        self._footprints: dict[tuple[int, int], tuple] = {}      # column -> what is in the way there
-        self._clear_regions: dict[tuple[int, int, int, int], bool] = {}   # columns x0, x1, z0, z1 -> none in the way
-        self._read_at = (-1, -1)            # the block map's versions they were read at
+        self.ground = bmap.ground_y            # the floor's top: the body's feet on open ground
+        #: column -> (its boxes, its bare floor's height or None, the slipperiness under the feet)
+        self._columns: dict[tuple[int, int], tuple[tuple[Box, ...], float | None, float]] = {}
+        self._boxes: dict[tuple[int, int, int, int], list[Box]] = {}
+        self._floors: dict[tuple[int, int, int, int], float | None] = {}
+        self._changes_read = len(bmap.changes)
 
-    def in_the_way(self, x: int, z: int) -> tuple[tuple[float, float, float, float], ...]:
-        """What stops the walker in column (x, z): the boxes of the blocks seen at its feet (those
-        too high to step onto) and at head height; a column not seen yet, whole if blocked."""
-        self._check_versions()
-        bmap = self.bmap
-        found = self._footprints.get((x, z))
+    def column(self, x: int, z: int) -> tuple[tuple[Box, ...], float | None, float]:
+        """Column (x, z)'s collision boxes in world coordinates, the height of its bare floor (a
+        box across the whole column with nothing above it; None if there is none), and how
+        slippery the block under the feet is."""
+        self._forget_changed()
+        found = self._columns.get((x, z))
         if found is None:
-            i = bmap.index(x + 0.5, z + 0.5)
-            seen = None if i is None else bmap.seen_blocks(i)
-            if seen is None:
-                found = () if i is not None and bmap.open[i] else ((x, z, x + 1.0, z + 1.0),)
-            else:
-                found = tuple((x + a, z + b, x + c, z + d) for a, b, c, d in obstacles(*seen))
-            self._footprints[(x, z)] = found
+            found = self._columns[(x, z)] = self._read_column(x, z)
         return found
 
-    def clear(self, x0: int, x1: int, z0: int, z1: int) -> bool:
-        """Whether nothing stops the walker in columns x0..x1 by z0..z1 (a region's answer is kept
-        while the block map stays the same: the walker sweeps the same few columns for ticks)."""
-        self._check_versions()
+    def _read_column(self, x: int, z: int) -> tuple[tuple[Box, ...], float | None, float]:
+        bmap, g = self.bmap, self.ground
+        i = bmap.index(x + 0.5, z + 0.5)
+        seen = None if i is None else bmap.seen_blocks(i)
+        if seen is None:
+            open_ = i is not None and bmap.open[i]
+            local = [(0.0, g - 1.0, 0.0, 1.0, float(g if open_ else g + WALL_HEIGHT), 1.0)]
+            slip = slipperiness(None)
+        else:
+            below, feet, head = seen
+            local = [*block_boxes("stone", g - 2), *block_boxes(below or "stone", g - 1),
+                     *block_boxes(feet, g), *block_boxes(head, g + 1)]
+            slip = slipperiness(below)
+        top = max(b[4] for b in local)
+        whole = any(b[4] == top and b[0] <= 0.0 and b[2] <= 0.0 and b[3] >= 1.0 and b[5] >= 1.0 for b in local)
+        boxes = tuple((x + a, b, z + c, x + d, e, z + f) for a, b, c, d, e, f in local)
+        return boxes, (top if whole else None), slip
+
+    def boxes(self, x0: int, x1: int, z0: int, z1: int) -> list[Box]:
         key = (x0, x1, z0, z1)
-        found = self._clear_regions.get(key)
+        self._forget_changed()
+        found = self._boxes.get(key)
         if found is None:
-            found = self._clear_regions[key] = not any(
-                self.in_the_way(x, z) for x in range(x0, x1 + 1) for z in range(z0, z1 + 1))
+            found = self._boxes[key] = [b for x in range(x0, x1 + 1) for z in range(z0, z1 + 1)
+                                        for b in self.column(x, z)[0]]
         return found
 
-    def _check_versions(self) -> None:
-        """Forget what is in the way where once the block map has changed."""
-        bmap = self.bmap
-        versions = (bmap.version, bmap.blocks_version)
-        if versions != self._read_at:
-            self._footprints.clear()
-            self._clear_regions.clear()
-            self._read_at = versions
+    def floor(self, x0: int, x1: int, z0: int, z1: int) -> float | None:
+        key = (x0, x1, z0, z1)
+        self._forget_changed()
+        if key in self._floors:
+            return self._floors[key]
+        heights = {self.column(x, z)[1] for x in range(x0, x1 + 1) for z in range(z0, z1 + 1)}
+        found = self._floors[key] = heights.pop() if len(heights) == 1 else None
+        return found
+
+    def slipperiness(self, x: int, y: int, z: int) -> float:
+        layer = y - (self.ground - 1)
+        if layer == 0:
+            return self.column(x, z)[2]
+        i = self.bmap.index(x + 0.5, z + 0.5)
+        seen = None if i is None else self.bmap.seen_blocks(i)
+        return slipperiness(seen[layer] if seen is not None and 0 < layer <= 2 else None)
+
+    def _forget_changed(self) -> None:
+        """Forget what was read of the columns the block map has changed since (and the regions:
+        they are put together again from the columns kept)."""
+        changes = self.bmap.changes
+        if len(changes) == self._changes_read:
+            return
+        nx, x0, z0 = self.bmap.nx, self.bmap.x0, self.bmap.z0
+        columns = self._columns
+        for a, b in changes[self._changes_read:]:
+            for i in range(a, b):
+                columns.pop((x0 + i % nx, z0 + i // nx), None)
+        self._changes_read = len(changes)
+        self._boxes.clear()
+        self._floors.clear()
 
 
 class Motion(Protocol):
@@ -187,12 +225,13 @@ class Teleporting:
         self.body, self.bmap, self.exits, self.ground_y = body, bmap, tuple(exits), ground_y
         self.start_ticks, self.start_cm = body.ticks, body.stats.distance_cm
         x, z = body.position
-        self.model = WalkerModel.at(x, z, body.yaw, turn_speed_degs)
+        y = body.obs.y if body.obs.y is not None else ground_y
+        self.model = WalkerModel.at(x, y, z, body.yaw, turn_speed_degs)
         self.look = LookAround(body.obs, body.ranges)
         self.at_body = True            # the body stands where the model is
         self._shown: tuple | None = None
         self._exit_check_at = 0
-        self.obstacles = WalkerObstacles(bmap)
+        self.world = KnownBlocks(bmap)
 
     @classmethod
     def of(cls, body: Body, bmap: BlockMap, exits: Sequence[tuple[float, float, float]], ground_y: float,
@@ -229,7 +268,7 @@ class Teleporting:
             self.finish()
         m.command(turn, move)
         x, z = m.x, m.z
-        m.tick(self.obstacles.in_the_way, self.obstacles.clear)
+        m.tick(self.world)
         self.body.stats.path_blocks += math.hypot(m.x - x, m.z - z)    # the path walked, as walking counts it
         self.at_body = False
         limit = self.body.time_limit_ticks
@@ -237,17 +276,19 @@ class Teleporting:
             self.finish()            # the mission ends there, as the walker's would (MissionOver)
         elif not self.look.settled:
             self.finish()            # in step with the game while something moves
-        elif self.look.within_pickup(m.x0, m.x1, m.z0, m.z1):
+        elif math.floor(m.y) != self.look.fy:
+            self.finish()            # a step down out of the look's layers: the body looks from there
+        elif self.look.within_pickup(m.box):
             self.finish(picking_up=True)   # the body picks it up, and the next views are without it
-        x, z = m.x, m.z
+        x, y, z = m.x, m.y, m.z
         # what a view depends on: the grid window (the floored position), the items in range,
         # and where the lookups place it (they change at whole and half blocks)
-        shown = (math.floor(x), math.floor(z), round(x), round(z), x.is_integer(), z.is_integer(),
-                 self.look.in_range(x, self.ground_y, z))
+        shown = (math.floor(x), math.floor(z), round(x), round(z), x.is_integer(), z.is_integer(), y,
+                 self.look.in_range(x, y, z))
         if shown != self._shown:
             self._shown = shown
             first = self.body.stats.first_ticks or 0
-            self.body.dispatch(self.look.view(x, self.ground_y, z, m.reported_yaw, first + self.ticks))
+            self.body.dispatch(self.look.view(x, y, z, m.reported_yaw, first + self.ticks))
 
     def hold(self, commands: Sequence[str], ticks: int) -> None:
         """A recovery's held commands (``move -1``, ``turn 0``...), for ``ticks`` ticks."""
@@ -274,9 +315,9 @@ class Teleporting:
         if self.at_body:
             return
         m = self.model
-        box = (m.x0, m.x1, m.z0, m.z1)
-        until = (lambda obs: not LookAround(obs, self.body.ranges).within_pickup(*box)) if picking_up else None
-        self.body.jump(m.x, self.ground_y, m.z, m.reported_yaw, self.ticks, self.start_cm + m.walked_cm, until)
+        box = tuple(m.box)
+        until = (lambda obs: not LookAround(obs, self.body.ranges).within_pickup(box)) if picking_up else None
+        self.body.jump(m.x, m.y, m.z, m.reported_yaw, self.ticks, self.start_cm + m.distance_cm, until)
         self.look = LookAround(self.body.obs, self.body.ranges)
         self.at_body = True
         self._shown = None

@@ -12,6 +12,7 @@ position, x fastest, then z, then y, as Malmo lists them. Pure: observations in,
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import NamedTuple
 
 from clt_world.mission_terms import BLOCK_LOOK, BLOCK_OBS, ITEM_LOOK, ITEM_OBS
@@ -81,17 +82,15 @@ class LookAround:
         self.x, self.z = obs.x, obs.z
         self.fx, self.fy, self.fz = math.floor(obs.x), math.floor(obs.y), math.floor(obs.z)
         self.items = obs.entities.get(ITEM_LOOK, ())
+        self._others = obs.items_in(ITEM_LOOK)          # not the agent itself
         #: nothing in the look-around moves: what it shows stays true while the walker walks on
         self.settled = not any(e.moving for e in self.items)
-        ry = self.item_range[1]
-        #: (index, x, z) of the items at the body's height, where item_obs can show them
-        self._level = tuple((k, e.x, e.z) for k, e in enumerate(self.items) if abs(e.y - obs.y) < ry)
-        self._since: tuple[float, float, float, tuple[int, ...]] | None = None   # (x, z, margin, in range)
-        #: the items at a height the body's pickup box reaches, and (x, z, margin) of the last look
-        y0, y1 = obs.y - PICKUP_REACH_Y, obs.y + BODY_HEIGHT + PICKUP_REACH_Y
-        self._reachable = tuple((e.x, e.z) for e in obs.items_in(ITEM_LOOK)          # not the agent itself
-                                if e.y + ITEM_HEIGHT > y0 and e.y < y1)
-        self._clear_since: tuple[float, float, float] | None = None
+        #: per height of the walker's feet: (index, x, z) of the items at its height, where
+        #: item_obs can show them, and (x, z) of those its pickup box reaches
+        self._level: dict[float, tuple[tuple[int, float, float], ...]] = {}
+        self._reachable: dict[float, tuple[tuple[float, float], ...]] = {}
+        self._since: tuple[float, float, float, float, tuple[int, ...]] | None = None   # (x, y, z, margin, in range)
+        self._clear_since: tuple[float, float, float, float] | None = None         # (x, y, z, margin)
         self._cut_at: tuple[int, int] | None = None        # the last view's grid window, and where
         self._cut: tuple[str, ...] = ()
 
@@ -100,41 +99,50 @@ class LookAround:
         return abs(x - self.x) + slack <= self.reach and abs(z - self.z) + slack <= self.reach
 
     def in_range(self, x: float, y: float, z: float) -> tuple[int, ...]:
-        """Which of the look-around's items the walker's ``item_obs`` holds at (x, y, z), the
-        walker at the body's height. Worked out anew only once the walker has moved as far as the
-        nearest item's range edge was: short of it, none can have come or gone."""
+        """Which of the look-around's items the walker's ``item_obs`` holds at (x, y, z). Worked
+        out anew only once the walker has moved as far as the nearest item's range edge was (or
+        up or down): short of it, none can have come or gone."""
         since = self._since
-        if since is not None and abs(x - since[0]) < since[2] and abs(z - since[1]) < since[2]:
-            return since[3]
-        rx, _, rz = self.item_range
+        if since is not None and y == since[1] and abs(x - since[0]) < since[3] and abs(z - since[2]) < since[3]:
+            return since[4]
+        rx, ry, rz = self.item_range
+        level = self._level.get(y)
+        if level is None:
+            level = self._level[y] = tuple((k, e.x, e.z) for k, e in enumerate(self.items) if abs(e.y - y) < ry)
         inside, margin = [], math.inf
-        for k, ex, ez in self._level:
+        for k, ex, ez in level:
             dx, dz = abs(ex - x), abs(ez - z)
             if dx < rx and dz < rz:
                 inside.append(k)
             margin = min(margin, abs(dx - rx), abs(dz - rz))
         found = tuple(inside)
-        self._since = (x, z, margin, found)
+        self._since = (x, y, z, margin, found)
         return found
 
-    def within_pickup(self, x0: float, x1: float, z0: float, z1: float) -> bool:
-        """Whether a walker whose box spans x0..x1, z0..z1 would pick up one of the look-around's
-        items now (once its pickup delay is over): its box grown by the pickup reach meets the
-        item's, strictly, as the game tests it. Worked out anew only once the box has moved as far
-        as the nearest item was from that reach."""
+    def within_pickup(self, box: Sequence[float]) -> bool:
+        """Whether a walker whose box is ``box`` (minX, minY, minZ, maxX, maxY, maxZ) would pick up
+        one of the look-around's items now (once its pickup delay is over): its box grown by the
+        pickup reach meets the item's, strictly, as the game tests it. Worked out anew only once
+        the box has moved as far as the nearest item was from that reach (or up or down)."""
+        x0, y, z0, x1, _, z1 = box
         since = self._clear_since
         x, z = (x0 + x1) / 2.0, (z0 + z1) / 2.0
-        if since is not None and abs(x - since[0]) < since[2] and abs(z - since[1]) < since[2]:
+        if since is not None and y == since[1] and abs(x - since[0]) < since[3] and abs(z - since[2]) < since[3]:
             return False
+        reachable = self._reachable.get(y)
+        if reachable is None:
+            y0, y1 = y - PICKUP_REACH_Y, y + BODY_HEIGHT + PICKUP_REACH_Y
+            reachable = self._reachable[y] = tuple((e.x, e.z) for e in self._others
+                                                   if e.y + ITEM_HEIGHT > y0 and e.y < y1)
         gx0, gx1, gz0, gz1 = x0 - PICKUP_REACH, x1 + PICKUP_REACH, z0 - PICKUP_REACH, z1 + PICKUP_REACH
         margin = math.inf
-        for ex, ez in self._reachable:
+        for ex, ez in reachable:
             ix0, ix1, iz0, iz1 = ex - ITEM_HALF_WIDTH, ex + ITEM_HALF_WIDTH, ez - ITEM_HALF_WIDTH, ez + ITEM_HALF_WIDTH
             if ix1 > gx0 and ix0 < gx1 and iz1 > gz0 and iz0 < gz1:
                 self._clear_since = None
                 return True
             margin = min(margin, max(gx0 - ix1, ix0 - gx1, gz0 - iz1, iz0 - gz1))
-        self._clear_since = (x, z, margin)
+        self._clear_since = (x, y, z, margin)
         return False
 
     def view(self, x: float, y: float, z: float, yaw: float, total_time: int) -> Observation:
@@ -143,7 +151,7 @@ class LookAround:
         gmin = self.gmin
         gx, gz = math.floor(x) + gmin[0] - (self.fx - self.half), math.floor(z) + gmin[2] - (self.fz - self.half)
         if math.floor(y) != self.fy:
-            raise ValueError(f"a view at y = {y} from a look-around at y = {self.fy}: the walker walks where the body stands")
+            raise ValueError(f"a view at y = {y} from a look-around at y = {self.fy}: a step out of its layers needs a look from there")
         if (gx, gz) != self._cut_at:      # a walker stays in a column for several views
             self._cut_at, self._cut = (gx, gz), self._grid_window(gx, gz)
         return Observation(x=x, y=y, z=z, yaw=yaw, total_time=total_time,

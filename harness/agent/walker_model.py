@@ -1,30 +1,33 @@
 """A forward model of the walking body: where Malmo's continuous ``move``/``turn`` take it, tick by tick.
 
 Teleport motion walks each leg in this model, with the walker's own controller, and moves the
-body along in ``tp`` hops (:mod:`harness.agent.navigation`), so the two motions take the same
-path and see the same things. The model is Minecraft 1.11.2's walking on flat ground
-(``../shared/minecraft/PHYSICS.md`` section 1) under Malmo's ContinuousMovementCommands
-(``../shared/malmo/REFERENCE.md`` section 5): a ``move`` command is reached over 6 ticks, the input
-is damped by 0.98 and turned by the yaw into an acceleration of 0.1 x 0.16277136 / 0.546^3, the
-motion decays by 0.546 a tick; ``turn`` turns ``turnSpeedDegs / 20`` degrees a tick. Values are
-rounded to 32-bit floats where Minecraft keeps floats (yaw, the ramped input, command values as
-``Float.valueOf`` reads them), and the body is a 0.6-wide box whose centre is the position, so on
-a stepped world its positions are the walker's to the last bit while nothing is in the way.
+body along in ``tp`` hops (:mod:`harness.agent.motion`), so the two motions take the same path and
+see the same things. The model is Minecraft 1.11.2's walking (``../shared/minecraft/PHYSICS.md``
+sections 0 to 4) under Malmo's ContinuousMovementCommands (``../shared/malmo/REFERENCE.md``
+section 5): a ``move`` command is reached over 6 ticks, the input is damped by 0.98 and turned by
+the yaw into an acceleration of 0.1 x 0.16277136 / f^3 with f = 0.91 x the slipperiness of the
+block underfoot (0.02 in the air), the motion decays by f a tick (0.91 in the air) and falls by
+gravity; ``turn`` turns ``turnSpeedDegs / 20`` degrees a tick. Values are rounded to 32-bit floats
+where Minecraft keeps floats (yaw, the ramped input, command values as ``Float.valueOf`` reads
+them), and the body is a 0.6 x 1.8 x 0.6 box whose bottom centre is the position, moved as vanilla's
+``Entity.move`` moves it: y, then x, then z against every collision box in the way, then a step of
+up to 0.6 where a horizontal move was stopped on the ground. So it steps onto a slab or a carpet,
+falls off one, slides along a wall, and slows on what it walks in the air, to the last bit as the
+game does, against the blocks it knows.
 
-What is in the way is what the walker knows: the collision boxes of the blocks its block map
-has seen at its feet and head height (a column not seen yet: whole if the map holds it blocked)
-stop the box, x then z as vanilla resolves a move, so the model slides along a wall as the walker
-does (blocks in their default shape: a fence's or a pane's arms towards its neighbours are left
-out; a block at the feet low enough to step onto is walked over, at the same height). Pure.
+What it knows is a :class:`WalkerWorld`: the collision boxes of the blocks the walker's block map
+has seen under its feet, at its feet and at head height (a column not seen yet: floor if the map
+holds it open, a wall if blocked; air above head height). Blocks are taken in their default
+shape: a fence's or a pane's arms towards its neighbours are left out. Pure.
 """
 
 from __future__ import annotations
 
 import math
 import struct
-from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import Protocol
 
 _F32 = struct.Struct("<f")
 
@@ -35,17 +38,44 @@ def f32(value: float) -> float:
 
 
 HALF_WIDTH = 0.3                       # the player's box is 0.6 wide
+HEIGHT = 1.8                           # and 1.8 tall
+STEP_HEIGHT = 0.6                      # what a walking body steps up onto
 INERTIA_TICKS = 6                      # Malmo's mInertiaTicks
 INPUT_DAMPING = 0.98                   # EntityLivingBase: moveForward *= 0.98
-FRICTION = f32(0.6 * 0.91)             # default slipperiness x 0.91, on the ground
-ACCELERATION = f32(0.1) * (0.16277136 / (FRICTION * FRICTION * FRICTION))
+WALK_SPEED = f32(0.1)                  # the movement-speed attribute
+DEFAULT_SLIPPERINESS = 0.6
+AIR_ACCELERATION = 0.02                # jumpMovementFactor
+AIR_FRICTION = 0.91
+GRAVITY = 0.08
+VERTICAL_DRAG = f32(0.98)
+STANDING_MOTION_Y = (0.0 - GRAVITY) * VERTICAL_DRAG    # a body standing on the ground, tick after tick
 DEGREES_TO_RADIANS = 0.017453292       # the float Minecraft multiplies by
 STILL = 0.003                          # motion below this is zeroed at the start of a tick
+FALL_COUNTED = 2.0                     # a landing after this much falling adds to DistanceTravelled
 
-#: The obstacles in the block column (floor x, floor z), as (x0, z0, x1, z1) in world coordinates.
-Footprints = Callable[[int, int], "tuple[tuple[float, float, float, float], ...]"]
-#: Whether columns x0..x1 by z0..z1 (floors, inclusive) hold no obstacles.
-ClearColumns = Callable[[int, int, int, int], bool]
+#: A collision box in world coordinates: (minX, minY, minZ, maxX, maxY, maxZ).
+Box = tuple[float, float, float, float, float, float]
+
+
+class WalkerWorld(Protocol):
+    """The blocks the walker knows, as its model asks about them (columns by their floors,
+    bounds inclusive)."""
+
+    def boxes(self, x0: int, x1: int, z0: int, z1: int) -> list[Box]: ...     # every box in those columns
+
+    def floor(self, x0: int, x1: int, z0: int, z1: int) -> float | None: ...
+    """The height of a bare floor under all those columns (a whole-column top face, nothing above
+    it), or None: where the body stands on it, a move is not clipped (it would not be)."""
+
+    def slipperiness(self, x: int, y: int, z: int) -> float: ...              # of the block there
+
+
+@lru_cache(maxsize=64)
+def ground_physics(slipperiness: float) -> tuple[float, float]:
+    """(friction, acceleration) of walking on a block this slippery (``f = slipperiness x 0.91``
+    as a float; ``0.1 x 0.16277136 / f^3``)."""
+    friction = f32(slipperiness * 0.91)
+    return friction, WALK_SPEED * (0.16277136 / (friction * friction * friction))
 
 
 def as_printed(value: float) -> float:
@@ -70,37 +100,101 @@ def _read_back(printed: float) -> float:
     return max(-1.0, min(1.0, f32(printed)))
 
 
+def _clip(boxes: list[Box], box: list[float], axis: int, d: float) -> float:
+    """The part of a move along one axis (0 x, 1 y, 2 z) the box makes before a box's face
+    (vanilla's ``calculate{X,Y,Z}Offset``: only boxes overlapping it across the move, strictly)."""
+    if d == 0.0:
+        return d
+    a, b = (1, 2) if axis == 0 else ((0, 2) if axis == 1 else (0, 1))
+    lo, hi = box[axis], box[axis + 3]
+    a0, a1, b0, b1 = box[a], box[a + 3], box[b], box[b + 3]
+    for o in boxes:
+        if o[a + 3] > a0 and o[a] < a1 and o[b + 3] > b0 and o[b] < b1:
+            if d > 0.0:
+                if hi <= o[axis] and o[axis] - hi < d:
+                    d = o[axis] - hi
+            elif lo >= o[axis + 3] and o[axis + 3] - lo > d:
+                d = o[axis + 3] - lo
+    return d
+
+
+def _shifted(box: list[float], axis: int, d: float) -> list[float]:
+    out = box[:]
+    out[axis] += d
+    out[axis + 3] += d
+    return out
+
+
+def _clip_in_order(boxes: list[Box], box: list[float], moves: tuple[float, float, float]):
+    """y, then x, then z, each from where the one before left the box: (dx, dy, dz, box)."""
+    done = [0.0, 0.0, 0.0]
+    for axis in (1, 0, 2):
+        done[axis] = _clip(boxes, box, axis, moves[axis])
+        box = _shifted(box, axis, done[axis])
+    return done[0], done[1], done[2], box
+
+
+def _step_up(boxes: list[Box], start: list[float], dx: float, dz: float):
+    """Vanilla's step: rise (limited over the swept footprint, or over the box's own), move x then z,
+    drop back; the variant that gets further wins. (dx, dz, net dy, drop, box)."""
+    best = None
+    swept = [start[0] + min(dx, 0.0), start[1], start[2] + min(dz, 0.0),
+             start[3] + max(dx, 0.0), start[4], start[5] + max(dz, 0.0)]
+    for ceiling in (swept, start):
+        rise = _clip(boxes, ceiling, 1, STEP_HEIGHT)
+        box = _shifted(start, 1, rise)
+        sx = _clip(boxes, box, 0, dx)
+        box = _shifted(box, 0, sx)
+        sz = _clip(boxes, box, 2, dz)
+        variant = (sx, sz, rise, _shifted(box, 2, sz))
+        if best is None or variant[0] * variant[0] + variant[1] * variant[1] > best[0] * best[0] + best[1] * best[1]:
+            best = variant
+    sx, sz, rise, box = best
+    drop = _clip(boxes, box, 1, -rise)
+    return sx, sz, rise + drop, drop, _shifted(box, 1, drop)
+
+
 @dataclass
 class WalkerModel:
-    """The walking body's state: its box (x0, x1, z0, z1), yaw, motion and Malmo's movement input."""
-    x0: float
-    x1: float
-    z0: float
-    z1: float
+    """The walking body's state: its box, yaw, motion, whether it stands on the ground, and
+    Malmo's movement input."""
+    box: list[float]                   # [minX, minY, minZ, maxX, maxY, maxZ]
     yaw: float
     turn_speed_degs: float = 480.0
-    mx: float = 0.0
-    mz: float = 0.0
+    motion: list[float] = field(default_factory=lambda: [0.0, STANDING_MOTION_Y, 0.0])
+    on_ground: bool = True
     target: float = 0.0                # the commanded forward velocity
     velocity: float = 0.0              # the ramped one
     since_change: int = 0
     turn: float = 0.0
     walked_cm: int = 0                 # as FullStats' DistanceTravelled counts walking
+    fallen_cm: int = 0                 # and falls
+    fall_distance: float = 0.0
     ticks: int = 0
     _printed: tuple[float, float] = (math.nan, math.nan)    # (yaw, as reported) of the last asked
 
     @classmethod
-    def at(cls, x: float, z: float, yaw: float, turn_speed_degs: float = 480.0) -> WalkerModel:
-        """A body standing still at (x, z), facing ``yaw``."""
-        return cls(x - HALF_WIDTH, x + HALF_WIDTH, z - HALF_WIDTH, z + HALF_WIDTH, f32(yaw), turn_speed_degs)
+    def at(cls, x: float, y: float, z: float, yaw: float, turn_speed_degs: float = 480.0) -> WalkerModel:
+        """A body standing still on the ground at (x, y, z), facing ``yaw``."""
+        return cls([x - HALF_WIDTH, y, z - HALF_WIDTH, x + HALF_WIDTH, y + HEIGHT, z + HALF_WIDTH], f32(yaw),
+                   turn_speed_degs)
 
     @property
     def x(self) -> float:
-        return (self.x0 + self.x1) / 2.0
+        return (self.box[0] + self.box[3]) / 2.0
+
+    @property
+    def y(self) -> float:
+        return self.box[1]
 
     @property
     def z(self) -> float:
-        return (self.z0 + self.z1) / 2.0
+        return (self.box[2] + self.box[5]) / 2.0
+
+    @property
+    def distance_cm(self) -> int:
+        """DistanceTravelled's count: walked on the ground, and fallen."""
+        return self.walked_cm + self.fallen_cm
 
     @property
     def reported_yaw(self) -> float:
@@ -119,67 +213,78 @@ class WalkerModel:
             if value != self.target:
                 self.target, self.since_change = value, 0
 
-    def tick(self, blocked: Footprints | None = None, clear: ClearColumns | None = None) -> None:
-        """One client tick: the input ramps and turns the body, it accelerates, moves, slows.
-        ``clear``, if given, says whether columns are free of obstacles, for a whole region at once:
-        where every column the move sweeps is, the move is not clipped (it would not be)."""
+    def tick(self, world: WalkerWorld) -> None:
+        """One client tick: the input ramps and turns the body, it accelerates, moves, slows, falls."""
         self.since_change += 1
         k = self.since_change
         self.velocity = f32(self.velocity + (self.target - self.velocity) * (k / INERTIA_TICKS)) \
             if k <= INERTIA_TICKS else self.target
         if self.turn:
             self.yaw = f32(self.yaw + self.turn * self.turn_speed_degs / 20.0)
-        if -STILL < self.mx < STILL:
-            self.mx = 0.0
-        if -STILL < self.mz < STILL:
-            self.mz = 0.0
+        m = self.motion
+        for axis in (0, 1, 2):
+            if -STILL < m[axis] < STILL:
+                m[axis] = 0.0
+        box = self.box
+        x, z = self.x, self.z
+        if self.on_ground:
+            friction, acceleration = ground_physics(
+                world.slipperiness(math.floor(x), math.floor(box[1] - 1.0), math.floor(z)))
+        else:
+            friction, acceleration = AIR_FRICTION, AIR_ACCELERATION
         forward = self.velocity * INPUT_DAMPING
         if forward * forward >= 1e-4:
-            push = forward * ACCELERATION / max(abs(forward), 1.0)
+            push = forward * acceleration / max(abs(forward), 1.0)
             rad = self.yaw * DEGREES_TO_RADIANS
-            self.mx += -push * math.sin(rad)
-            self.mz += push * math.cos(rad)
-        x, z = self.x, self.z
-        if blocked is not None and clear is not None and clear(
-                math.floor(min(self.x0, self.x0 + self.mx)), math.floor(max(self.x1, self.x1 + self.mx)),
-                math.floor(min(self.z0, self.z0 + self.mz)), math.floor(max(self.z1, self.z1 + self.mz))):
-            blocked = None      # the columns both clips would look at (x, then z from the moved box)
-        self._move(blocked)
-        dx, dz = self.x - x, self.z - z
-        self.walked_cm += int(math.sqrt(dx * dx + dz * dz) * 100.0 + 0.5)
-        self.mx *= FRICTION
-        self.mz *= FRICTION
+            m[0] += -push * math.sin(rad)
+            m[2] += push * math.cos(rad)
+        self._move(world)
+        m[1] = (m[1] - GRAVITY) * VERTICAL_DRAG
+        m[0] *= friction
+        m[2] *= friction
+        if self.on_ground:
+            dx, dz = self.x - x, self.z - z
+            self.walked_cm += int(math.sqrt(dx * dx + dz * dz) * 100.0 + 0.5)
         self.ticks += 1
 
-    def _move(self, blocked: Footprints | None) -> None:
-        """x, then z from where x left the box (vanilla's order); a stopped axis loses its motion."""
-        dx = self.mx if blocked is None else self._clip(self.mx, blocked, along_x=True)
-        self.x0 += dx
-        self.x1 += dx
-        dz = self.mz if blocked is None else self._clip(self.mz, blocked, along_x=False)
-        self.z0 += dz
-        self.z1 += dz
-        if dx != self.mx:
-            self.mx = 0.0
-        if dz != self.mz:
-            self.mz = 0.0
+    def _move(self, world: WalkerWorld) -> None:
+        """Vanilla's ``Entity.move`` by this tick's motion; an axis stopped loses its motion."""
+        box, m = self.box, self.motion
+        dx, dy, dz = m
+        columns = (math.floor(min(box[0], box[0] + dx)), math.floor(max(box[3], box[3] + dx)),
+                   math.floor(min(box[2], box[2] + dz)), math.floor(max(box[5], box[5] + dz)))
+        if self.on_ground and dy < 0.0 and world.floor(*columns) == box[1]:
+            # on a bare floor: it holds the body up, and nothing is in the way across
+            box[0] += dx
+            box[3] += dx
+            box[2] += dz
+            box[5] += dz
+            m[1] = 0.0
+            self._land(0.0)
+            return
+        boxes = world.boxes(*columns)
+        mx, my, mz, moved = _clip_in_order(boxes, box, (dx, dy, dz))
+        fall_dy = my
+        if (self.on_ground or (my != dy and dy < 0.0)) and (mx != dx or mz != dz):
+            sx, sz, sy, drop, stepped = _step_up(boxes, box, dx, dz)
+            if mx * mx + mz * mz < sx * sx + sz * sz:
+                mx, my, mz, moved, fall_dy = sx, sy, sz, stepped, drop
+        box[:] = moved
+        if mx != dx:
+            m[0] = 0.0
+        if mz != dz:
+            m[2] = 0.0
+        hit_y = dy != fall_dy
+        if hit_y:
+            m[1] = 0.0
+        self.on_ground = hit_y and dy < 0.0
+        self._land(fall_dy)
 
-    def _clip(self, d: float, footprints: Footprints, along_x: bool) -> float:
-        """The part of a move along one axis the box makes before an obstacle's face (vanilla's
-        ``calculateXOffset``: only obstacles overlapping the box across the move, strictly)."""
-        if d == 0.0:
-            return d
-        lo, hi = (self.x0, self.x1) if along_x else (self.z0, self.z1)
-        o_lo, o_hi = (self.z0, self.z1) if along_x else (self.x0, self.x1)
-        near = range(math.floor(lo + d), math.floor(hi) + 1) if d < 0 else range(math.floor(lo), math.ceil(hi + d))
-        for o in range(math.floor(o_lo), math.ceil(o_hi)):
-            for c in near:
-                for fx0, fz0, fx1, fz1 in (footprints(c, o) if along_x else footprints(o, c)):
-                    a0, a1, b0, b1 = (fx0, fx1, fz0, fz1) if along_x else (fz0, fz1, fx0, fx1)
-                    if b1 <= o_lo or b0 >= o_hi:
-                        continue
-                    if d > 0 and a0 >= hi:
-                        d = min(d, a0 - hi)
-                    elif d < 0 and a1 <= lo:
-                        d = max(d, a1 - lo)
-        return d
+    def _land(self, dy: float) -> None:
+        """``updateFallState``: a landing after two blocks or more counts its fall as distance."""
+        if self.on_ground:
+            if self.fall_distance >= FALL_COUNTED:
+                self.fallen_cm += int(self.fall_distance * 100.0 + 0.5)
+            self.fall_distance = 0.0
+        elif dy < 0.0:
+            self.fall_distance -= dy
