@@ -103,3 +103,13 @@ def test_a_floor_block_changed_is_read_again():
     assert known.slipperiness(6, 3, 5) == 0.98
     bmap.observe(*FEET, grid_with({(1, -1, 0): "stone_slab"}))
     assert known.column(6, 5)[1] == 3.5
+
+
+def test_a_block_changed_at_head_height_only_is_read_again():
+    bmap = open_map()
+    bmap.observe(*FEET, grid_with({(1, 1, 0): "stone"}))
+    known = KnownBlocks(bmap)
+    assert above_floor(known, 6, 5) == [(6, 5.0, 5, 7, 6.0, 6)]
+    bmap.observe(*FEET, grid_with({(1, 1, 0): "fence"}))    # the column stays blocked
+    post = above_floor(known, 6, 5)
+    assert post and all(6 < x0 and x1 < 7 for x0, _, _, x1, _, _ in post)

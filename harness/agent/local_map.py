@@ -158,9 +158,9 @@ class BlockMap:
         self.head: list[str | None] = [None] * (self.nx * self.nz)
         self.blocks_version = 0
         self.version = 0         # bumped whenever a column changes from what was assumed
-        #: the columns each change touched, as ranges of indices [a, b), in order: so that what
-        #: was worked out from the map can be forgotten where it changed only
-        self.changes: list[tuple[int, int]] = []
+        #: the columns changed, in order (an index each time): so that what was worked out from
+        #: the map can be forgotten where it changed only
+        self.changes: list[int] = []
         self._last: tuple[int, int, tuple[str, ...]] | None = None
 
     # -- knowledge -----------------------------------------------------------------------------
@@ -176,7 +176,7 @@ class BlockMap:
             self.open[i] = is_open
             self.safe[i] = is_open and not self._zone[i]
             self.version += 1
-            self.changes.append((i, i + 1))
+            self.changes.append(i)
 
     def observe(self, x: float | None, y: float | None, z: float | None, grid: Sequence[str] | None) -> None:
         """Take in one observation's ``block_obs`` (only from the ground: the grid is relative to
@@ -206,7 +206,8 @@ class BlockMap:
             under = names[below + g + lo:below + g + hi] if below is not None else self.below[a:b]
             if self.feet[a:b] != at_feet or self.head[a:b] != at_head or self.below[a:b] != under:
                 self.blocks_version += 1
-                self.changes.append((a, b))
+                self.changes.extend(a + k for k in range(b - a) if (self.feet[a + k], self.head[a + k], self.below[a + k])
+                                    != (at_feet[k], at_head[k], under[k]))
                 self.below[a:b], self.feet[a:b], self.head[a:b] = under, at_feet, at_head
             new = free[g + lo:g + hi]
             if self.open[a:b] == new:

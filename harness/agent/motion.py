@@ -76,7 +76,11 @@ class KnownBlocks:
         """Column (x, z)'s collision boxes in world coordinates, the height of its bare floor (a
         box across the whole column with nothing above it; None if there is none), and how
         slippery the block under the feet is."""
-        self._forget_changed()
+        if len(self.bmap.changes) != self._changes_read:
+            self._forget_changed()
+        return self._column(x, z)
+
+    def _column(self, x: int, z: int) -> tuple[tuple[Box, ...], float | None, float]:
         found = self._columns.get((x, z))
         if found is None:
             found = self._columns[(x, z)] = self._read_column(x, z)
@@ -101,20 +105,22 @@ class KnownBlocks:
         return boxes, (top if whole else None), slip
 
     def boxes(self, x0: int, x1: int, z0: int, z1: int) -> list[Box]:
+        if len(self.bmap.changes) != self._changes_read:
+            self._forget_changed()
         key = (x0, x1, z0, z1)
-        self._forget_changed()
         found = self._boxes.get(key)
         if found is None:
             found = self._boxes[key] = [b for x in range(x0, x1 + 1) for z in range(z0, z1 + 1)
-                                        for b in self.column(x, z)[0]]
+                                        for b in self._column(x, z)[0]]
         return found
 
     def floor(self, x0: int, x1: int, z0: int, z1: int) -> float | None:
+        if len(self.bmap.changes) != self._changes_read:
+            self._forget_changed()
         key = (x0, x1, z0, z1)
-        self._forget_changed()
         if key in self._floors:
             return self._floors[key]
-        heights = {self.column(x, z)[1] for x in range(x0, x1 + 1) for z in range(z0, z1 + 1)}
+        heights = {self._column(x, z)[1] for x in range(x0, x1 + 1) for z in range(z0, z1 + 1)}
         found = self._floors[key] = heights.pop() if len(heights) == 1 else None
         return found
 
@@ -130,13 +136,10 @@ class KnownBlocks:
         """Forget what was read of the columns the block map has changed since (and the regions:
         they are put together again from the columns kept)."""
         changes = self.bmap.changes
-        if len(changes) == self._changes_read:
-            return
         nx, x0, z0 = self.bmap.nx, self.bmap.x0, self.bmap.z0
         columns = self._columns
-        for a, b in changes[self._changes_read:]:
-            for i in range(a, b):
-                columns.pop((x0 + i % nx, z0 + i // nx), None)
+        for i in changes[self._changes_read:]:
+            columns.pop((x0 + i % nx, z0 + i // nx), None)
         self._changes_read = len(changes)
         self._boxes.clear()
         self._floors.clear()
