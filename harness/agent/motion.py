@@ -118,16 +118,26 @@ class KnownBlocks:
         if len(self.bmap.changes) != self._changes_read:
             self._forget_changed()
         key = (x0, x1, z0, z1)
-        if key in self._floors:
-            return self._floors[key]
-        heights = {self._column(x, z)[1] for x in range(x0, x1 + 1) for z in range(z0, z1 + 1)}
-        found = self._floors[key] = heights.pop() if len(heights) == 1 else None
-        return found
+        floors = self._floors
+        if key in floors:
+            return floors[key]
+        columns, height = self._columns, None
+        for x in range(x0, x1 + 1):
+            for z in range(z0, z1 + 1):
+                found = (columns.get((x, z)) or self._column(x, z))[1]
+                if found is None or (height is not None and found != height):
+                    floors[key] = None
+                    return None
+                height = found
+        floors[key] = height
+        return height
 
     def slipperiness(self, x: int, y: int, z: int) -> float:
         layer = y - (self.ground - 1)
         if layer == 0:
-            return self.column(x, z)[2]
+            if len(self.bmap.changes) != self._changes_read:
+                self._forget_changed()
+            return (self._columns.get((x, z)) or self._column(x, z))[2]
         i = self.bmap.index(x + 0.5, z + 0.5)
         seen = None if i is None else self.bmap.seen_blocks(i)
         return slipperiness(seen[layer] if seen is not None and 0 < layer <= 2 else None)

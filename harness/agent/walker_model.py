@@ -172,6 +172,16 @@ class WalkerModel:
     fall_distance: float = 0.0
     ticks: int = 0
     _printed: tuple[float, float] = (math.nan, math.nan)    # (yaw, as reported) of the last asked
+    #: the position (the box's bottom centre), kept with the box: asked for several times a tick
+    x: float = field(init=False)
+    z: float = field(init=False)
+
+    def __post_init__(self) -> None:
+        self._place()
+
+    def _place(self) -> None:
+        box = self.box
+        self.x, self.z = (box[0] + box[3]) / 2.0, (box[2] + box[5]) / 2.0
 
     @classmethod
     def at(cls, x: float, y: float, z: float, yaw: float, turn_speed_degs: float = 480.0) -> WalkerModel:
@@ -180,16 +190,8 @@ class WalkerModel:
                    turn_speed_degs)
 
     @property
-    def x(self) -> float:
-        return (self.box[0] + self.box[3]) / 2.0
-
-    @property
     def y(self) -> float:
         return self.box[1]
-
-    @property
-    def z(self) -> float:
-        return (self.box[2] + self.box[5]) / 2.0
 
     @property
     def distance_cm(self) -> int:
@@ -260,6 +262,7 @@ class WalkerModel:
             box[2] += dz
             box[5] += dz
             m[1] = 0.0
+            self._place()
             self._land(0.0)
             return
         boxes = world.boxes(*columns)
@@ -270,6 +273,7 @@ class WalkerModel:
             if mx * mx + mz * mz < sx * sx + sz * sz:
                 mx, my, mz, moved, fall_dy = sx, sy, sz, stepped, drop
         box[:] = moved
+        self._place()
         if mx != dx:
             m[0] = 0.0
         if mz != dz:
