@@ -11,8 +11,9 @@ whose :class:`MotionMode` entries say how to start one; the built-in two:
   (:mod:`harness.agent.walker_model`) and shows the sightings log and the block map the view the
   walker would have had at the model's position (:mod:`harness.agent.views`), cut from the body's
   last look-around; when the model nears the edge of what that covers (or steps down below the
-  layers it holds), the body jumps there (``tp``) and looks around again. So it sees what walking would see, tick by tick, stops where the
-  walker would stop, and takes its time and distance: a teleport run is a walk, fast-forwarded.
+  layers it holds), the body jumps there (``tp``) and looks around again. So it sees what walking
+  would see, tick by tick, stops where the walker would stop, and takes its time and distance: a
+  teleport run is a walk, fast-forwarded.
 
 Teleporting, the model starts still where the mission put the body and keeps its speed and
 turning from leg to leg, as the walking body does. A look-around holds while nothing in it moves;
@@ -43,8 +44,8 @@ Point = tuple[float, float]
 
 #: How far the model may move in a tick, at most: a jump comes before it could leave the view.
 TICK_REACH = 0.35
-FULL_CUBE = (0.0, 0.0, 0.0, 1.0, 1.0, 1.0)
 WALL_HEIGHT = 4            # blocks from the floor: how high a column the map holds blocked stands
+GROUND = "stone"           # what the walker takes to be under the floor, and the floor where not seen
 
 
 @lru_cache(maxsize=4096)
@@ -96,7 +97,7 @@ class KnownBlocks:
             slip = slipperiness(None)
         else:
             below, feet, head = seen
-            local = [*block_boxes("stone", g - 2), *block_boxes(below or "stone", g - 1),
+            local = [*block_boxes(GROUND, g - 2), *block_boxes(below or GROUND, g - 1),
                      *block_boxes(feet, g), *block_boxes(head, g + 1)]
             slip = slipperiness(below)
         top = max(b[4] for b in local)
