@@ -136,7 +136,7 @@ def _clip_in_order(boxes: list[Box], box: list[float], moves: tuple[float, float
 
 def _step_up(boxes: list[Box], start: list[float], dx: float, dz: float):
     """Vanilla's step: rise (limited over the swept footprint, or over the box's own), move x then z,
-    drop back; the variant that gets further wins. (dx, dz, net dy, drop, box)."""
+    drop back; the variant that gets further wins, the second on a tie. (dx, dz, net dy, drop, box)."""
     best = None
     swept = [start[0] + min(dx, 0.0), start[1], start[2] + min(dz, 0.0),
              start[3] + max(dx, 0.0), start[4], start[5] + max(dz, 0.0)]
@@ -147,7 +147,7 @@ def _step_up(boxes: list[Box], start: list[float], dx: float, dz: float):
         box = _shifted(box, 0, sx)
         sz = _clip(boxes, box, 2, dz)
         variant = (sx, sz, rise, _shifted(box, 2, sz))
-        if best is None or variant[0] * variant[0] + variant[1] * variant[1] > best[0] * best[0] + best[1] * best[1]:
+        if best is None or variant[0] * variant[0] + variant[1] * variant[1] >= best[0] * best[0] + best[1] * best[1]:
             best = variant
     sx, sz, rise, box = best
     drop = _clip(boxes, box, 1, -rise)
