@@ -43,7 +43,6 @@ STEP_HEIGHT = 0.6                      # what a walking body steps up onto
 INERTIA_TICKS = 6                      # Malmo's mInertiaTicks
 INPUT_DAMPING = 0.98                   # EntityLivingBase: moveForward *= 0.98
 WALK_SPEED = f32(0.1)                  # the movement-speed attribute
-DEFAULT_SLIPPERINESS = 0.6
 AIR_ACCELERATION = 0.02                # jumpMovementFactor
 AIR_FRICTION = 0.91
 GRAVITY = 0.08
@@ -61,13 +60,15 @@ class WalkerWorld(Protocol):
     """The blocks the walker knows, as its model asks about them (columns by their floors,
     bounds inclusive)."""
 
-    def boxes(self, x0: int, x1: int, z0: int, z1: int) -> list[Box]: ...     # every box in those columns
+    def boxes(self, x0: int, x1: int, z0: int, z1: int) -> list[Box]:
+        """Every collision box in those columns."""
 
-    def floor(self, x0: int, x1: int, z0: int, z1: int) -> float | None: ...
-    """The height of a bare floor under all those columns (a whole-column top face, nothing above
-    it), or None: where the body stands on it, a move is not clipped (it would not be)."""
+    def floor(self, x0: int, x1: int, z0: int, z1: int) -> float | None:
+        """The height of a bare floor under all those columns (a whole-column top face, nothing
+        above it), or None: where the body stands on it, a move is not clipped (it would not be)."""
 
-    def slipperiness(self, x: int, y: int, z: int) -> float: ...              # of the block there
+    def slipperiness(self, x: int, y: int, z: int) -> float:
+        """How slippery the block at (x, y, z) is."""
 
 
 @lru_cache(maxsize=64)
