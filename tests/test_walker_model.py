@@ -30,7 +30,6 @@ def walk_both(mock, walls, commands, blocks=(), token="walker-model:0:1:1"):
     whose world is the block map the observations feed; the observations and the model's states
     after each tick."""
     parts = MissionParts(walls=walls, blocks=list(blocks), items=[])
-    bmap = None
     with Client(mock.port) as client:
         client.start(mission_init(representative_mission(parts), experiment_uid=token.split(":")[0]), token)
         first = client.step("").obs
