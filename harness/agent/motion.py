@@ -36,14 +36,17 @@ from harness.agent.body import Body, wait_ticks
 from harness.agent.controller import Command
 from harness.agent.local_map import BlockMap
 from harness.agent.views import LookAround
-from harness.agent.walker_model import Box, WalkerModel
+from harness.agent.walker_model import Box, WalkerModel, f32
 from clt_world.blocks import collision_boxes, slipperiness
 from harness.registry import MOTIONS
 
 Point = tuple[float, float]
+Marker = tuple[float, float, float, float]      # an exit marker: x, y, z, tolerance
 
 #: How far the model may move in a tick, at most: a jump comes before it could leave the view.
 TICK_REACH = 0.35
+#: More than a 32-bit float's rounding takes off an exit marker's distance (a few blocks away).
+ROUNDING_SLACK = 1e-5
 WALL_HEIGHT = 4            # blocks from the floor: how high a column the map holds blocked stands
 GROUND = "stone"           # what the walker takes to be under the floor, and the floor where not seen
 
@@ -54,6 +57,17 @@ def block_boxes(name: str | None, y: int) -> tuple[Box, ...]:
     if not name:
         return ()
     return tuple((b[0], b[1] + y, b[2], b[3], b[4] + y, b[5]) for b in collision_boxes(name))
+
+
+def marker_reached(x: float, y: float, z: float, markers: Sequence[Marker]) -> bool:
+    """Malmo's AgentQuitFromReachingPosition test for feet at (x, y, z): the 3-D distance to a
+    marker, as a 32-bit float, within its tolerance (a float too). y counts: a walker on a slab
+    is that much further away."""
+    for ex, ey, ez, tol in markers:
+        dx, dy, dz = x - ex, y - ey, z - ez
+        if f32(math.sqrt(dx * dx + dy * dy + dz * dz)) <= f32(tol):
+            return True
+    return False
 
 
 class KnownBlocks:
@@ -182,12 +196,13 @@ class Motion(Protocol):
 
 @dataclass(frozen=True)
 class MotionMode:
-    """One entry of the motion registry: ``start(body, block_map, exits, ground_y,
-    turn_speed_degs)`` gives the leg's :class:`Motion`; ``looks_around``: the mission's
+    """One entry of the motion registry: ``start(body, block_map, markers, ground_y,
+    turn_speed_degs)`` gives the leg's :class:`Motion` (``markers``: the mission's exit markers,
+    (x, y, z, tolerance) each); ``looks_around``: the mission's
     observation ranges are widened so that the body's look-around covers what a walker would see
     on the way (:mod:`harness.agent.views`)."""
     name: str
-    start: Callable[[Body, BlockMap, Sequence[tuple[float, float, float]], float, float], Motion]
+    start: Callable[[Body, BlockMap, Sequence[Marker], float, float], Motion]
     looks_around: bool = False
 
 
@@ -198,7 +213,7 @@ class Walking:
         self.body = body
 
     @classmethod
-    def of(cls, body: Body, bmap: BlockMap, exits: Sequence[tuple[float, float, float]], ground_y: float,
+    def of(cls, body: Body, bmap: BlockMap, markers: Sequence[Marker], ground_y: float,
            turn_speed_degs: float) -> Walking:
         """A walk on the game (the block map and the rest are the game's business)."""
         return cls(body)
@@ -234,9 +249,9 @@ class Walking:
 class Teleporting:
     """``teleport``: the commands go to the walker's model; the body jumps after it."""
 
-    def __init__(self, body: Body, bmap: BlockMap, exits: Sequence[tuple[float, float, float]],
-                 ground_y: float, turn_speed_degs: float):
-        self.body, self.bmap, self.exits, self.ground_y = body, bmap, tuple(exits), ground_y
+    def __init__(self, body: Body, bmap: BlockMap, markers: Sequence[Marker], ground_y: float,
+                 turn_speed_degs: float):
+        self.body, self.bmap, self.markers, self.ground_y = body, bmap, tuple(markers), ground_y
         self.start_ticks, self.start_cm = body.ticks, body.stats.distance_cm
         x, z = body.position
         y = body.obs.y if body.obs.y is not None else ground_y
@@ -248,11 +263,11 @@ class Teleporting:
         self.world = KnownBlocks(bmap)
 
     @classmethod
-    def of(cls, body: Body, bmap: BlockMap, exits: Sequence[tuple[float, float, float]], ground_y: float,
+    def of(cls, body: Body, bmap: BlockMap, markers: Sequence[Marker], ground_y: float,
            turn_speed_degs: float) -> Teleporting:
         """The body's walker: made on the mission's first leg, kept for the next ones."""
         if body.walker is None:
-            body.walker = cls(body, bmap, exits, ground_y, turn_speed_degs)
+            body.walker = cls(body, bmap, markers, ground_y, turn_speed_degs)
         return body.walker
 
     @property
@@ -313,14 +328,17 @@ class Teleporting:
             self.command()
 
     def reaches_exit(self) -> bool:
-        """Whether the walker is within an exit marker's tolerance (the mission ends there);
-        looked at only when it may be, as it moves TICK_REACH a tick at most."""
-        if self.model.ticks < self._exit_check_at:
+        """Whether the walker is where an exit marker ends the mission (:func:`marker_reached`).
+        Looked at only when it may be: the walker moves TICK_REACH a tick at most across, and the
+        distance is never less than the distance across (less what the float's rounding takes)."""
+        m = self.model
+        if m.ticks < self._exit_check_at:
             return False
-        x, z = self.position
-        gap = min(math.hypot(x - ex, z - ez) - tol for ex, ez, tol in self.exits)
-        self._exit_check_at = self.model.ticks + max(0, math.floor(gap / TICK_REACH))
-        return gap <= 0.0
+        if marker_reached(m.x, m.y, m.z, self.markers):
+            return True
+        gap = min(math.hypot(m.x - ex, m.z - ez) - tol for ex, _ey, ez, tol in self.markers) - ROUNDING_SLACK
+        self._exit_check_at = m.ticks + max(0, math.floor(gap / TICK_REACH))
+        return False
 
     def finish(self, picking_up: bool = False) -> None:
         """Jump the body to the walker, and look around from there. ``picking_up``: where the

@@ -124,10 +124,15 @@ ASTARS = ("ours", "authors")
 
 
 class Navigator:
-    def __init__(self, world: World, exits: Sequence[tuple[float, float, float]],
+    """Plans a leg's route and follows it with position feedback, in the config's motion.
+    ``markers``: the exit markers that end the mission, (x, y, z, tolerance) each; the routes
+    keep clear of them but for the walk out."""
+
+    def __init__(self, world: World, markers: Sequence[tuple[float, float, float, float]],
                  settings: NavigationSettings = NavigationSettings()):
         self.world, self.settings = world, settings
-        self.exits = tuple(exits)
+        self.markers = tuple(markers)
+        self.exits = tuple((x, z, tol) for x, _y, z, tol in self.markers)     # where they lie on the map
         if settings.astar not in ASTARS:
             raise ValueError(f"astar {settings.astar!r} is not one of {', '.join(ASTARS)}")
         self.authors_routes = settings.astar == "authors"
@@ -254,7 +259,7 @@ class Navigator:
         """How the body goes: the registered motion ``settings.motion`` (walking on the game,
         teleporting after its walker's model, or a plugin's)."""
         mode = MOTIONS.get(self.settings.motion)
-        return mode.start(body, self.block_map(body), self.exits, self.settings.ground_y,
+        return mode.start(body, self.block_map(body), self.markers, self.settings.ground_y,
                           self.settings.gains.turn_speed_degs)
 
     def _follow(self, walk: Motion, target: Point, stop_when, budget: int, avoid_exits: bool) -> LegResult:

@@ -34,8 +34,7 @@ def search_ticks(cfg: Config) -> int:
 def navigator(world: World, cfg: Config) -> Navigator:
     import mission_xml
 
-    exits = [(x, z, tol) for x, _y, z, tol in mission_xml.exit_markers()]
-    return Navigator(world, exits, navigation_settings(cfg))
+    return Navigator(world, mission_xml.exit_markers(), navigation_settings(cfg))
 
 
 def mission_factory(world: World, cfg: Config, *, map_name: str, seed: int,
