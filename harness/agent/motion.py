@@ -198,9 +198,9 @@ class Motion(Protocol):
 class MotionMode:
     """One entry of the motion registry: ``start(body, block_map, markers, ground_y,
     turn_speed_degs)`` gives the leg's :class:`Motion` (``markers``: the mission's exit markers,
-    (x, y, z, tolerance) each); ``looks_around``: the mission's
-    observation ranges are widened so that the body's look-around covers what a walker would see
-    on the way (:mod:`harness.agent.views`)."""
+    (x, y, z, tolerance) each); ``looks_around``: the mission's observation ranges are widened
+    so that the body's look-around covers what a walker would see on the way
+    (:mod:`harness.agent.views`)."""
     name: str
     start: Callable[[Body, BlockMap, Sequence[Marker], float, float], Motion]
     looks_around: bool = False

@@ -43,7 +43,7 @@ from clt_world.mission_terms import BLOCK_OBS
 from harness.agent.body import WALK_BLOCKS_PER_TICK, Body
 from harness.agent.controller import STOP, ControlGains, steer
 from harness.agent.local_map import HALF_WIDTH, BlockMap, near_exits, open_columns
-from harness.agent.motion import Motion
+from harness.agent.motion import Marker, Motion
 from harness.registry import MOTIONS
 
 log = logging.getLogger(__name__)
@@ -128,7 +128,7 @@ class Navigator:
     ``markers``: the exit markers that end the mission, (x, y, z, tolerance) each; the routes
     keep clear of them but for the walk out."""
 
-    def __init__(self, world: World, markers: Sequence[tuple[float, float, float, float]],
+    def __init__(self, world: World, markers: Sequence[Marker],
                  settings: NavigationSettings = NavigationSettings()):
         self.world, self.settings = world, settings
         self.markers = tuple(markers)
