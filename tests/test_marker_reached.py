@@ -1,14 +1,18 @@
 """The walker's model ends a mission at an exit marker exactly where the game does: teleport motion
 asks ``marker_reached`` at the model's feet, the mock (and Malmo) test the body's feet, so the two
-must agree on every point, above a marker's height (a slab, a carpet) and at the tolerance's edge."""
+must agree on every point, above a marker's height (a slab, a carpet) and at the tolerance's edge.
+The mock runs as a real server for the teleporting walker's own test."""
 
 from __future__ import annotations
 
 import math
 import random
 
-from harness.agent.motion import marker_reached
-from harness.agent.walker_model import f32
+from harness.agent.body import Body
+from harness.agent.motion import TICK_REACH, Teleporting, marker_reached
+from harness.agent.session import client_for, mission_factory, navigator
+from harness.agent.walker_model import WalkerModel, f32
+from harness.config import config_from_mapping
 from mock_minecraft.mission import Handler
 from mock_minecraft.player import Player
 from mock_minecraft.quits import ReachingPosition
@@ -62,3 +66,39 @@ def test_height_counts_and_the_distance_is_a_32_bit_float():
     beyond = math.nextafter(5.0, 6.0) * (1 + 1e-8)
     assert beyond > tol and f32(beyond) == tol
     assert marker_reached(mx + beyond, my, mz, MARKERS) and _game_says(mx + beyond, my, mz)
+
+
+def test_a_teleporting_walker_asks_it_at_its_feet_and_skips_no_tick_it_could_reach_one(world, mock):
+    """``Teleporting.reaches_exit`` on a real mission: the answer is ``marker_reached`` at the
+    model's feet, height included, and looking only every few ticks never misses the first tick
+    a walker coming straight at a marker as fast as a tick allows is within its tolerance."""
+    cfg = config_from_mapping({"agent": {"motion": "teleport"}, "backend": {"kind": "mock"}})
+    nav = navigator(world, cfg)
+    ex, ey, ez, tol = nav.markers[0]
+    with client_for(mock, cfg) as client:
+        body = Body(client, client.start_mission(mission_factory(world, cfg, map_name="high", seed=3)(
+            nav.safe_point(111.0, 713.0))))
+        body.wait_for_position()
+
+        def walker_at(x: float, y: float, z: float) -> Teleporting:
+            walk = Teleporting(body, nav.block_map(body), nav.markers, ey, nav.settings.gains.turn_speed_degs)
+            walk.model = WalkerModel.at(x, y, z, 0.0)
+            return walk
+
+        assert walker_at(ex + tol - 0.01, ey, ez).reaches_exit()
+        assert not walker_at(ex + tol - 0.01, ey + 0.5, ez).reaches_exit()       # on a slab
+        beyond = math.nextafter(5.0, 6.0) * (1 + 1e-8)
+        assert walker_at(ex + beyond, ey, ez).reaches_exit()                      # 5 as a float
+        for lift in (0.0, 0.5):
+            walk = walker_at(ex + 12.0, ey + lift, ez)
+            first = None
+            for tick in range(40):           # TICK_REACH a tick, straight at the marker
+                d = 12.0 - TICK_REACH * tick
+                walk.model = WalkerModel.at(ex + d, ey + lift, ez, 0.0)
+                walk.model.ticks = tick
+                if walk.reaches_exit():
+                    first = tick
+                    break
+            expected = next(t for t in range(40) if marker_reached(ex + 12.0 - TICK_REACH * t, ey + lift, ez,
+                                                                  nav.markers))
+            assert first == expected, lift

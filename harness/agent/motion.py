@@ -45,8 +45,6 @@ Marker = tuple[float, float, float, float]      # an exit marker: x, y, z, toler
 
 #: How far the model may move in a tick, at most: a jump comes before it could leave the view.
 TICK_REACH = 0.35
-#: More than a 32-bit float's rounding takes off an exit marker's distance (a few blocks away).
-ROUNDING_SLACK = 1e-5
 WALL_HEIGHT = 4            # blocks from the floor: how high a column the map holds blocked stands
 GROUND = "stone"           # what the walker takes to be under the floor, and the floor where not seen
 
@@ -330,13 +328,14 @@ class Teleporting:
     def reaches_exit(self) -> bool:
         """Whether the walker is where an exit marker ends the mission (:func:`marker_reached`).
         Looked at only when it may be: the walker moves TICK_REACH a tick at most across, and the
-        distance is never less than the distance across (less what the float's rounding takes)."""
+        distance is never less than the distance across, so no tick on which it first comes within
+        a tolerance is skipped (the float's rounding takes far less than a tick's reach)."""
         m = self.model
         if m.ticks < self._exit_check_at:
             return False
         if marker_reached(m.x, m.y, m.z, self.markers):
             return True
-        gap = min(math.hypot(m.x - ex, m.z - ez) - tol for ex, _ey, ez, tol in self.markers) - ROUNDING_SLACK
+        gap = min(math.hypot(m.x - ex, m.z - ez) - tol for ex, _ey, ez, tol in self.markers)
         self._exit_check_at = m.ticks + max(0, math.floor(gap / TICK_REACH))
         return False
 
