@@ -204,10 +204,12 @@ class BlockMap:
             a, b, g = i0 + lo, i0 + hi, dz * nx
             at_feet, at_head = names[feet + g + lo:feet + g + hi], names[head + g + lo:head + g + hi]
             under = names[below + g + lo:below + g + hi] if below is not None else self.below[a:b]
-            if self.feet[a:b] != at_feet or self.head[a:b] != at_head or self.below[a:b] != under:
+            was_feet, was_head, was_under = self.feet[a:b], self.head[a:b], self.below[a:b]
+            if was_feet != at_feet or was_head != at_head or was_under != under:
                 self.blocks_version += 1
-                self.changes.extend(a + k for k in range(b - a) if (self.feet[a + k], self.head[a + k], self.below[a + k])
-                                    != (at_feet[k], at_head[k], under[k]))
+                self.changes.extend([a + k for k, (f, h, u, f2, h2, u2)
+                                     in enumerate(zip(was_feet, was_head, was_under, at_feet, at_head, under))
+                                     if f != f2 or h != h2 or u != u2])
                 self.below[a:b], self.feet[a:b], self.head[a:b] = under, at_feet, at_head
             new = free[g + lo:g + hi]
             if self.open[a:b] == new:

@@ -83,6 +83,9 @@ class KnownBlocks:
         self._columns: dict[tuple[int, int], tuple[tuple[Box, ...], float | None, float]] = {}
         self._boxes: dict[tuple[int, int, int, int], list[Box]] = {}
         self._floors: dict[tuple[int, int, int, int], float | None] = {}
+        #: column -> the regions kept that hold it: a change forgets those only (the map learns
+        #: a row of new columns at the edge of the view while the walker asks about its own)
+        self._regions: dict[tuple[int, int], list[tuple[int, int, int, int]]] = {}
         self._changes_read = len(bmap.changes)
 
     def column(self, x: int, z: int) -> tuple[tuple[Box, ...], float | None, float]:
@@ -125,6 +128,7 @@ class KnownBlocks:
         if found is None:
             found = self._boxes[key] = [b for x in range(x0, x1 + 1) for z in range(z0, z1 + 1)
                                         for b in self._column(x, z)[0]]
+            self._file(key)
         return found
 
     def floor(self, x0: int, x1: int, z0: int, z1: int) -> float | None:
@@ -135,6 +139,7 @@ class KnownBlocks:
         if key in floors:
             return floors[key]
         columns, height = self._columns, None
+        self._file(key)
         for x in range(x0, x1 + 1):
             for z in range(z0, z1 + 1):
                 found = (columns.get((x, z)) or self._column(x, z))[1]
@@ -144,6 +149,14 @@ class KnownBlocks:
                 height = found
         floors[key] = height
         return height
+
+    def _file(self, key: tuple[int, int, int, int]) -> None:
+        """Note a region kept under each of its columns."""
+        x0, x1, z0, z1 = key
+        regions = self._regions
+        for x in range(x0, x1 + 1):
+            for z in range(z0, z1 + 1):
+                regions.setdefault((x, z), []).append(key)
 
     def slipperiness(self, x: int, y: int, z: int) -> float:
         layer = y - (self.ground - 1)
@@ -156,16 +169,18 @@ class KnownBlocks:
         return slipperiness(seen[layer] if seen is not None and 0 < layer <= 2 else None)
 
     def _forget_changed(self) -> None:
-        """Forget what was read of the columns the block map has changed since (and the regions:
-        they are put together again from the columns kept)."""
+        """Forget what was read of the columns the block map has changed since, and the regions
+        that hold them (they are put together again from the columns kept)."""
         changes = self.bmap.changes
         nx, x0, z0 = self.bmap.nx, self.bmap.x0, self.bmap.z0
-        columns = self._columns
+        columns, regions, boxes, floors = self._columns, self._regions, self._boxes, self._floors
         for i in changes[self._changes_read:]:
-            columns.pop((x0 + i % nx, z0 + i // nx), None)
+            column = (x0 + i % nx, z0 + i // nx)
+            columns.pop(column, None)
+            for key in regions.pop(column, ()):
+                boxes.pop(key, None)
+                floors.pop(key, None)
         self._changes_read = len(changes)
-        self._boxes.clear()
-        self._floors.clear()
 
 
 class Motion(Protocol):

@@ -93,12 +93,17 @@ def command_value(value: float) -> float:
     """A ``turn``/``move`` value as the agent writes it (3 decimals) and Malmo reads it back,
     clamped to [-1, 1]. ``round(value, 3)`` is the float those 3 decimals read back as (both
     round the exact value the same way), and there are few of them: the rest is kept."""
-    return _read_back(round(value, 3))
+    printed = round(value, 3)
+    found = _READ_BACK.get(printed)
+    if found is None:
+        if len(_READ_BACK) >= 4096:
+            _READ_BACK.clear()
+        found = _READ_BACK[printed] = max(-1.0, min(1.0, f32(printed)))
+    return found
 
 
-@lru_cache(maxsize=4096)
-def _read_back(printed: float) -> float:
-    return max(-1.0, min(1.0, f32(printed)))
+#: command_value's answers, by the 3-decimal value (a plain dict: it is asked twice a tick)
+_READ_BACK: dict[float, float] = {}
 
 
 def _clip(boxes: list[Box], box: list[float], axis: int, d: float) -> float:

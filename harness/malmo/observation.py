@@ -12,15 +12,16 @@ import json
 import re
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import Any, NamedTuple
 
 import orjson
 
 _SLOT = re.compile(r"^InventorySlot_(\d+)_(item|size|colour|variant)$")
 
 
-@dataclass(frozen=True)
-class Entity:
+class Entity(NamedTuple):
+    """One entity of a NearbyEntities range (a tuple: an observation holds dozens, made anew
+    every step)."""
     name: str
     x: float
     y: float
@@ -41,7 +42,7 @@ class Slot:
     variant: str | None = None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class Observation:
     x: float | None = None
     y: float | None = None
@@ -55,6 +56,18 @@ class Observation:
     entities: dict[str, tuple[Entity, ...]] = field(default_factory=dict)  # per NearbyEntities range
     grids: dict[str, tuple[str, ...]] = field(default_factory=dict)        # per Grid name
     raw: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
+
+    def __init__(self, x: float | None = None, y: float | None = None, z: float | None = None,
+                 yaw: float | None = None, pitch: float | None = None, name: str | None = None,
+                 distance_travelled: int | None = None, time_alive: int | None = None,
+                 total_time: int | None = None, entities: dict[str, tuple[Entity, ...]] | None = None,
+                 grids: dict[str, tuple[str, ...]] | None = None, raw: dict[str, Any] | None = None):
+        """Written out, filling the instance's dict at once: the frozen dataclass's own sets each
+        field apart, and a teleporting agent makes an observation nearly every tick."""
+        self.__dict__.update(x=x, y=y, z=z, yaw=yaw, pitch=pitch, name=name, distance_travelled=distance_travelled,
+                             time_alive=time_alive, total_time=total_time,
+                             entities={} if entities is None else entities, grids={} if grids is None else grids,
+                             raw={} if raw is None else raw)
 
     @cached_property
     def inventory(self) -> tuple[Slot, ...]:
