@@ -85,7 +85,7 @@ def test_the_navigator_maps_the_grid_the_mission_gives(world, mock):
     result, body = walk(world, mock, config(), mission(world, config(), narrow_block_obs))
     assert result.outcome == "reached"
     assert (body.block_map.gmin, body.block_map.gmax) == ((-2, -1, -2), (2, 1, 2))
-    assert any(body.block_map.feet)        # the columns it saw were taken in
+    assert any(body.block_map.seen)        # the columns it saw were taken in
 
 
 def test_a_mission_without_the_grid_the_navigator_reads_is_refused(world, mock):

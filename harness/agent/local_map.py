@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator, Sequence
+from itertools import compress
+from operator import ne
 
 import numpy as np
 
@@ -53,37 +55,19 @@ _FEET_OK = _BlockTest(lambda top: top <= STEP_HEIGHT)   # walked over, or steppe
 _HEAD_OK = _BlockTest(lambda top: top == 0.0)           # nothing to bump into
 
 
-def standable_bytes(grid: Sequence[str], gmin: tuple[int, int, int], gmax: tuple[int, int, int]) -> bytes:
-    """One byte per column of the grid, [dz][dx] row-major: 1 where the agent can stand at its
-    feet level (bytes, not an array: this runs on every observation)."""
+def walkable(at_feet: str, at_head: str) -> bool:
+    """Whether the agent can stand in a column with these blocks at its feet and at head height."""
+    return _FEET_OK[at_feet] and _HEAD_OK[at_head]
+
+
+def standable(grid: Sequence[str], gmin: tuple[int, int, int], gmax: tuple[int, int, int]) -> np.ndarray:
+    """Boolean [dz, dx] over the grid's columns: True where the agent can stand at its feet level."""
     nx, ny, nz = (gmax[i] - gmin[i] + 1 for i in range(3))
     if len(grid) != nx * ny * nz or not gmin[1] <= 0 < gmax[1]:
         raise ValueError(f"a grid of {len(grid)} blocks does not match {gmin}..{gmax} with feet and head levels")
     layer = nx * nz
     feet, head = -gmin[1] * layer, (1 - gmin[1]) * layer
-    return bytes(map(bool.__and__, map(_FEET_OK.__getitem__, grid[feet:feet + layer]),
-                     map(_HEAD_OK.__getitem__, grid[head:head + layer])))
-
-
-#: standable_bytes of the grids seen lately: the town's streets look alike, grid after grid.
-_STANDABLE: dict[tuple, bytes] = {}
-_STANDABLE_MAX = 4096
-
-
-def _standable_cached(grid: tuple[str, ...], gmin: tuple[int, int, int], gmax: tuple[int, int, int]) -> bytes:
-    key = (grid, gmin, gmax)
-    free = _STANDABLE.get(key)
-    if free is None:
-        if len(_STANDABLE) >= _STANDABLE_MAX:
-            _STANDABLE.clear()
-        free = _STANDABLE[key] = standable_bytes(grid, gmin, gmax)
-    return free
-
-
-def standable(grid: Sequence[str], gmin: tuple[int, int, int], gmax: tuple[int, int, int]) -> np.ndarray:
-    """Boolean [dz, dx] over the grid's columns: True where the agent can stand at its feet level."""
-    nx, nz = gmax[0] - gmin[0] + 1, gmax[2] - gmin[2] + 1
-    return np.frombuffer(standable_bytes(grid, gmin, gmax), dtype=np.uint8).reshape(nz, nx).astype(bool)
+    return np.array(list(map(walkable, grid[feet:feet + layer], grid[head:head + layer]))).reshape(nz, nx)
 
 
 def open_columns(maze: Maze, open_rects: Sequence[Rect] = ()) -> tuple[np.ndarray, int, int]:
@@ -150,13 +134,9 @@ class BlockMap:
         self._zone = bytes(zone.astype(np.uint8).tobytes())
         self.learned: set[int] = set()   # columns found blocked by walking into them
         #: per column seen from the ground, the blocks under the feet, at the feet and at head
-        #: height (None: not seen; under the feet, also when the grid does not reach down), and a
-        #: count of the grid rows that changed them (compared a row at a time, as lists: a
-        #: walker's window moves by a row or a column)
-        self.below: list[str | None] = [None] * (self.nx * self.nz)
-        self.feet: list[str | None] = [None] * (self.nx * self.nz)
-        self.head: list[str | None] = [None] * (self.nx * self.nz)
-        self.blocks_version = 0
+        #: height (None: not seen; under the feet, also None when the grid does not reach down),
+        #: compared a row at a time: a walker's window moves by a row or a column
+        self.seen: list[tuple[str | None, str, str] | None] = [None] * (self.nx * self.nz)
         self.version = 0         # bumped whenever a column changes from what was assumed
         #: the columns changed, in order (an index each time): so that what was worked out from
         #: the map can be forgotten where it changed only
@@ -188,41 +168,45 @@ class BlockMap:
         if key == self._last:
             return
         self._last = key
-        free = _standable_cached(key[2], self.gmin, self.gmax)
+        names = key[2]
         nx, nz = self._grid_nx, self._grid_nz
+        layer = nx * nz
+        if len(names) != layer * (self.gmax[1] - self.gmin[1] + 1) or not self.gmin[1] <= 0 < self.gmax[1]:
+            raise ValueError(f"a grid of {len(names)} blocks does not match {self.gmin}..{self.gmax} "
+                             "with feet and head levels")
         c0 = fx + self.gmin[0] - self.x0
         lo, hi = max(0, -c0), min(nx, self.nx - c0)      # the grid's columns that lie on the map
-        layer = nx * nz
-        names = list(key[2])
         feet, head = -self.gmin[1] * layer, (1 - self.gmin[1]) * layer
-        below = feet - layer if self.gmin[1] < 0 else None
+        # the grid's columns as (under the feet, at the feet, at head height), x fastest, then z
+        columns = list(zip(names[feet - layer:feet], names[feet:feet + layer], names[head:head + layer])) \
+            if self.gmin[1] < 0 else None
+        seen, learned = self.seen, self.learned
         for dz in range(nz):
             r = fz + dz + self.gmin[2] - self.z0
             if not 0 <= r < self.nz or lo >= hi:
                 continue
-            i0 = r * self.nx + c0
-            a, b, g = i0 + lo, i0 + hi, dz * nx
-            at_feet, at_head = names[feet + g + lo:feet + g + hi], names[head + g + lo:head + g + hi]
-            under = names[below + g + lo:below + g + hi] if below is not None else self.below[a:b]
-            was_feet, was_head, was_under = self.feet[a:b], self.head[a:b], self.below[a:b]
-            if was_feet != at_feet or was_head != at_head or was_under != under:
-                self.blocks_version += 1
-                self.changes.extend([a + k for k, (f, h, u, f2, h2, u2)
-                                     in enumerate(zip(was_feet, was_head, was_under, at_feet, at_head, under))
-                                     if f != f2 or h != h2 or u != u2])
-                self.below[a:b], self.feet[a:b], self.head[a:b] = under, at_feet, at_head
-            new = free[g + lo:g + hi]
-            if self.open[a:b] == new:
-                continue
-            for k in range(lo, hi):      # a change: column by column (learned blocks stay blocked)
-                if i0 + k not in self.learned:
-                    self.set_column(i0 + k, bool(new[k - lo]))
+            a, b, g = r * self.nx + c0 + lo, r * self.nx + c0 + hi, dz * nx
+            was = seen[a:b]
+            if columns is not None:
+                row = columns[g + lo:g + hi]
+            else:        # what is under the feet stays as it was (unknown)
+                row = [(None if w is None else w[0], f, h)
+                       for w, f, h in zip(was, names[feet + g + lo:feet + g + hi], names[head + g + lo:head + g + hi])]
+            if was == row:
+                continue     # as seen before: so is whether they can be walked (set then, or learned)
+            changed = list(compress(range(a, b), map(ne, was, row)))
+            self.changes.extend(changed)
+            seen[a:b] = row
+            for i in changed:            # learned blocks stay blocked
+                _under, at_feet, at_head = seen[i]      # type: ignore[misc]
+                ok = walkable(at_feet, at_head)
+                if self.open[i] != ok and i not in learned:
+                    self.set_column(i, ok)
 
     def seen_blocks(self, i: int) -> tuple[str | None, str, str] | None:
         """Column ``i``'s blocks under the feet (None if the grid does not reach down), at the feet
         and at head height, as last seen (None: never seen)."""
-        feet = self.feet[i]
-        return None if feet is None else (self.below[i], feet, self.head[i])
+        return self.seen[i]
 
     def mark_blocked(self, x: float, z: float) -> None:
         """A column the agent found it could not walk into, whatever the grid said."""
