@@ -38,6 +38,8 @@ def _special(value: float) -> str | None:
 
 def _java_layout(shortest: str, value: float) -> str:
     """Lay out the shortest round-trip digits the way Java's toString does."""
+    if 1e-3 <= abs(value) < 1e7 and "e" not in shortest:       # %g wrote it plainly: as Java does
+        return shortest if "." in shortest else shortest + ".0"
     number = Decimal(shortest)
     if 1e-3 <= abs(value) < 1e7:
         text = format(number, "f")
