@@ -113,3 +113,14 @@ def test_a_block_changed_at_head_height_only_is_read_again():
     bmap.observe(*FEET, grid_with({(1, 1, 0): "fence"}))    # the column stays blocked
     post = above_floor(known, 6, 5)
     assert post and all(6 < x0 and x1 < 7 for x0, _, _, x1, _, _ in post)
+
+
+def test_a_change_forgets_the_regions_that_hold_the_column_and_keeps_the_rest():
+    bmap = open_map()
+    known = KnownBlocks(bmap)
+    near, far = known.boxes(6, 7, 5, 6), known.boxes(12, 13, 12, 13)      # asked of boxes only
+    far_floor = known.floor(12, 13, 12, 13)
+    bmap.observe(*FEET, grid_with({(1, 0, 0): "stone"}))                   # column (6, 5) is now a wall
+    assert (6, 4.0, 5, 7, 5.0, 6) in known.boxes(6, 7, 5, 6) and (6, 4.0, 5, 7, 5.0, 6) not in near
+    assert known.floor(6, 7, 5, 6) is None
+    assert known.boxes(12, 13, 12, 13) is far and known.floor(12, 13, 12, 13) == far_floor == 4.0

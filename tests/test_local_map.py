@@ -100,6 +100,16 @@ def test_what_is_seen_overrides_the_prior_and_what_was_walked_into_stays_blocked
     assert m.passable(m.index(10.5, 13.5))
 
 
+
+def test_a_column_walked_into_stays_blocked_when_first_seen_open_and_one_blocked_overhead_is_blocked():
+    m = open_map()
+    m.mark_blocked(12.5, 12.5)        # walked into before it was ever seen
+    # standing at (10.5, 12.5): the grid's (dx, dz) = (2, 0) is column (12, 12), air to the top
+    m.observe(10.5, 4.0, 12.5, grid_with({(1, 1, 0): "stone"}))        # a block at head height only
+    assert not m.passable(m.index(12.5, 12.5))
+    assert not m.passable(m.index(11.5, 12.5))
+    assert m.passable(m.index(9.5, 12.5))
+
 def _crosses(a, b, cx, cz, half):
     """Whether the straight move a -> b of a body of half-width ``half`` enters column (cx, cz)
     by more than rounding: sampled finely along the move (a slow, independent check of
