@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings, strategies as st
 
 from clt_world.mission_terms import BLOCK_OBS_MAX, BLOCK_OBS_MIN
@@ -142,3 +143,11 @@ def test_a_move_is_clear_unless_the_body_enters_a_blocked_column(blocked, a, b, 
         assert any(_crosses(a, b, *c, half + 1e-2) for c in closed - here)
 
 
+
+
+def test_a_grid_of_another_size_than_the_mission_s_is_refused_by_name():
+    m = open_map()
+    with pytest.raises(ValueError, match=r"a grid of 146 blocks does not match \(-3, -1, -3\)\.\.\(3, 1, 3\)"):
+        m.observe(10.5, 4.0, 12.5, grid_with({})[:-1])
+    with pytest.raises(ValueError, match=r"a grid of 146 blocks"):
+        standable(grid_with({})[:-1], *GRID)

@@ -60,11 +60,17 @@ def walkable(at_feet: str, at_head: str) -> bool:
     return _FEET_OK[at_feet] and _HEAD_OK[at_head]
 
 
+def check_grid(grid: Sequence[str], gmin: tuple[int, int, int], gmax: tuple[int, int, int]) -> None:
+    """A grid of ``gmin``..``gmax`` (bounds inclusive) that holds the feet and head levels, or ValueError."""
+    size = (gmax[0] - gmin[0] + 1) * (gmax[1] - gmin[1] + 1) * (gmax[2] - gmin[2] + 1)
+    if len(grid) != size or not gmin[1] <= 0 < gmax[1]:
+        raise ValueError(f"a grid of {len(grid)} blocks does not match {gmin}..{gmax} with feet and head levels")
+
+
 def standable(grid: Sequence[str], gmin: tuple[int, int, int], gmax: tuple[int, int, int]) -> np.ndarray:
     """Boolean [dz, dx] over the grid's columns: True where the agent can stand at its feet level."""
-    nx, ny, nz = (gmax[i] - gmin[i] + 1 for i in range(3))
-    if len(grid) != nx * ny * nz or not gmin[1] <= 0 < gmax[1]:
-        raise ValueError(f"a grid of {len(grid)} blocks does not match {gmin}..{gmax} with feet and head levels")
+    check_grid(grid, gmin, gmax)
+    nx, nz = gmax[0] - gmin[0] + 1, gmax[2] - gmin[2] + 1
     layer = nx * nz
     feet, head = -gmin[1] * layer, (1 - gmin[1]) * layer
     return np.array(list(map(walkable, grid[feet:feet + layer], grid[head:head + layer]))).reshape(nz, nx)
@@ -171,9 +177,7 @@ class BlockMap:
         names = key[2]
         nx, nz = self._grid_nx, self._grid_nz
         layer = nx * nz
-        if len(names) != layer * (self.gmax[1] - self.gmin[1] + 1) or not self.gmin[1] <= 0 < self.gmax[1]:
-            raise ValueError(f"a grid of {len(names)} blocks does not match {self.gmin}..{self.gmax} "
-                             "with feet and head levels")
+        check_grid(names, self.gmin, self.gmax)
         c0 = fx + self.gmin[0] - self.x0
         lo, hi = max(0, -c0), min(nx, self.nx - c0)      # the grid's columns that lie on the map
         feet, head = -self.gmin[1] * layer, (1 - self.gmin[1]) * layer
